@@ -1,0 +1,30 @@
+loom_library(engine
+    SOURCES
+        src/diagnostics.cpp
+        src/effect_parser.cpp
+        src/image.cpp
+        src/mesh.cpp
+        src/material_asset.cpp
+        src/gltf_loader.cpp
+        src/assets.cpp
+        src/keywords.cpp
+        src/variant_compiler.cpp
+        src/gl_context.cpp
+        src/gpu.cpp
+        src/renderer.cpp
+    PUBLIC_DEPS
+        glm::glm
+        nlohmann_json::nlohmann_json
+    PRIVATE_DEPS
+        Threads::Threads
+        TinyGLTF::TinyGLTF
+        PkgConfig::OIIO
+        glslang::glslang
+        glslang::SPIRV
+        glslang::glslang-default-resource-limits
+        SPIRV-Tools-opt
+        PkgConfig::EPOXY
+        PkgConfig::EGL
+        glfw
+)
+target_compile_definitions(engine PRIVATE LOOM_ENGINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

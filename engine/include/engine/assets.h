@@ -1,0 +1,73 @@
+#pragma once
+// The asset cache: one shared copy of every effect, material and texture, keyed by path,
+// with hot reload. `poll()` (the renderer calls it once per frame; it only stats files
+// every 250 ms) reloads what changed on disk; a reload that fails keeps the old contents
+// drawing and records the problems.
+//
+//     loom::AssetCache assets;
+//     auto glossy = assets.material("content/materials/glossy.mat");
+//     ...
+//     assets.poll();   // picks up edits made in a text editor
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/effect.h"
+#include "engine/image.h"
+#include "engine/material.h"
+
+namespace loom {
+
+class AssetCache {
+public:
+    AssetCache();
+
+    std::shared_ptr<EffectAsset> effect(const std::string& path);
+    std::shared_ptr<Material> material(const std::string& path);
+    std::shared_ptr<Texture> texture(const std::string& path, ColorSpace colorSpace);
+    std::shared_ptr<Texture> cubeTexture(const std::vector<std::string>& paths);
+
+    // Built-in effects in engine/shaders: "Default" (glTF PBR base color + normal map,
+    // Lambert + Blinn-Phong), "Error" (magenta, drawn for failed shaders).
+    std::shared_ptr<EffectAsset> builtinEffect(const std::string& name);
+
+    // Reloads changed files when at least `interval` has passed since the last check.
+    // Returns the paths reloaded (successfully or not).
+    std::vector<std::string> poll(std::chrono::milliseconds interval = std::chrono::milliseconds(250));
+
+    // Every problem from the latest load of each asset, for `loom check` and the editor.
+    std::vector<Diagnostic> problems() const;
+
+    // Called after an asset was reloaded (path, ok).
+    std::function<void(const std::string&, bool)> onReload;
+
+private:
+    struct Entry {
+        std::filesystem::file_time_type stamp{};
+        std::function<bool()> reload;  // re-reads the file into the shared object
+        std::vector<Diagnostic>* problems = nullptr;
+    };
+    std::string key(const std::string& path) const;
+    void watch(const std::string& path, std::function<bool()> reload,
+               std::vector<Diagnostic>* problems);
+
+    std::map<std::string, std::shared_ptr<EffectAsset>> mEffects;
+    std::map<std::string, std::shared_ptr<Material>> mMaterials;
+    std::map<std::string, std::vector<Diagnostic>> mMaterialProblems;
+    std::map<std::string, std::shared_ptr<Texture>> mTextures;
+    std::map<std::string, std::vector<Diagnostic>> mTextureProblems;
+    std::map<std::string, Entry> mWatched;
+    std::chrono::steady_clock::time_point mLastPoll{};
+};
+
+// Parses a `.mat` JSON document (docs/materials.md) into `into` (keeping its identity, so
+// hot reload updates every user). Paths inside are relative to `path`'s folder. Returns
+// false when the material cannot be used; problems are appended either way.
+bool parseMaterial(std::string_view json, const std::string& path, AssetCache& assets,
+                   Material& into, std::vector<Diagnostic>& problems);
+
+}  // namespace loom

@@ -1,0 +1,103 @@
+#pragma once
+// Diagnostics are values (STYLE.md habit 7): every loader collects all the problems it can
+// find and returns them; none of them throws on bad content. Codes come from one list, so
+// tests assert codes, never message text.
+//
+//     std::vector<loom::Diagnostic> problems;
+//     auto effect = loom::parseEffect(text, "glossy.shader", problems);
+//     for (auto& d : problems) std::cerr << d.format() << '\n';
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace loom {
+
+// X(Enum, "dotted.name"): the name is what `loom check` prints and what tests may match.
+#define LOOM_DIAGNOSTIC_CODES(X)                                                         \
+    /* files */                                                                          \
+    X(FileNotFound, "file.not_found")                                                    \
+    X(FileUnreadable, "file.unreadable")                                                 \
+    /* effect files: structure */                                                        \
+    X(EffectSyntax, "effect.syntax")               /* unexpected token */                \
+    X(EffectUnclosedBlock, "effect.unclosed_block") /* '{' without '}' */                \
+    X(EffectUnexpectedBrace, "effect.unexpected_brace") /* '}' without '{' */            \
+    X(EffectUnclosedString, "effect.unclosed_string")                                    \
+    X(EffectUnknownBlock, "effect.unknown_block")  /* e.g. `Pas {` */                    \
+    X(EffectUnknownState, "effect.unknown_state")  /* e.g. `Blendd One One` */           \
+    X(EffectBadStateValue, "effect.bad_state_value") /* e.g. `Cull Sideways` */          \
+    X(EffectBadTag, "effect.bad_tag")              /* unknown LightMode / Queue value */ \
+    X(EffectBadProperty, "effect.bad_property")    /* malformed property line */         \
+    X(EffectBadPropertyType, "effect.bad_property_type")                                 \
+    X(EffectBadPropertyDefault, "effect.bad_property_default")                           \
+    X(EffectDuplicateProperty, "effect.duplicate_property")                              \
+    X(EffectNoSubShader, "effect.no_subshader")                                          \
+    X(EffectNoPass, "effect.no_pass")                                                    \
+    X(EffectMissingName, "effect.missing_name")    /* `Shader {` without a name */       \
+    /* effect files: programs */                                                         \
+    X(EffectUnclosedProgram, "effect.unclosed_program") /* GLSLPROGRAM without ENDGLSL */ \
+    X(EffectNoProgram, "effect.no_program")        /* Pass without GLSLPROGRAM */        \
+    X(EffectMissingStage, "effect.missing_stage")  /* no #ifdef VERTEX or FRAGMENT */    \
+    X(EffectBadPragma, "effect.bad_pragma")        /* multi_compile without keywords */  \
+    X(EffectBadKeyword, "effect.bad_keyword")      /* not an identifier */               \
+    X(EffectDuplicateKeyword, "effect.duplicate_keyword")                                \
+    X(EffectTooManyVariants, "effect.too_many_variants")                                 \
+    X(EffectIncludeNotFound, "effect.include_not_found")                                 \
+    X(EffectIncludeCycle, "effect.include_cycle")                                        \
+    X(GlslError, "glsl.error")                     /* reported by glslang */             \
+    X(GlslWarning, "glsl.warning")                                                       \
+    X(GlslLinkError, "glsl.link_error")                                                  \
+    /* materials */                                                                      \
+    X(MaterialBadJson, "material.bad_json")                                              \
+    X(MaterialNoShader, "material.no_shader")                                            \
+    X(MaterialBadShader, "material.bad_shader")    /* the named effect has errors */     \
+    X(MaterialUnknownProperty, "material.unknown_property")                              \
+    X(MaterialBadValue, "material.bad_value")                                            \
+    X(MaterialUnknownKeyword, "material.unknown_keyword")                                \
+    /* textures */                                                                       \
+    X(TextureNotFound, "texture.not_found")                                              \
+    X(TextureBadImage, "texture.bad_image")                                              \
+    X(TextureBadCube, "texture.bad_cube")                                                \
+    /* glTF scenes */                                                                    \
+    X(GltfParse, "gltf.parse")                     /* tinygltf refused the file */       \
+    X(GltfBadAccessor, "gltf.bad_accessor")                                              \
+    X(GltfBadMesh, "gltf.bad_mesh")                                                      \
+    X(GltfBadNode, "gltf.bad_node")                                                      \
+    X(GltfBadLight, "gltf.bad_light")                                                    \
+    X(GltfUnsupported, "gltf.unsupported")         /* e.g. points/lines primitives */    \
+    X(GltfMissingMaterial, "gltf.missing_material") /* extras.material file not found */ \
+    X(GltfBadExtras, "gltf.bad_extras")
+
+enum class DiagnosticCode {
+#define LOOM_X(name, text) name,
+    LOOM_DIAGNOSTIC_CODES(LOOM_X)
+#undef LOOM_X
+};
+
+enum class Severity { Error, Warning, Note };
+
+// Where a problem is: a file and a 1-based line and column (0 when unknown).
+struct SourceLocation {
+    std::string file;
+    int line = 0;
+    int column = 0;
+};
+
+struct Diagnostic {
+    DiagnosticCode code;
+    Severity severity = Severity::Error;
+    SourceLocation where;
+    std::string message;
+    std::string sourceLine;  // the offending line, quoted under the message with a caret
+
+    // "file:line:col: error: message [code]\n    the line\n    ^"
+    std::string format() const;
+};
+
+std::string_view codeName(DiagnosticCode code);
+bool hasErrors(const std::vector<Diagnostic>& diagnostics);
+
+// Makes a diagnostic at `line`/`column` of `text` (1-based), quoting that line.
+Diagnostic makeDiagnostic(DiagnosticCode code, Severity severity, std::string_view file,
+                          std::string_view text, int line, int column, std::string message);
+
+}  // namespace loom

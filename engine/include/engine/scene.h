@@ -1,0 +1,143 @@
+#pragma once
+// The engine's scene: a node hierarchy with meshes, lights, cameras and behaviours.
+// Loaded from glTF 2.0 (`loadGltfScene`) or built in code.
+//
+//     loom::AssetCache assets;
+//     std::vector<loom::Diagnostic> problems;
+//     auto scene = loom::loadGltfScene("content/scenes/lights.gltf", assets, problems);
+//     loom::NodeId sun = scene->find("Sun");
+//     scene->node(sun).light->intensity = 3.0f;
+#include <glm/gtc/quaternion.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/diagnostics.h"
+#include "engine/material.h"
+
+namespace loom {
+
+class AssetCache;
+
+// [SECTION] Geometry
+struct Vertex {
+    glm::vec3 position{0.0f};
+    glm::vec3 normal{0.0f, 0.0f, 1.0f};
+    glm::vec4 tangent{1.0f, 0.0f, 0.0f, 1.0f};  // xyz tangent, w bitangent sign (glTF)
+    glm::vec2 uv0{0.0f};
+    glm::vec2 uv1{0.0f};
+};
+
+struct Bounds {
+    glm::vec3 min{0.0f};
+    glm::vec3 max{0.0f};
+    glm::vec3 center() const { return (min + max) * 0.5f; }
+    Bounds transformed(const glm::mat4& m) const;  // the AABB of the 8 moved corners
+};
+
+// Indexed triangles. `revision` grows when the vertices change, for GPU copies.
+struct Mesh {
+    std::string name;
+    std::vector<Vertex> vertices;
+    std::vector<uint32_t> indices;  // triangle list
+    Bounds bounds;
+    uint64_t revision = 0;
+
+    void computeBounds();
+    void generateNormals();   // smooth, area-weighted
+    void generateTangents();  // per-vertex from UV0 (Lengyel), orthogonalised to the normal
+};
+
+// [SECTION] Components
+enum class LightType { Directional, Point, Spot };
+
+// As glTF KHR_lights_punctual: intensity in candela (point, spot) or lux (directional);
+// the light shines down its node's -Z axis.
+struct Light {
+    LightType type = LightType::Point;
+    glm::vec3 color{1.0f};
+    float intensity = 1.0f;
+    float range = 0.0f;               // 0: infinite
+    float innerConeAngle = 0.0f;      // radians, spot only
+    float outerConeAngle = 0.7853982f;
+    bool castShadows = true;
+    int shadowResolution = 1024;
+    float shadowBias = 1.0f;          // scale on the engine's default bias
+};
+
+struct Camera {
+    bool perspective = true;
+    float yfov = 0.8f;        // radians
+    float aspectRatio = 0.0f; // 0: the viewport's
+    float znear = 0.05f;
+    float zfar = 0.0f;        // 0: infinite
+    float xmag = 1.0f, ymag = 1.0f;  // orthographic half extents
+    glm::mat4 projection(float viewportAspect) const;
+};
+
+// One glTF primitive drawn with one material.
+struct MeshRenderer {
+    std::shared_ptr<Mesh> mesh;
+    std::shared_ptr<Material> material;
+    bool castShadows = true;
+    bool receiveShadows = true;
+};
+
+// A behaviour named in a node's `extras.behaviours`: {"type": "...", ...parameters}.
+struct BehaviourSpec {
+    std::string type;
+    nlohmann::json parameters;
+};
+
+// [SECTION] Nodes and scene
+using NodeId = uint32_t;
+constexpr NodeId kNoNode = 0xffffffffu;
+
+struct Transform {
+    glm::vec3 translation{0.0f};
+    glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+    glm::vec3 scale{1.0f};
+    glm::mat4 matrix() const;
+};
+
+struct Node {
+    std::string name;
+    Transform local;
+    NodeId parent = kNoNode;
+    std::vector<NodeId> children;
+    std::vector<MeshRenderer> renderers;
+    std::optional<Light> light;
+    std::optional<Camera> camera;
+    std::vector<BehaviourSpec> behaviours;
+};
+
+class Scene {
+public:
+    std::string path;
+    std::vector<Node> nodes;
+    std::vector<NodeId> roots;
+    glm::vec3 ambient{0.03f};  // scene `extras.ambient`, added in every Base pass
+
+    NodeId add(Node node, NodeId parent = kNoNode);
+    Node& node(NodeId id) { return nodes.at(id); }
+    const Node& node(NodeId id) const { return nodes.at(id); }
+    NodeId find(std::string_view name) const;  // kNoNode when absent
+    glm::mat4 worldMatrix(NodeId id) const;
+    NodeId firstCamera() const;  // kNoNode when the scene has none
+};
+
+// Loads `.gltf` or `.glb`. Problems are appended; returns nullptr only when nothing usable
+// could be read. Meshes without normals get smooth normals, without tangents generated ones.
+std::unique_ptr<Scene> loadGltfScene(const std::string& path, AssetCache& assets,
+                                     std::vector<Diagnostic>& problems);
+
+}  // namespace loom
