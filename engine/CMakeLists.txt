@@ -12,6 +12,8 @@ loom_library(engine
         src/gl_context.cpp
         src/gpu.cpp
         src/renderer.cpp
+        src/check.cpp
+        src/behaviour.cpp
     PUBLIC_DEPS
         glm::glm
         nlohmann_json::nlohmann_json

@@ -1,3 +1,11 @@
-add_executable(loom loom.cpp)
-target_link_libraries(loom PRIVATE engine CLI11::CLI11)
+add_executable(loom
+    loom.cpp
+    loom_render.cpp
+    loom_variants.cpp
+    loom_check.cpp
+    loom_bench.cpp
+    loom_play.cpp
+)
+target_link_libraries(loom PRIVATE engine CLI11::CLI11 glfw)
+target_compile_definitions(loom PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 loom_warnings(loom)

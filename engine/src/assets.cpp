@@ -1,1 +1,185 @@
-// (in progress)
+#include "engine/assets.h"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+namespace loom {
+namespace fs = std::filesystem;
+
+AssetCache::AssetCache() = default;
+
+std::string AssetCache::key(const std::string& path) const {
+    std::error_code ec;
+    fs::path canonical = fs::weakly_canonical(fs::absolute(path), ec);
+    return ec ? path : canonical.string();
+}
+
+static fs::file_time_type stampOf(const std::string& path) {
+    std::error_code ec;
+    auto t = fs::last_write_time(path, ec);
+    return ec ? fs::file_time_type{} : t;
+}
+
+void AssetCache::watch(const std::string& path, std::function<bool()> reload,
+                       std::vector<Diagnostic>* problems) {
+    mWatched[path] = Entry{stampOf(path), std::move(reload), problems};
+}
+
+// [SECTION] Effects
+static bool reloadEffect(EffectAsset& asset) {
+    std::vector<Diagnostic> problems;
+    std::optional<Effect> parsed = loadEffectFile(asset.path, problems);
+    bool ok = parsed && !hasErrors(problems);
+    asset.problems = std::move(problems);
+    if (ok) {
+        asset.effect = std::move(parsed);
+        ++asset.revision;
+    }
+    return ok;
+}
+
+std::shared_ptr<EffectAsset> AssetCache::effect(const std::string& path) {
+    std::string k = key(path);
+    if (auto it = mEffects.find(k); it != mEffects.end()) return it->second;
+    auto asset = std::make_shared<EffectAsset>();
+    asset->path = k;
+    reloadEffect(*asset);
+    mEffects[k] = asset;
+    EffectAsset* raw = asset.get();
+    watch(k, [raw] { return reloadEffect(*raw); }, &raw->problems);
+    return asset;
+}
+
+std::shared_ptr<EffectAsset> AssetCache::builtinEffect(const std::string& name) {
+    return effect(std::string(LOOM_ENGINE_DIR) + "/shaders/" + name + ".shader");
+}
+
+// [SECTION] Materials
+static std::optional<std::string> readText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return std::nullopt;
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+static bool reloadMaterial(const std::string& path, AssetCache& assets, Material& material,
+                           std::vector<Diagnostic>& problems) {
+    problems.clear();
+    std::optional<std::string> text = readText(path);
+    if (!text) {
+        problems.push_back(makeDiagnostic(DiagnosticCode::FileNotFound, Severity::Error, path, {},
+                                          0, 0, "cannot open material file"));
+        return false;
+    }
+    return parseMaterial(*text, path, assets, material, problems);
+}
+
+std::shared_ptr<Material> AssetCache::material(const std::string& path) {
+    std::string k = key(path);
+    if (auto it = mMaterials.find(k); it != mMaterials.end()) return it->second;
+    auto material = std::make_shared<Material>();
+    material->path = k;
+    std::vector<Diagnostic>& problems = mMaterialProblems[k];
+    reloadMaterial(k, *this, *material, problems);
+    mMaterials[k] = material;
+    Material* raw = material.get();
+    watch(k, [this, k, raw] { return reloadMaterial(k, *this, *raw, mMaterialProblems[k]); },
+          &problems);
+    return material;
+}
+
+// [SECTION] Textures
+static void replacePixels(Texture& into, const std::shared_ptr<Texture>& from) {
+    if (!from) return;
+    into.faces = from->faces;
+    into.kind = from->kind;
+    ++into.revision;
+}
+
+std::shared_ptr<Texture> AssetCache::texture(const std::string& path, ColorSpace colorSpace) {
+    std::string k = key(path) + (colorSpace == ColorSpace::Linear ? "#linear" : "");
+    if (auto it = mTextures.find(k); it != mTextures.end()) return it->second;
+    std::vector<Diagnostic>& problems = mTextureProblems[k];
+    std::shared_ptr<Texture> texture = loadTexture(key(path), colorSpace, problems);
+    if (!texture) {
+        // Keep a usable object so a file that appears (or is fixed) later is picked up.
+        texture = std::make_shared<Texture>(*builtinTexture("white", TextureKind::Texture2D));
+        texture->path = key(path);
+        texture->colorSpace = colorSpace;
+    }
+    mTextures[k] = texture;
+    Texture* raw = texture.get();
+    std::string file = key(path);
+    watch(file, [this, k, file, raw, colorSpace] {
+        auto& p = mTextureProblems[k];
+        p.clear();
+        auto fresh = loadTexture(file, colorSpace, p);
+        replacePixels(*raw, fresh);
+        return fresh != nullptr;
+    }, &problems);
+    return texture;
+}
+
+std::shared_ptr<Texture> AssetCache::cubeTexture(const std::vector<std::string>& paths) {
+    std::vector<std::string> files;
+    std::string k = "cube:";
+    for (const auto& p : paths) {
+        files.push_back(key(p));
+        k += files.back() + ";";
+    }
+    if (auto it = mTextures.find(k); it != mTextures.end()) return it->second;
+    std::vector<Diagnostic>& problems = mTextureProblems[k];
+    std::shared_ptr<Texture> texture = loadCubeTexture(files, problems);
+    if (!texture) texture = std::make_shared<Texture>(*builtinTexture("black", TextureKind::Cube));
+    mTextures[k] = texture;
+    Texture* raw = texture.get();
+    auto reload = [this, k, files, raw] {
+        auto& p = mTextureProblems[k];
+        p.clear();
+        auto fresh = loadCubeTexture(files, p);
+        replacePixels(*raw, fresh);
+        return fresh != nullptr;
+    };
+    for (const auto& f : files) watch(f, reload, &problems);
+    return texture;
+}
+
+// [SECTION] Hot reload
+std::vector<std::string> AssetCache::poll(std::chrono::milliseconds interval) {
+    auto now = std::chrono::steady_clock::now();
+    std::vector<std::string> reloaded;
+    if (now - mLastPoll < interval) return reloaded;
+    mLastPoll = now;
+    for (auto& [path, entry] : mWatched) {
+        fs::file_time_type stamp = stampOf(path);
+        if (stamp == entry.stamp) continue;
+        entry.stamp = stamp;
+        bool ok = entry.reload();
+        reloaded.push_back(path);
+        if (onReload) onReload(path, ok);
+    }
+    return reloaded;
+}
+
+std::vector<std::shared_ptr<EffectAsset>> AssetCache::effects() const {
+    std::vector<std::shared_ptr<EffectAsset>> all;
+    for (const auto& [path, asset] : mEffects) all.push_back(asset);
+    return all;
+}
+
+std::vector<Diagnostic> AssetCache::problems() const {
+    std::vector<Diagnostic> all;
+    std::vector<const std::vector<Diagnostic>*> seen;  // a cube map watches six files
+    for (const auto& [path, entry] : mWatched) {
+        if (!entry.problems || std::find(seen.begin(), seen.end(), entry.problems) != seen.end())
+            continue;
+        seen.push_back(entry.problems);
+        all.insert(all.end(), entry.problems->begin(), entry.problems->end());
+    }
+    return all;
+}
+
+}  // namespace loom

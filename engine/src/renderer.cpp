@@ -1,1 +1,473 @@
-// (in progress)
+#include "engine/renderer.h"
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "gpu_resources.h"
+
+namespace loom {
+
+// [SECTION] Global keywords and views
+static KeywordSwitches& globalSwitches() {
+    static KeywordSwitches switches;
+    return switches;
+}
+void setGlobalKeyword(const std::string& keyword, bool on) { globalSwitches()[keyword] = on; }
+void clearGlobalKeyword(const std::string& keyword) { globalSwitches().erase(keyword); }
+const KeywordSwitches& globalKeywords() { return globalSwitches(); }
+
+static Bounds sceneBounds(const Scene& scene) {
+    Bounds all{glm::vec3(1e30f), glm::vec3(-1e30f)};
+    for (NodeId id = 0; id < scene.nodes.size(); ++id)
+        for (const MeshRenderer& r : scene.node(id).renderers) {
+            if (!r.mesh) continue;
+            Bounds b = r.mesh->bounds.transformed(scene.worldMatrix(id));
+            all.min = glm::min(all.min, b.min);
+            all.max = glm::max(all.max, b.max);
+        }
+    if (all.min.x > all.max.x) return Bounds{glm::vec3(-1.0f), glm::vec3(1.0f)};
+    return all;
+}
+
+View sceneCameraView(const Scene& scene, NodeId camera, float aspect) {
+    View v;
+    if (camera != kNoNode && scene.node(camera).camera) {
+        glm::mat4 world = scene.worldMatrix(camera);
+        v.view = glm::inverse(world);
+        v.position = glm::vec3(world[3]);
+        v.projection = scene.node(camera).camera->projection(aspect);
+        return v;
+    }
+    // No camera: look at the scene's bounds from the front, slightly above.
+    Bounds b = sceneBounds(scene);
+    float radius = std::max(0.5f * glm::length(b.max - b.min), 0.01f);
+    v.position = b.center() + glm::normalize(glm::vec3(0.0f, 0.6f, 1.0f)) * radius * 2.2f;
+    v.view = glm::lookAt(v.position, b.center(), glm::vec3(0, 1, 0));
+    v.projection = glm::perspective(0.8f, aspect, radius * 0.01f, radius * 10.0f);
+    return v;
+}
+
+// [SECTION] Per-effect state: variants, GL programs
+namespace {
+
+struct EffectState {
+    uint64_t revision = ~0ull;
+    std::unique_ptr<VariantCompiler> compiler;
+    std::vector<PassVariants> passes;
+    std::map<std::pair<size_t, VariantKey>, std::unique_ptr<GpuProgram>> programs;
+};
+
+struct LightInfo {
+    const Light* light;
+    glm::vec3 position, direction;  // direction: where it shines
+};
+
+struct DrawItem {
+    NodeId node;
+    const MeshRenderer* renderer;
+    glm::mat4 world;
+    Bounds bounds;
+    const Effect* effect;
+    EffectAsset* asset;
+    float depth;  // view-space distance of the bounds' center
+    int queue;
+};
+
+constexpr int kFirstTransparentQueue = 2501;  // as Unity: queues past AlphaTest sort back to front
+
+}  // namespace
+
+struct Renderer::Impl {
+    AssetCache& assets;
+    GpuCache gpu;
+    std::map<const EffectAsset*, EffectState> effects;
+    std::shared_ptr<EffectAsset> errorEffect;
+    std::vector<Diagnostic> problems;
+    std::set<std::string> reported;
+    std::vector<DrawRecord> draws;
+    FrameStats stats;
+
+    explicit Impl(AssetCache& a) : assets(a), errorEffect(a.builtinEffect("Error")) {}
+
+    EffectState& stateFor(EffectAsset& asset);
+    const GpuProgram* program(EffectAsset& asset, size_t pass, VariantKey key);
+    void report(const std::vector<Diagnostic>& found);
+};
+
+void Renderer::Impl::report(const std::vector<Diagnostic>& found) {
+    for (const Diagnostic& d : found)
+        if (d.severity == Severity::Error && reported.insert(d.format()).second)
+            problems.push_back(d);
+}
+
+EffectState& Renderer::Impl::stateFor(EffectAsset& asset) {
+    EffectState& state = effects[&asset];
+    if (state.revision != asset.revision) {
+        // The effect was reloaded: drop its variants and programs, compile anew on use.
+        state = EffectState{};
+        state.revision = asset.revision;
+        state.compiler = std::make_unique<VariantCompiler>(false);
+        for (const Pass& pass : asset.effect->subShaders.front().passes)
+            state.passes.emplace_back(pass);
+    }
+    return state;
+}
+
+const GpuProgram* Renderer::Impl::program(EffectAsset& asset, size_t pass, VariantKey key) {
+    EffectState& state = stateFor(asset);
+    auto& slot = state.programs[{pass, key}];
+    if (!slot) {
+        // First use: compile this one variant (at most one compile per draw) and link it.
+        CompiledVariant variant = state.compiler->compile(*asset.effect, pass, key);
+        if (variant.vertex) report(variant.vertex->problems);
+        if (variant.fragment) report(variant.fragment->problems);
+        std::vector<Diagnostic> linkProblems;
+        slot = GpuCache::link(variant, linkProblems);
+        for (Diagnostic& d : linkProblems) d.where.file = asset.path;
+        report(linkProblems);
+        ++stats.programsBuilt;
+    }
+    return slot->ok ? slot.get() : nullptr;
+}
+
+// [SECTION] GL state
+static GLenum glFactor(BlendFactor f) {
+    switch (f) {
+        case BlendFactor::Zero: return GL_ZERO;
+        case BlendFactor::One: return GL_ONE;
+        case BlendFactor::SrcColor: return GL_SRC_COLOR;
+        case BlendFactor::OneMinusSrcColor: return GL_ONE_MINUS_SRC_COLOR;
+        case BlendFactor::SrcAlpha: return GL_SRC_ALPHA;
+        case BlendFactor::OneMinusSrcAlpha: return GL_ONE_MINUS_SRC_ALPHA;
+        case BlendFactor::DstColor: return GL_DST_COLOR;
+        case BlendFactor::OneMinusDstColor: return GL_ONE_MINUS_DST_COLOR;
+        case BlendFactor::DstAlpha: return GL_DST_ALPHA;
+        case BlendFactor::OneMinusDstAlpha: return GL_ONE_MINUS_DST_ALPHA;
+    }
+    return GL_ONE;
+}
+
+static GLenum glCompare(CompareFunc f) {
+    switch (f) {
+        case CompareFunc::Less: return GL_LESS;
+        case CompareFunc::LEqual: return GL_LEQUAL;
+        case CompareFunc::Equal: return GL_EQUAL;
+        case CompareFunc::GEqual: return GL_GEQUAL;
+        case CompareFunc::Greater: return GL_GREATER;
+        case CompareFunc::NotEqual: return GL_NOTEQUAL;
+        case CompareFunc::Always: return GL_ALWAYS;
+        case CompareFunc::Never: return GL_NEVER;
+    }
+    return GL_LEQUAL;
+}
+
+// Defaults for what the effect leaves unset: Base/Always passes are opaque and write depth;
+// Light passes add onto what is there, test depth less-or-equal, and write no depth.
+static void applyState(const RenderState& s, LightMode mode) {
+    bool light = mode == LightMode::Light;
+    BlendMode blend = s.blend.value_or(
+        light ? BlendMode{true, BlendFactor::One, BlendFactor::One} : BlendMode{});
+    if (blend.enabled) {
+        glEnable(GL_BLEND);
+        glBlendFunc(glFactor(blend.src), glFactor(blend.dst));
+    } else {
+        glDisable(GL_BLEND);
+    }
+    CullMode cull = s.cull.value_or(CullMode::Back);
+    if (cull == CullMode::Off) {
+        glDisable(GL_CULL_FACE);
+    } else {
+        glEnable(GL_CULL_FACE);
+        glCullFace(cull == CullMode::Back ? GL_BACK : GL_FRONT);
+    }
+    glDepthMask(s.zWrite.value_or(!light) ? GL_TRUE : GL_FALSE);
+    glDepthFunc(glCompare(s.zTest.value_or(CompareFunc::LEqual)));
+    uint8_t mask = s.colorMask.value_or(15);
+    glColorMask(mask & 1, mask & 2, mask & 4, mask & 8);
+    if (s.offset) {
+        glEnable(GL_POLYGON_OFFSET_FILL);
+        glPolygonOffset(s.offset->x, s.offset->y);
+    } else {
+        glDisable(GL_POLYGON_OFFSET_FILL);
+    }
+}
+
+// [SECTION] Uniforms
+static void setMat4(const GpuProgram& p, std::string_view name, const glm::mat4& m) {
+    if (auto* u = p.find(name)) glProgramUniformMatrix4fv(p.id, u->location, 1, GL_FALSE, &m[0][0]);
+}
+static void setMat3(const GpuProgram& p, std::string_view name, const glm::mat3& m) {
+    if (auto* u = p.find(name)) glProgramUniformMatrix3fv(p.id, u->location, 1, GL_FALSE, &m[0][0]);
+}
+static void setVec4(const GpuProgram& p, std::string_view name, glm::vec4 v) {
+    const GpuUniform* u = p.find(name);
+    if (!u) return;
+    switch (u->type) {
+        case GL_FLOAT: glProgramUniform1f(p.id, u->location, v.x); break;
+        case GL_FLOAT_VEC2: glProgramUniform2f(p.id, u->location, v.x, v.y); break;
+        case GL_FLOAT_VEC3: glProgramUniform3f(p.id, u->location, v.x, v.y, v.z); break;
+        case GL_FLOAT_VEC4: glProgramUniform4f(p.id, u->location, v.x, v.y, v.z, v.w); break;
+        case GL_INT: glProgramUniform1i(p.id, u->location, int(v.x)); break;
+        default: break;
+    }
+}
+
+static std::shared_ptr<Texture> defaultTexture(const Property& prop) {
+    TextureKind kind = prop.type == PropertyType::Cube ? TextureKind::Cube : TextureKind::Texture2D;
+    auto t = builtinTexture(prop.texture.empty() ? "white" : prop.texture, kind);
+    return t ? t : builtinTexture("white", kind);
+}
+
+static void bindTexture(GpuCache& gpu, const GpuProgram& p, const Property& prop,
+                        const std::shared_ptr<Texture>& texture) {
+    const GpuUniform* u = p.find(prop.name);
+    if (!u || u->unit < 0) return;
+    // One built-in per default name: static so the GL copy is made once.
+    static std::map<std::string, std::shared_ptr<Texture>> defaults;
+    const Texture* t = texture.get();
+    if (!t) {
+        auto& d = defaults[prop.texture + (prop.type == PropertyType::Cube ? "#cube" : "")];
+        if (!d) d = defaultTexture(prop);
+        t = d.get();
+    }
+    glBindTextureUnit(GLuint(u->unit), gpu.texture(*t).id);
+}
+
+static void applyMaterial(GpuCache& gpu, const GpuProgram& p, const Effect& effect,
+                          const Material& material) {
+    for (const Property& prop : effect.properties) {
+        auto it = material.values.find(prop.name);
+        bool isTexture = prop.type == PropertyType::Texture2D || prop.type == PropertyType::Cube;
+        if (isTexture) {
+            const auto* t = it == material.values.end()
+                                ? nullptr
+                                : std::get_if<std::shared_ptr<Texture>>(&it->second);
+            bindTexture(gpu, p, prop, t ? *t : nullptr);
+            continue;
+        }
+        glm::vec4 value = prop.value;
+        if (it != material.values.end()) {
+            if (auto* f = std::get_if<float>(&it->second)) value = glm::vec4(*f, 0, 0, 0);
+            if (auto* v = std::get_if<glm::vec4>(&it->second)) value = *v;
+        }
+        setVec4(p, prop.name, value);
+    }
+}
+
+static void setLightUniforms(const GpuProgram& p, const LightInfo& l) {
+    const Light& light = *l.light;
+    bool directional = light.type == LightType::Directional;
+    setVec4(p, "loom_LightPos", directional ? glm::vec4(-l.direction, 0.0f)
+                                            : glm::vec4(l.position, 1.0f));
+    setVec4(p, "loom_LightDir", glm::vec4(l.direction, 0.0f));
+    setVec4(p, "loom_LightColor", glm::vec4(light.color * light.intensity, 1.0f));
+    setVec4(p, "loom_LightRange", glm::vec4(light.range));
+    float cosOuter = std::cos(light.outerConeAngle), cosInner = std::cos(light.innerConeAngle);
+    float scale = 1.0f / std::max(0.001f, cosInner - cosOuter);
+    setVec4(p, "loom_SpotScaleOffset", glm::vec4(scale, -cosOuter * scale, 0, 0));
+}
+
+// [SECTION] Light reach and screen rectangles
+static bool sphereTouchesBox(glm::vec3 c, float r, const Bounds& b) {
+    glm::vec3 nearest = glm::clamp(c, b.min, b.max);
+    glm::vec3 d = nearest - c;
+    return glm::dot(d, d) <= r * r;
+}
+
+static bool lightReaches(const LightInfo& l, const Bounds& b) {
+    const Light& light = *l.light;
+    if (light.type == LightType::Directional || light.range <= 0.0f) {
+        if (light.type != LightType::Spot) return true;
+    } else if (!sphereTouchesBox(l.position, light.range, b)) {
+        return false;
+    }
+    if (light.type != LightType::Spot) return true;
+    // Cone against the box's bounding sphere.
+    glm::vec3 c = b.center();
+    float r = 0.5f * glm::length(b.max - b.min);
+    glm::vec3 d = c - l.position;
+    float along = glm::dot(d, l.direction);
+    float across = glm::length(d - along * l.direction);
+    float outer = std::min(light.outerConeAngle, 1.5707f);
+    return across * std::cos(outer) - along * std::sin(outer) <= r;
+}
+
+// The pixels a point or spot light's range sphere can cover; the whole target otherwise.
+static glm::ivec4 lightRect(const LightInfo& l, const View& view, int width, int height) {
+    glm::ivec4 full(0, 0, width, height);
+    if (l.light->type == LightType::Directional || l.light->range <= 0.0f) return full;
+    glm::mat4 viewProj = view.projection * view.view;
+    glm::vec2 lo(1e9f), hi(-1e9f);
+    float r = l.light->range;
+    for (int i = 0; i < 8; ++i) {
+        glm::vec3 corner = l.position + r * glm::vec3(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1);
+        glm::vec4 clip = viewProj * glm::vec4(corner, 1.0f);
+        if (clip.w <= 1e-4f) return full;  // part of the sphere is behind the camera
+        glm::vec2 ndc = glm::vec2(clip) / clip.w;
+        lo = glm::min(lo, ndc);
+        hi = glm::max(hi, ndc);
+    }
+    lo = glm::clamp((lo * 0.5f + 0.5f) * glm::vec2(width, height), glm::vec2(0), glm::vec2(width, height));
+    hi = glm::clamp((hi * 0.5f + 0.5f) * glm::vec2(width, height), glm::vec2(0), glm::vec2(width, height));
+    glm::ivec2 a(glm::floor(lo)), b(glm::ceil(hi));
+    return glm::ivec4(a, b - a);
+}
+
+// [SECTION] Frame
+Renderer::Renderer(AssetCache& assets) : mImpl(std::make_unique<Impl>(assets)) {}
+Renderer::~Renderer() = default;
+const std::vector<DrawRecord>& Renderer::draws() const { return mImpl->draws; }
+const std::vector<Diagnostic>& Renderer::problems() const { return mImpl->problems; }
+
+namespace {
+
+struct FrameContext {
+    Renderer::Impl& impl;
+    const Scene& scene;
+    const View& view;
+    const RenderTarget& target;
+    float time;
+    bool scissor;
+    bool record;
+};
+
+void collect(const Scene& scene, const View& view, std::vector<DrawItem>& items,
+             std::vector<LightInfo>& lights) {
+    for (NodeId id = 0; id < scene.nodes.size(); ++id) {
+        const Node& node = scene.node(id);
+        glm::mat4 world = scene.worldMatrix(id);
+        if (node.light)
+            lights.push_back({&*node.light, glm::vec3(world[3]),
+                              glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)))});
+        for (const MeshRenderer& r : node.renderers) {
+            if (!r.mesh || r.mesh->indices.empty() || !r.material || !r.material->effect) continue;
+            EffectAsset* asset = r.material->effect.get();
+            if (!asset->effect || asset->effect->subShaders.empty()) continue;
+            const Effect* effect = &*asset->effect;
+            Bounds b = r.mesh->bounds.transformed(world);
+            float depth = -(view.view * glm::vec4(b.center(), 1.0f)).z;
+            items.push_back({id, &r, world, b, effect, asset, depth,
+                             effect->subShaders.front().queue});
+        }
+    }
+}
+
+}  // namespace
+
+static void drawPass(FrameContext& f, const DrawItem& item, size_t passIndex,
+                     const LightInfo* light) {
+    Renderer::Impl& impl = f.impl;
+    const Pass& pass = item.effect->subShaders.front().passes[passIndex];
+    EffectState& state = impl.stateFor(*item.asset);
+    KeywordSwitches engine;
+    if (light) {
+        static const char* kTypeKeyword[] = {"DIRECTIONAL", "POINT", "SPOT"};
+        engine[kTypeKeyword[int(light->light->type)]] = true;
+        bool shadowed = light->light->castShadows && item.renderer->receiveShadows;
+        engine[shadowed ? "SHADOW" : "NOSHADOW"] = true;
+    }
+    const Material& material = *item.renderer->material;
+    VariantKey key = state.passes[passIndex].select({&material.keywords, &globalKeywords(), &engine});
+    const GpuProgram* program = impl.program(*item.asset, passIndex, key);
+    const Effect* effect = item.effect;
+    LightMode mode = pass.lightMode;
+    RenderState renderState = pass.state;
+    if (!program) {
+        // The variant failed: draw the error shader's Base pass instead, once, not per light.
+        ++impl.stats.errorDraws;
+        if (light || !impl.errorEffect->effect) return;
+        program = impl.program(*impl.errorEffect, 0, 0);
+        if (!program) return;
+        effect = &*impl.errorEffect->effect;
+        renderState = RenderState{};
+        mode = LightMode::Base;
+    }
+    applyState(renderState, mode);
+    glUseProgram(program->id);
+    setMat4(*program, "loom_ObjectToWorld", item.world);
+    setMat4(*program, "loom_WorldToObject", glm::inverse(item.world));
+    setMat3(*program, "loom_NormalToWorld", glm::inverseTranspose(glm::mat3(item.world)));
+    setMat4(*program, "loom_MatrixV", f.view.view);
+    setMat4(*program, "loom_MatrixP", f.view.projection);
+    setMat4(*program, "loom_MatrixVP", f.view.projection * f.view.view);
+    setVec4(*program, "loom_CameraPos", glm::vec4(f.view.position, 1.0f));
+    setVec4(*program, "loom_Time", glm::vec4(f.time, std::sin(f.time), std::cos(f.time), 0.0f));
+    setVec4(*program, "loom_Ambient", glm::vec4(f.scene.ambient, 1.0f));
+    if (light) setLightUniforms(*program, *light);
+    applyMaterial(impl.gpu, *program, *effect, material);
+    const GpuMesh& mesh = impl.gpu.mesh(*item.renderer->mesh);
+    glBindVertexArray(mesh.vao);
+    glDrawElements(GL_TRIANGLES, mesh.indexCount, GL_UNSIGNED_INT, nullptr);
+    ++impl.stats.drawCalls;
+    ++(light ? impl.stats.lightPasses : impl.stats.basePasses);
+    if (f.record) {
+        static const char* kModeName[] = {"Always", "Base", "Light", "ShadowCaster"};
+        impl.draws.push_back({item.node, kModeName[int(pass.lightMode)],
+                              state.passes[passIndex].keywords(key), effect != item.effect});
+    }
+}
+
+static void drawItem(FrameContext& f, const DrawItem& item, const std::vector<LightInfo>& lights) {
+    const auto& passes = item.effect->subShaders.front().passes;
+    for (size_t p = 0; p < passes.size(); ++p)
+        if (passes[p].lightMode == LightMode::Base || passes[p].lightMode == LightMode::Always)
+            drawPass(f, item, p, nullptr);
+    for (const LightInfo& light : lights) {
+        if (!lightReaches(light, item.bounds)) continue;
+        for (size_t p = 0; p < passes.size(); ++p) {
+            if (passes[p].lightMode != LightMode::Light) continue;
+            if (f.scissor) {
+                glm::ivec4 r = lightRect(light, f.view, f.target.width(), f.target.height());
+                if (r.z <= 0 || r.w <= 0) continue;
+                glEnable(GL_SCISSOR_TEST);
+                glScissor(r.x, r.y, r.z, r.w);
+            }
+            drawPass(f, item, p, &light);
+            glDisable(GL_SCISSOR_TEST);
+        }
+    }
+}
+
+FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& target) {
+    Impl& impl = *mImpl;
+    impl.stats = FrameStats{};
+    impl.draws.clear();
+    impl.assets.poll();
+
+    std::vector<DrawItem> items;
+    std::vector<LightInfo> lights;
+    collect(scene, view, items, lights);
+    auto opaqueEnd = std::partition(items.begin(), items.end(), [](const DrawItem& d) {
+        return d.queue < kFirstTransparentQueue;
+    });
+    std::stable_sort(items.begin(), opaqueEnd, [](const DrawItem& a, const DrawItem& b) {
+        return a.queue != b.queue ? a.queue < b.queue : a.depth < b.depth;
+    });
+    std::stable_sort(opaqueEnd, items.end(), [](const DrawItem& a, const DrawItem& b) {
+        return a.queue != b.queue ? a.queue < b.queue : a.depth > b.depth;
+    });
+
+    glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer());
+    glViewport(0, 0, target.width(), target.height());
+    glEnable(GL_FRAMEBUFFER_SRGB);
+    glEnable(GL_DEPTH_TEST);
+    glDepthMask(GL_TRUE);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+    FrameContext f{impl, scene, view, target, time, scissorLights, recordDraws};
+    for (const DrawItem& item : items) drawItem(f, item, lights);
+    glBindVertexArray(0);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    return impl.stats;
+}
+
+}  // namespace loom

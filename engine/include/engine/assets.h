@@ -39,6 +39,9 @@ public:
     // Returns the paths reloaded (successfully or not).
     std::vector<std::string> poll(std::chrono::milliseconds interval = std::chrono::milliseconds(250));
 
+    // Every effect loaded so far (for `loom check`, which compiles their variants).
+    std::vector<std::shared_ptr<EffectAsset>> effects() const;
+
     // Every problem from the latest load of each asset, for `loom check` and the editor.
     std::vector<Diagnostic> problems() const;
 

@@ -63,7 +63,7 @@ struct RenderState {
 // [SECTION] Passes and programs
 enum class LightMode { Always, Base, Light, ShadowCaster };
 
-enum StageBits : uint8_t { kVertexStage = 1, kFragmentStage = 2, kBothStages = 3 };
+constexpr uint8_t kVertexStage = 1, kFragmentStage = 2, kBothStages = 3;  // stage bits
 
 // One `#pragma multi_compile A B C` line. `_` stands for "no keyword" and is kept as "_".
 struct KeywordSet {

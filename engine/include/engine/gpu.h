@@ -1,0 +1,62 @@
+#pragma once
+// The GL device: an OpenGL 4.5 core context, offscreen (EGL surfaceless, for tools and
+// tests: no X server needed) or in a window (GLFW), and render targets. GL stays behind
+// this header and renderer.h (STYLE.md habit 9).
+//
+//     std::string error;
+//     auto gpu = loom::GpuContext::createOffscreen(error);
+//     if (!gpu) { std::cerr << error; return 1; }
+//     loom::RenderTarget target(512, 512);
+#include <memory>
+#include <string>
+
+#include "engine/image.h"
+
+struct GLFWwindow;
+
+namespace loom {
+
+class GpuContext {
+public:
+    static std::unique_ptr<GpuContext> createOffscreen(std::string& error);
+    static std::unique_ptr<GpuContext> createWindow(int width, int height, const std::string& title,
+                                                    std::string& error);
+    ~GpuContext();
+    GpuContext(const GpuContext&) = delete;
+    GpuContext& operator=(const GpuContext&) = delete;
+
+    GLFWwindow* window() const { return mWindow; }  // nullptr offscreen
+    std::string renderer() const;                    // "llvmpipe (LLVM 15.0.6, 256 bits)"
+    void framebufferSize(int& width, int& height) const;
+    void swapBuffers();
+
+private:
+    GpuContext() = default;
+    GLFWwindow* mWindow = nullptr;
+    void* mEglDisplay = nullptr;
+    void* mEglContext = nullptr;
+};
+
+// An sRGB color + depth framebuffer. `RenderTarget()` without a size is the window's.
+class RenderTarget {
+public:
+    RenderTarget() = default;
+    RenderTarget(int width, int height);
+    ~RenderTarget();
+    RenderTarget(const RenderTarget&) = delete;
+    RenderTarget& operator=(const RenderTarget&) = delete;
+
+    void resize(int width, int height);  // for the window target: just records the size
+    int width() const { return mWidth; }
+    int height() const { return mHeight; }
+    unsigned framebuffer() const { return mFbo; }
+    Image readPixels() const;  // rows top to bottom, sRGB-encoded bytes
+
+private:
+    void release();
+    bool mOffscreen = false;
+    int mWidth = 0, mHeight = 0;
+    unsigned mFbo = 0, mColor = 0, mDepth = 0;
+};
+
+}  // namespace loom

@@ -1,0 +1,82 @@
+#pragma once
+// The forward renderer (DESIGN.md §5). Per camera: opaque objects front to back, each drawn
+// once in its Base pass (ambient + emission) and once more per light that reaches it (Light
+// pass, additive, limited to the light's screen rectangle); then transparent objects back to
+// front. Variants are chosen per draw from the engine's pass keywords, the material's and the
+// global keywords (docs/keywords.md); GL programs are built on first use and cached; a
+// variant that fails draws with the error shader.
+//
+//     loom::Renderer renderer(assets);
+//     loom::RenderTarget target(512, 512);
+//     loom::View view = loom::sceneCameraView(scene, scene.firstCamera(), 1.0f);
+//     renderer.render(scene, view, target);
+//     loom::writePng("out.png", target.readPixels());
+#include <glm/mat4x4.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/assets.h"
+#include "engine/gpu.h"
+#include "engine/scene.h"
+#include "engine/variants.h"
+
+namespace loom {
+
+struct View {
+    glm::mat4 view{1.0f};
+    glm::mat4 projection{1.0f};
+    glm::vec3 position{0.0f};
+};
+
+// The view from a scene camera node (or a default view of the scene's bounds when
+// `camera` is kNoNode).
+View sceneCameraView(const Scene& scene, NodeId camera, float aspect);
+
+// Global keyword switches (Unity's Shader.EnableKeyword): game code sets them, every draw
+// of the next frame sees them. Main thread only.
+void setGlobalKeyword(const std::string& keyword, bool on);
+void clearGlobalKeyword(const std::string& keyword);
+const KeywordSwitches& globalKeywords();
+
+struct FrameStats {
+    int drawCalls = 0;
+    int basePasses = 0;
+    int lightPasses = 0;
+    int errorDraws = 0;      // draws made with the error shader
+    int programsBuilt = 0;   // GL programs linked during this frame
+};
+
+// What a draw used, for tests and the editor: the keywords of the chosen variant.
+struct DrawRecord {
+    NodeId node = kNoNode;
+    std::string pass;  // "Base", "Light", "Always"
+    std::vector<std::string> keywords;
+    bool error = false;
+};
+
+class Renderer {
+public:
+    explicit Renderer(AssetCache& assets);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    FrameStats render(const Scene& scene, const View& view, RenderTarget& target);
+
+    float time = 0.0f;           // seconds, for loom_Time
+    bool scissorLights = true;   // limit light passes to the light's screen rectangle
+    bool recordDraws = false;    // fill `draws()` each frame
+    const std::vector<DrawRecord>& draws() const;
+
+    // Every GLSL / link problem met so far (each reported once).
+    const std::vector<Diagnostic>& problems() const;
+
+    struct Impl;  // defined in renderer.cpp
+
+private:
+    std::unique_ptr<Impl> mImpl;
+};
+
+}  // namespace loom

@@ -1,0 +1,108 @@
+// Loom/Default for glTF materials with alphaMode BLEND: blended, drawn back to front.
+Shader "Loom/DefaultTransparent" {
+    Properties {
+        _Color ("Base Color", Color) = (1, 1, 1, 1)
+        _MainTex ("Base Color Texture", 2D) = "white" {}
+        _BumpMap ("Normal Map", 2D) = "bump" {}
+        _Emission ("Emission", Color) = (0, 0, 0, 1)
+        _Roughness ("Roughness", Range(0, 1)) = 1
+    }
+    SubShader {
+        Tags { "Queue" = "Transparent" }
+        Pass {
+            Name "BASE"
+            Tags { "LightMode" = "Base" }
+            Blend SrcAlpha OneMinusSrcAlpha
+            ZWrite Off
+
+            GLSLPROGRAM
+            #include "Loom.glsl"
+
+            uniform vec4 _Color;
+            uniform vec4 _Emission;
+            uniform float _Roughness;
+            uniform sampler2D _MainTex;
+            uniform sampler2D _BumpMap;
+            #ifdef VERTEX
+            out vec3 worldPos;
+            out vec3 worldNormal;
+            out vec4 worldTangent;
+            out vec2 uv;
+            void main() {
+                worldPos = loom_objectToWorld(loom_Position);
+                worldNormal = loom_normalToWorld(loom_Normal);
+                worldTangent = vec4(loom_directionToWorld(loom_Tangent.xyz), loom_Tangent.w);
+                uv = loom_UV0;
+                gl_Position = loom_worldToClip(worldPos);
+            }
+            #endif
+            #ifdef FRAGMENT
+            in vec3 worldPos;
+            in vec3 worldNormal;
+            in vec4 worldTangent;
+            in vec2 uv;
+            out vec4 fragColor;
+            void main() {
+                vec4 albedo = _Color * texture(_MainTex, uv);
+                fragColor = vec4(albedo.rgb * loom_Ambient + _Emission.rgb, albedo.a);
+            }
+            #endif
+            ENDGLSL
+        }
+        Pass {
+            Name "LIGHT"
+            Tags { "LightMode" = "Light" }
+            Blend SrcAlpha One
+            ZWrite Off
+
+            GLSLPROGRAM
+            #include "Loom.glsl"
+            #pragma multi_compile POINT SPOT DIRECTIONAL
+            #pragma multi_compile SHADOW NOSHADOW
+            uniform vec4 _Color;
+            uniform vec4 _Emission;
+            uniform float _Roughness;
+            uniform sampler2D _MainTex;
+            uniform sampler2D _BumpMap;
+            #ifdef VERTEX
+            out vec3 worldPos;
+            out vec3 worldNormal;
+            out vec4 worldTangent;
+            out vec2 uv;
+            void main() {
+                worldPos = loom_objectToWorld(loom_Position);
+                worldNormal = loom_normalToWorld(loom_Normal);
+                worldTangent = vec4(loom_directionToWorld(loom_Tangent.xyz), loom_Tangent.w);
+                uv = loom_UV0;
+                gl_Position = loom_worldToClip(worldPos);
+            }
+            #endif
+            #ifdef FRAGMENT
+            in vec3 worldPos;
+            in vec3 worldNormal;
+            in vec4 worldTangent;
+            in vec2 uv;
+            out vec4 fragColor;
+            // Lambert (albedo / pi) plus a normalised Blinn-Phong lobe that fades out as
+            // roughness goes to 1 (glTF's default roughness gives pure Lambert).
+            void main() {
+                vec4 albedo = _Color * texture(_MainTex, uv);
+                vec3 n = normalize(worldNormal);
+                vec3 t = normalize(worldTangent.xyz - n * dot(n, worldTangent.xyz));
+                vec3 b = cross(n, t) * (worldTangent.w < 0.0 ? -1.0 : 1.0);
+                n = normalize(mat3(t, b, n) * loom_unpackNormal(texture(_BumpMap, uv)));
+                vec3 l = loom_lightDirection(worldPos);
+                vec3 v = normalize(loom_CameraPos - worldPos);
+                float nl = max(dot(n, l), 0.0);
+                float gloss = 1.0 - clamp(_Roughness, 0.0, 1.0);
+                float power = exp2(10.0 * gloss + 1.0);
+                float nh = max(dot(n, normalize(l + v)), 0.0);
+                float specular = gloss * 0.04 * (power + 8.0) / 8.0 * pow(nh, power);
+                vec3 irradiance = loom_LightColor * loom_attenuation(worldPos) * nl;
+                fragColor = vec4(irradiance * (albedo.rgb + specular) / 3.14159265, albedo.a);
+            }
+            #endif
+            ENDGLSL
+        }
+    }
+}

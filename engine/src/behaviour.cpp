@@ -1,0 +1,84 @@
+#include "engine/behaviour.h"
+
+#include <glm/gtc/quaternion.hpp>
+
+#include <map>
+
+namespace loom {
+
+// [SECTION] Built-in behaviours
+namespace {
+
+glm::vec3 vec3Param(const nlohmann::json& p, const char* name, glm::vec3 fallback) {
+    auto it = p.find(name);
+    if (it == p.end() || !it->is_array() || it->size() != 3) return fallback;
+    for (const auto& v : *it)
+        if (!v.is_number()) return fallback;
+    return {(*it)[0].get<float>(), (*it)[1].get<float>(), (*it)[2].get<float>()};
+}
+
+float floatParam(const nlohmann::json& p, const char* name, float fallback) {
+    auto it = p.find(name);
+    return it != p.end() && it->is_number() ? it->get<float>() : fallback;
+}
+
+// Spins its node about a local axis.
+struct Rotate : Behaviour {
+    glm::vec3 axis;
+    float degreesPerSecond;
+    explicit Rotate(const nlohmann::json& p)
+        : axis(glm::normalize(vec3Param(p, "axis", {0, 1, 0}))),
+          degreesPerSecond(floatParam(p, "degreesPerSecond", 45.0f)) {}
+    void update(Scene& scene, NodeId self, float dt) override {
+        Transform& t = scene.node(self).local;
+        t.rotation = glm::normalize(t.rotation * glm::angleAxis(glm::radians(degreesPerSecond * dt), axis));
+    }
+};
+
+std::map<std::string, BehaviourFactory>& registry() {
+    static std::map<std::string, BehaviourFactory> types = {
+        {"Rotate", [](const nlohmann::json& p) { return std::make_unique<Rotate>(p); }},
+    };
+    return types;
+}
+
+}  // namespace
+
+void registerBehaviour(const std::string& type, BehaviourFactory factory) {
+    registry()[type] = std::move(factory);
+}
+
+std::vector<std::string> behaviourTypes() {
+    std::vector<std::string> names;
+    for (const auto& [name, factory] : registry()) names.push_back(name);
+    return names;
+}
+
+// [SECTION] Runner
+BehaviourRunner::BehaviourRunner(Scene& scene, std::vector<Diagnostic>& problems)
+    : mScene(scene) {
+    for (NodeId id = 0; id < scene.nodes.size(); ++id)
+        for (const BehaviourSpec& spec : scene.node(id).behaviours) {
+            auto it = registry().find(spec.type);
+            if (it == registry().end()) {
+                problems.push_back(makeDiagnostic(
+                    DiagnosticCode::GltfBadExtras, Severity::Warning, scene.path, "", 0, 0,
+                    "node '" + scene.node(id).name + "': unknown behaviour type '" + spec.type +
+                        "'"));
+                continue;
+            }
+            attach(id, it->second(spec.parameters));
+        }
+}
+
+void BehaviourRunner::attach(NodeId node, std::unique_ptr<Behaviour> behaviour) {
+    behaviour->start(mScene, node);
+    mBehaviours.emplace_back(node, std::move(behaviour));
+}
+
+void BehaviourRunner::update(float dt) {
+    mTime += dt;
+    for (auto& [node, behaviour] : mBehaviours) behaviour->update(mScene, node, dt);
+}
+
+}  // namespace loom

@@ -1,0 +1,27 @@
+#pragma once
+// The `loom` subcommands. Each registers itself on the CLI11 app and returns the exit
+// status through `run` (0 ok, 1 failed check or bad input, 2 bad usage).
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <engine/diagnostics.h>
+
+namespace loom::tools {
+
+using Run = std::function<int()>;
+
+Run addRender(CLI::App& app);
+Run addVariants(CLI::App& app);
+Run addCheck(CLI::App& app);
+Run addBench(CLI::App& app);
+Run addPlay(CLI::App& app);
+
+// The content folder of the source tree (for default scene and effect paths).
+std::string contentPath(const std::string& relative);
+// Prints problems to stderr; returns true when there was an error among them.
+bool printProblems(const std::vector<Diagnostic>& problems);
+
+}  // namespace loom::tools
