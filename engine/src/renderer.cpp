@@ -60,6 +60,8 @@ struct EffectState {
     std::unique_ptr<VariantCompiler> compiler;
     std::vector<PassVariants> passes;
     std::map<std::pair<size_t, VariantKey>, std::unique_ptr<GpuProgram>> programs;
+    // Working programs of earlier revisions: drawn while the newest edit does not compile.
+    std::map<std::pair<size_t, VariantKey>, std::unique_ptr<GpuProgram>> lastGood;
 };
 
 struct LightInfo {
@@ -108,8 +110,11 @@ void Renderer::Impl::report(const std::vector<Diagnostic>& found) {
 EffectState& Renderer::Impl::stateFor(EffectAsset& asset) {
     EffectState& state = effects[&asset];
     if (state.revision != asset.revision) {
-        // The effect was reloaded: drop its variants and programs, compile anew on use.
-        state = EffectState{};
+        // The effect was reloaded: compile anew on use, keeping the working programs.
+        for (auto& [key, program] : state.programs)
+            if (program && program->ok) state.lastGood[key] = std::move(program);
+        state.programs.clear();
+        state.passes.clear();
         state.revision = asset.revision;
         state.compiler = std::make_unique<VariantCompiler>(false);
         for (const Pass& pass : asset.effect->subShaders.front().passes)
@@ -132,7 +137,9 @@ const GpuProgram* Renderer::Impl::program(EffectAsset& asset, size_t pass, Varia
         report(linkProblems);
         ++stats.programsBuilt;
     }
-    return slot->ok ? slot.get() : nullptr;
+    if (slot->ok) return slot.get();
+    auto good = state.lastGood.find({pass, key});
+    return good != state.lastGood.end() ? good->second.get() : nullptr;
 }
 
 // [SECTION] GL state

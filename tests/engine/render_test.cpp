@@ -1,1 +1,420 @@
-// (in progress)
+// The forward renderer against closed-form lighting, keyword switching between frames,
+// error shaders, hot reload, light culling and draw order.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "render_support.h"
+
+namespace loom {
+namespace {
+
+using namespace loom::test;
+namespace fs = std::filesystem;
+
+constexpr int kSize = 256;
+constexpr float kHalf = 2.0f;
+constexpr float kPi = 3.14159265f;
+
+// [SECTION] Analytic light tests: one light over a white Lambert floor, ambient off
+struct LitFloor {
+    AssetCache assets;
+    Scene scene;
+    NodeId camera;
+    LitFloor() {
+        gpu();
+        scene.ambient = glm::vec3(0.0f);
+        auto material = std::make_shared<Material>();
+        material->effect = assets.builtinEffect("Default");
+        addMeshNode(scene, "Floor", floorMesh(kHalf), material);
+        camera = addTopCamera(scene, kHalf);
+    }
+    Image render() {
+        Renderer renderer(assets);
+        RenderTarget target(kSize, kSize);
+        renderer.render(scene, sceneCameraView(scene, camera, 1.0f), target);
+        EXPECT_TRUE(renderer.problems().empty())
+            << renderer.problems().front().format();
+        return target.readPixels();
+    }
+    static glm::vec3 worldAt(int column, int row) {
+        return {-kHalf + 2 * kHalf * (column + 0.5f) / kSize, 0.0f,
+                -kHalf + 2 * kHalf * (row + 0.5f) / kSize};
+    }
+};
+
+// glTF KHR_lights_punctual: inverse square windowed by range, smooth cone falloff.
+float rangeAttenuation(float d, float range) {
+    float att = 1.0f / (d * d);
+    if (range <= 0.0f) return att;
+    float w = std::clamp(1.0f - std::pow(d / range, 4.0f), 0.0f, 1.0f);
+    return w * w * att;
+}
+
+enum class Region { Any, InsideCone, Penumbra, OutsideCone, PastRange };
+
+struct Check {
+    int compared = 0, worst = 0;
+    std::map<Region, int> seen;
+};
+
+// Compares every 4th pixel of `image` with `expected(world point)` (linear radiance) and
+// `region` (for counting), within 2/255 after sRGB encoding.
+template <typename Expected, typename Classify>
+Check compareWithClosedForm(const Image& image, Expected expected, Classify region) {
+    Check c;
+    for (int row = 1; row < kSize; row += 4)
+        for (int column = 2; column < kSize; column += 4) {
+            glm::vec3 p = LitFloor::worldAt(column, row);
+            float want = srgbEncode(expected(p)) * 255.0f;
+            glm::u8vec4 got = pixel(image, column, row);
+            Region r = region(p);
+            ++c.seen[r];
+            if (r == Region::PastRange || r == Region::OutsideCone) {
+                // Exactly black: the light adds nothing, not "almost nothing".
+                EXPECT_EQ(int(got.r), 0) << "at " << column << "," << row;
+            }
+            for (int ch = 0; ch < 3; ++ch) {
+                int diff = int(std::lround(std::abs(got[ch] - want)));
+                c.worst = std::max(c.worst, diff);
+                EXPECT_LE(std::abs(got[ch] - want), 2.0f)
+                    << "pixel " << column << "," << row << " channel " << ch;
+            }
+            ++c.compared;
+        }
+    return c;
+}
+
+TEST(RenderAnalytic, PointLightFollowsTheGltfFalloffAndIsZeroPastRange) {
+    LitFloor f;
+    Light light;
+    light.type = LightType::Point;
+    light.intensity = 2.0f;
+    light.range = 2.2f;
+    glm::vec3 at(0.3f, 0.8f, -0.2f);
+    addLight(f.scene, light, at, {0, -1, 0});
+    Image image = f.render();
+    Check c = compareWithClosedForm(
+        image,
+        [&](glm::vec3 p) {
+            float d = glm::length(at - p);
+            float nl = at.y / d;
+            return light.intensity * rangeAttenuation(d, light.range) * nl / kPi;
+        },
+        [&](glm::vec3 p) {
+            return glm::length(at - p) >= light.range ? Region::PastRange : Region::Any;
+        });
+    EXPECT_GT(c.seen[Region::PastRange], 100);
+    EXPECT_GT(c.seen[Region::Any], 1000);
+}
+
+TEST(RenderAnalytic, SpotLightInsidePenumbraAndOutsideTheCone) {
+    LitFloor f;
+    Light light;
+    light.type = LightType::Spot;
+    light.intensity = 3.0f;
+    light.innerConeAngle = 0.35f;
+    light.outerConeAngle = 0.6f;
+    glm::vec3 at(-0.2f, 1.5f, 0.1f);
+    glm::vec3 dir = glm::normalize(glm::vec3(0.1f, -1.0f, 0.05f));
+    addLight(f.scene, light, at, dir);
+    Image image = f.render();
+    float cosInner = std::cos(light.innerConeAngle), cosOuter = std::cos(light.outerConeAngle);
+    auto cd = [&](glm::vec3 p) { return glm::dot(dir, glm::normalize(p - at)); };
+    Check c = compareWithClosedForm(
+        image,
+        [&](glm::vec3 p) {
+            float d = glm::length(at - p);
+            float t = std::clamp((cd(p) - cosOuter) / (cosInner - cosOuter), 0.0f, 1.0f);
+            return light.intensity * t * t / (d * d) * (at.y / d) / kPi;
+        },
+        [&](glm::vec3 p) {
+            float cosine = cd(p);
+            if (cosine >= cosInner) return Region::InsideCone;
+            if (cosine > cosOuter + 1e-3f) return Region::Penumbra;
+            return cosine < cosOuter - 1e-3f ? Region::OutsideCone : Region::Any;
+        });
+    EXPECT_GT(c.seen[Region::InsideCone], 100);
+    EXPECT_GT(c.seen[Region::Penumbra], 100);
+    EXPECT_GT(c.seen[Region::OutsideCone], 100);
+}
+
+TEST(RenderAnalytic, DirectionalLightIsUniformAndFollowsTheCosineLaw) {
+    LitFloor f;
+    Light light;
+    light.type = LightType::Directional;
+    light.intensity = 1.7f;
+    light.color = {1.0f, 0.8f, 0.5f};
+    glm::vec3 dir = glm::normalize(glm::vec3(0.4f, -1.0f, -0.3f));
+    addLight(f.scene, light, {0, 3, 0}, dir);
+    Image image = f.render();
+    float nl = -dir.y;
+    for (int ch = 0; ch < 3; ++ch) {
+        float want = srgbEncode(light.intensity * light.color[ch] * nl / kPi) * 255.0f;
+        for (int row = 3; row < kSize; row += 17)
+            for (int column = 5; column < kSize; column += 17)
+                ASSERT_LE(std::abs(pixel(image, column, row)[ch] - want), 2.0f) << ch;
+    }
+}
+
+// [SECTION] Keyword switching between frames
+const char* kKeywordEffect = R"(Shader "Test/Keywords" {
+    SubShader {
+        Pass {
+            Tags { "LightMode" = "Base" }
+            GLSLPROGRAM
+            #pragma multi_compile _ TINT
+            #include "Loom.glsl"
+            #ifdef VERTEX
+            void main() { gl_Position = loom_worldToClip(loom_objectToWorld(loom_Position)); }
+            #endif
+            #ifdef FRAGMENT
+            out vec4 c;
+            void main() {
+            #ifdef TINT
+                c = vec4(0.0, 0.0, 1.0, 1.0);
+            #else
+                c = vec4(0.0, 0.0, 0.0, 1.0);
+            #endif
+            }
+            #endif
+            ENDGLSL
+        }
+        Pass {
+            Tags { "LightMode" = "Light" }
+            GLSLPROGRAM
+            #pragma multi_compile POINT SPOT DIRECTIONAL
+            #pragma multi_compile SHADOW NOSHADOW
+            #include "Loom.glsl"
+            #ifdef VERTEX
+            void main() { gl_Position = loom_worldToClip(loom_objectToWorld(loom_Position)); }
+            #endif
+            #ifdef FRAGMENT
+            out vec4 c;
+            void main() {
+            #ifdef SHADOW
+                c = vec4(1.0, 0.0, 0.0, 0.0);
+            #else
+                c = vec4(0.0, 1.0, 0.0, 0.0);
+            #endif
+            }
+            #endif
+            ENDGLSL
+        }
+    }
+}
+)";
+
+struct KeywordScene {
+    fs::path dir = scratchDir("keywords");
+    AssetCache assets;
+    Scene scene;
+    std::shared_ptr<Material> material = std::make_shared<Material>();
+    NodeId camera, light;
+    Renderer renderer{assets};
+    RenderTarget target{64, 64};
+    KeywordScene() {
+        gpu();
+        writeFile(dir / "keywords.shader", kKeywordEffect);
+        material->effect = assets.effect((dir / "keywords.shader").string());
+        addMeshNode(scene, "Floor", floorMesh(kHalf), material);
+        camera = addTopCamera(scene, kHalf);
+        Light sun;
+        sun.type = LightType::Directional;
+        light = addLight(scene, sun, {0, 3, 0}, {0, -1, 0});
+        renderer.recordDraws = true;
+    }
+    ~KeywordScene() {
+        clearGlobalKeyword("SHADOW");
+        clearGlobalKeyword("NOSHADOW");
+    }
+    glm::u8vec4 frame() {
+        renderer.render(scene, sceneCameraView(scene, camera, 1.0f), target);
+        return pixel(target.readPixels(), 32, 32);
+    }
+    std::vector<std::string> lightKeywords() const {
+        for (const DrawRecord& d : renderer.draws())
+            if (d.pass == "Light") return d.keywords;
+        return {};
+    }
+};
+
+TEST(RenderKeywords, MaterialShadowSwitchTakesEffectOnTheNextFrame) {
+    KeywordScene k;
+    EXPECT_EQ(k.frame(), glm::u8vec4(255, 0, 0, 255));  // light casts, floor receives: SHADOW
+    EXPECT_EQ(k.lightKeywords(), (std::vector<std::string>{"DIRECTIONAL", "SHADOW"}));
+    k.material->setKeyword("SHADOW", false);
+    EXPECT_EQ(k.frame(), glm::u8vec4(0, 255, 0, 255));
+    EXPECT_EQ(k.lightKeywords(), (std::vector<std::string>{"DIRECTIONAL", "NOSHADOW"}));
+    k.material->clearKeyword("SHADOW");
+    EXPECT_EQ(k.frame(), glm::u8vec4(255, 0, 0, 255));
+}
+
+TEST(RenderKeywords, GlobalSwitchAppliesUnlessTheMaterialOverridesIt) {
+    KeywordScene k;
+    setGlobalKeyword("NOSHADOW", true);
+    EXPECT_EQ(k.frame(), glm::u8vec4(0, 255, 0, 255));
+    k.material->setKeyword("SHADOW", true);  // material beats global
+    EXPECT_EQ(k.frame(), glm::u8vec4(255, 0, 0, 255));
+    k.material->clearKeyword("SHADOW");
+    clearGlobalKeyword("NOSHADOW");
+    setGlobalKeyword("SHADOW", false);
+    EXPECT_EQ(k.frame(), glm::u8vec4(0, 255, 0, 255));
+}
+
+TEST(RenderKeywords, EngineSetsNoShadowWhenTheLightDoesNotCast) {
+    KeywordScene k;
+    k.scene.node(k.light).light->castShadows = false;
+    EXPECT_EQ(k.frame(), glm::u8vec4(0, 255, 0, 255));
+    k.scene.node(k.light).light->castShadows = true;
+    EXPECT_EQ(k.frame(), glm::u8vec4(255, 0, 0, 255));
+    k.scene.node(0).renderers[0].receiveShadows = false;
+    EXPECT_EQ(k.frame(), glm::u8vec4(0, 255, 0, 255));
+}
+
+TEST(RenderKeywords, BasePassKeywordFromTheMaterial) {
+    KeywordScene k;
+    k.scene.node(k.light).light->intensity = 0.0f;
+    k.scene.nodes.erase(k.scene.nodes.begin() + k.light);  // no light: Base pass only
+    EXPECT_EQ(k.frame(), glm::u8vec4(0, 0, 0, 255));
+    k.material->setKeyword("TINT", true);
+    EXPECT_EQ(k.frame(), glm::u8vec4(0, 0, 255, 255));
+}
+
+// [SECTION] Errors and hot reload
+const char* kSolidEffect = R"(Shader "Test/Solid" {
+    SubShader {
+        Pass {
+            Tags { "LightMode" = "Base" }
+            GLSLPROGRAM
+            #include "Loom.glsl"
+            #ifdef VERTEX
+            void main() { gl_Position = loom_worldToClip(loom_objectToWorld(loom_Position)); }
+            #endif
+            #ifdef FRAGMENT
+            out vec4 c;
+            void main() { c = vec4(COLOR, 1.0); }
+            #endif
+            ENDGLSL
+        }
+    }
+}
+)";
+
+std::string solidEffect(const std::string& color) {
+    std::string text = kSolidEffect;
+    return text.replace(text.find("COLOR"), 5, color);
+}
+
+struct SolidScene {
+    fs::path dir;
+    AssetCache assets;
+    Scene scene;
+    NodeId camera;
+    Renderer renderer{assets};
+    RenderTarget target{32, 32};
+    explicit SolidScene(const std::string& name, const std::string& effectText)
+        : dir(scratchDir(name)) {
+        gpu();
+        writeFile(dir / "solid.shader", effectText);
+        writeFile(dir / "solid.mat", R"({"shader": "solid.shader"})");
+        addMeshNode(scene, "Floor", floorMesh(kHalf), assets.material((dir / "solid.mat").string()));
+        camera = addTopCamera(scene, kHalf);
+    }
+    glm::u8vec4 frame() {
+        renderer.render(scene, sceneCameraView(scene, camera, 1.0f), target);
+        return pixel(target.readPixels(), 16, 16);
+    }
+    // Rewrites a file so that its modification time surely changes, then waits past the
+    // asset cache's polling interval.
+    void edit(const std::string& file, const std::string& text) {
+        auto before = fs::last_write_time(dir / file);
+        writeFile(dir / file, text);
+        fs::last_write_time(dir / file, before + std::chrono::seconds(1));
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
+};
+
+TEST(RenderErrors, AFailingVariantDrawsTheErrorShaderAndNamesTheLine) {
+    SolidScene s("glsl_error", solidEffect("undefinedColor"));
+    EXPECT_EQ(s.frame(), glm::u8vec4(255, 0, 255, 255));
+    ASSERT_FALSE(s.renderer.problems().empty());
+    const Diagnostic& d = s.renderer.problems()[0];
+    EXPECT_EQ(d.code, DiagnosticCode::GlslError);
+    EXPECT_EQ(fs::path(d.where.file).filename(), "solid.shader");
+    EXPECT_EQ(d.where.line, 12);
+}
+
+TEST(RenderHotReload, EditedEffectShowsWithinASecond) {
+    SolidScene s("reload_effect", solidEffect("vec3(1.0, 0.0, 0.0)"));
+    EXPECT_EQ(s.frame(), glm::u8vec4(255, 0, 0, 255));
+    s.edit("solid.shader", solidEffect("vec3(0.0, 1.0, 0.0)"));
+    EXPECT_EQ(s.frame(), glm::u8vec4(0, 255, 0, 255));
+}
+
+TEST(RenderHotReload, BrokenEditKeepsTheLastGoodShaderDrawing) {
+    SolidScene s("reload_broken", solidEffect("vec3(1.0, 0.0, 0.0)"));
+    EXPECT_EQ(s.frame(), glm::u8vec4(255, 0, 0, 255));
+    s.edit("solid.shader", solidEffect("vec3(1.0, 0.0, 0.0)").substr(0, 60));  // truncated
+    EXPECT_EQ(s.frame(), glm::u8vec4(255, 0, 0, 255));
+    auto effect = s.assets.effect((s.dir / "solid.shader").string());
+    EXPECT_TRUE(hasErrors(effect->problems));
+    s.edit("solid.shader", solidEffect("nope"));  // parses, but the GLSL fails
+    EXPECT_EQ(s.frame(), glm::u8vec4(255, 0, 0, 255));
+    EXPECT_FALSE(s.renderer.problems().empty());
+    s.edit("solid.shader", solidEffect("vec3(0.0, 0.0, 1.0)"));
+    EXPECT_EQ(s.frame(), glm::u8vec4(0, 0, 255, 255));
+}
+
+TEST(RenderHotReload, EditedMaterialShowsWithinASecond) {
+    std::string effect = solidEffect("_Color.rgb");
+    effect.insert(effect.find("SubShader"), "Properties { _Color (\"Color\", Color) = (1, 1, 1, 1) }\n    ");
+    effect.insert(effect.find("#ifdef VERTEX"), "uniform vec4 _Color;\n            ");
+    SolidScene s("reload_material", effect);
+    EXPECT_EQ(s.frame(), glm::u8vec4(255, 255, 255, 255));
+    s.edit("solid.mat", R"({"shader": "solid.shader", "properties": {"_Color": [0, 0, 1, 1]}})");
+    EXPECT_EQ(s.frame(), glm::u8vec4(0, 0, 255, 255));
+}
+
+// [SECTION] Light culling and draw order
+TEST(RenderPasses, ALightDrawsOnlyObjectsItsRangeReaches) {
+    LitFloor f;
+    Light light;
+    light.type = LightType::Point;
+    light.range = 1.0f;
+    NodeId l = addLight(f.scene, light, {5.0f, 0.5f, 0.0f}, {0, -1, 0});
+    Renderer renderer(f.assets);
+    RenderTarget target(32, 32);
+    View view = sceneCameraView(f.scene, f.camera, 1.0f);
+    EXPECT_EQ(renderer.render(f.scene, view, target).lightPasses, 0);
+    f.scene.node(l).light->range = 4.0f;
+    EXPECT_EQ(renderer.render(f.scene, view, target).lightPasses, 1);
+    f.scene.node(l).light->type = LightType::Spot;  // pointing down, away from the floor's part
+    f.scene.node(l).light->outerConeAngle = 0.2f;
+    EXPECT_EQ(renderer.render(f.scene, view, target).lightPasses, 0);
+}
+
+TEST(RenderPasses, OpaqueFrontToBackThenTransparentBackToFront) {
+    gpu();
+    AssetCache assets;
+    Scene scene;
+    auto opaque = std::make_shared<Material>();
+    opaque->effect = assets.builtinEffect("Default");
+    auto glass = std::make_shared<Material>();
+    glass->effect = assets.builtinEffect("DefaultTransparent");
+    NodeId camera = addTopCamera(scene, kHalf);  // at y = 5 looking down
+    NodeId low = addMeshNode(scene, "Low", floorMesh(1), opaque, {0, 0, 0});
+    NodeId high = addMeshNode(scene, "High", floorMesh(1), opaque, {0, 2, 0});
+    NodeId glassLow = addMeshNode(scene, "GlassLow", floorMesh(1), glass, {0, 1, 0});
+    NodeId glassHigh = addMeshNode(scene, "GlassHigh", floorMesh(1), glass, {0, 3, 0});
+    Renderer renderer(assets);
+    renderer.recordDraws = true;
+    RenderTarget target(32, 32);
+    renderer.render(scene, sceneCameraView(scene, camera, 1.0f), target);
+    std::vector<NodeId> order;
+    for (const DrawRecord& d : renderer.draws()) order.push_back(d.node);
+    EXPECT_EQ(order, (std::vector<NodeId>{high, low, glassLow, glassHigh}));
+}
+
+}  // namespace
+}  // namespace loom

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The README's run command: installs what is missing, builds, then opens the demo scene in a
+# window. Without a display it renders the demo scene to out/demo.png instead.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SCENE="${1:-content/scenes/lights.gltf}"
+tools/build.sh
+if [ -n "${DISPLAY:-}" ] && build/bin/loom play --help >/dev/null 2>&1 \
+        && { ! command -v xdpyinfo >/dev/null || xdpyinfo >/dev/null 2>&1; }; then
+    exec build/bin/loom play "$SCENE"
+fi
+mkdir -p out
+build/bin/loom render "$SCENE" -o out/demo.png
+echo "No display here: rendered $SCENE to $PWD/out/demo.png instead."
