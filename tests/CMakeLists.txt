@@ -8,3 +8,39 @@ loom_test(render_test SOURCES engine/render_test.cpp DEPS engine)
 loom_test(check_test SOURCES engine/check_test.cpp DEPS engine)
 loom_test(golden_test SOURCES engine/golden_test.cpp DEPS engine)
 loom_test(behaviour_test SOURCES engine/behaviour_test.cpp DEPS engine)
+
+# The `loom` command as a user runs it: exit status and what it prints.
+function(loom_cli_test name status regex)
+    add_test(NAME cli.${name}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.sh ${status} ${regex} --
+                     $<TARGET_FILE:loom> ${ARGN}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()
+set(CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+loom_cli_test(help 0 "variants +List every pass x keyword combination" --help)
+loom_cli_test(bad_usage_exits_2 2 "required|Run with --help" render)
+loom_cli_test(check_broken_effect_exits_1 1
+    "unclosed_shader\\.shader:[0-9]+:[0-9]+: error: .*\\[effect\\.unclosed_block\\]"
+    check ${CORPUS}/effects/unclosed_shader.shader)
+loom_cli_test(check_glsl_error_names_line 1
+    "undeclared\\.shader:11:44: error: 'missingValue'.*\\[glsl\\.error\\]"
+    check ${CORPUS}/glsl/undeclared.shader)
+loom_cli_test(check_several_files_counts_errors 1 "3 files checked: [1-9][0-9]* errors"
+    check content/shaders/glossy.shader ${CORPUS}/effects/unknown_state.shader
+          ${CORPUS}/glsl/type_mismatch.shader)
+loom_cli_test(check_content_is_clean 0 "0 errors"
+    check content/shaders/glossy.shader content/shaders/table91.shader content/scenes/lights.gltf)
+loom_cli_test(variants_table91_json 0
+    "\"unique_fragment\":12,\"unique_vertex\":1,\"variants\":768"
+    variants content/shaders/table91.shader --json)
+loom_cli_test(variants_compare 0 "Light +[0-9]+/[0-9]+ +[0-9]+/[0-9]+ +1\\.00 +1\\.00"
+    variants content/shaders/glossy.shader --compare content/shaders/glossy.shader)
+loom_cli_test(bench_variants_json 0 "\"stage_compiles\":13,.*\"variants\":768"
+    bench variants --json --repeat 1)
+loom_cli_test(render_lights 0 "wrote .*lights-cli\\.png \\(160x90, 12 draws"
+    render content/scenes/lights.gltf -o ${CMAKE_CURRENT_BINARY_DIR}/lights-cli.png
+           --width 160 --height 90)
+loom_cli_test(render_missing_camera_exits_1 1 "no camera named 'Nope'"
+    render content/scenes/lights.gltf -o ${CMAKE_CURRENT_BINARY_DIR}/x.png --camera Nope)
+loom_cli_test(render_bad_keyword_exits_2 2 "NAME=on or NAME=off"
+    render content/scenes/lights.gltf -o ${CMAKE_CURRENT_BINARY_DIR}/x.png --keyword SHADOW)

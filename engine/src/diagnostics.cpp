@@ -30,8 +30,9 @@ static std::string_view severityName(Severity s) {
 
 std::string Diagnostic::format() const {
     std::string out = where.file.empty() ? std::string("<input>") : where.file;
-    if (where.line > 0) out += ":" + std::to_string(where.line);
-    if (where.line > 0 && where.column > 0) out += ":" + std::to_string(where.column);
+    // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on `":" + std::to_string(n)`.
+    if (where.line > 0) out.append(":").append(std::to_string(where.line));
+    if (where.line > 0 && where.column > 0) out.append(":").append(std::to_string(where.column));
     out += ": ";
     out += severityName(severity);
     out += ": " + message + " [" + std::string(codeName(code)) + "]";

@@ -4,7 +4,7 @@
 // tests assert codes, never message text.
 //
 //     std::vector<loom::Diagnostic> problems;
-//     auto effect = loom::parseEffect(text, "glossy.shader", problems);
+//     auto effect = loom::loadEffectFile("glossy.shader", problems);
 //     for (auto& d : problems) std::cerr << d.format() << '\n';
 #include <string>
 #include <string_view>

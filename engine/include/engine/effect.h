@@ -47,7 +47,9 @@ enum class CullMode { Back, Front, Off };
 enum class CompareFunc { Less, LEqual, Equal, GEqual, Greater, NotEqual, Always, Never };
 
 // A state that is not set at a level is inherited from the enclosing one (Pass inside
-// SubShader inside Category); what is set nowhere takes the default in `resolved()`.
+// SubShader inside Category); what is set nowhere takes the renderer's default for the
+// pass's LightMode (docs/effect-files.md): Base/Always/ShadowCaster passes Blend Off,
+// ZWrite On; Light passes Blend One One, ZWrite Off; all Cull Back, ZTest LEqual.
 struct RenderState {
     std::optional<BlendMode> blend;
     std::optional<CullMode> cull;

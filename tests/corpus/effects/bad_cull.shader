@@ -1,0 +1,15 @@
+Shader "Broken/BadCull" {
+    SubShader {
+        Pass {
+            Cull Sideways
+            GLSLPROGRAM
+            #ifdef VERTEX
+            void main() {}
+            #endif
+            #ifdef FRAGMENT
+            void main() {}
+            #endif
+            ENDGLSL
+        }
+    }
+}

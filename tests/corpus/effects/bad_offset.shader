@@ -1,0 +1,15 @@
+Shader "Broken/BadOffset" {
+    SubShader {
+        Pass {
+            Offset 1
+            GLSLPROGRAM
+            #ifdef VERTEX
+            void main() {}
+            #endif
+            #ifdef FRAGMENT
+            void main() {}
+            #endif
+            ENDGLSL
+        }
+    }
+}

@@ -1,0 +1,15 @@
+Shader "Broken/BadZTest" {
+    SubShader {
+        Pass {
+            ZTest Maybe
+            GLSLPROGRAM
+            #ifdef VERTEX
+            void main() {}
+            #endif
+            #ifdef FRAGMENT
+            void main() {}
+            #endif
+            ENDGLSL
+        }
+    }
+}

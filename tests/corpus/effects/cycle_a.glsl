@@ -1,0 +1,3 @@
+// Includes cycle_b.glsl, which includes this file again.
+#include "cycle_b.glsl"
+float fromA() { return 1.0; }

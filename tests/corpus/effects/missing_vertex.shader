@@ -1,0 +1,11 @@
+Shader "Broken/MissingVertex" {
+    SubShader {
+        Pass {
+            GLSLPROGRAM
+            #ifdef FRAGMENT
+            void main() {}
+            #endif
+            ENDGLSL
+        }
+    }
+}

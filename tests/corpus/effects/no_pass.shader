@@ -1,0 +1,6 @@
+Shader "Broken/NoPass" {
+    SubShader {
+        Tags { "Queue" = "Geometry" }
+        Cull Back
+    }
+}

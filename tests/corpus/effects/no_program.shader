@@ -1,0 +1,7 @@
+Shader "Broken/NoProgram" {
+    SubShader {
+        Pass {
+            Cull Back
+        }
+    }
+}

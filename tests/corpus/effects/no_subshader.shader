@@ -1,0 +1,6 @@
+Shader "Broken/NoSubShader" {
+    Properties {
+        _Gloss ("Gloss", Float) = 0.5
+    }
+    Fallback "Loom/VertexLit"
+}

@@ -1,0 +1,15 @@
+Shader "Broken/StrayBraceAtEnd" {
+    SubShader {
+        Pass {
+            GLSLPROGRAM
+            #ifdef VERTEX
+            void main() {}
+            #endif
+            #ifdef FRAGMENT
+            void main() {}
+            #endif
+            ENDGLSL
+        }
+    }
+}
+}

@@ -1,0 +1,2 @@
+Material "Broken/NotAShader" {
+}

@@ -1,0 +1,14 @@
+Shader "Broken/UnclosedProgram" {
+    SubShader {
+        Pass {
+            GLSLPROGRAM
+            #ifdef VERTEX
+            void main() {}
+            #endif
+            #ifdef FRAGMENT
+            void main() {}
+            #endif
+
+        }
+    }
+}

@@ -1,0 +1,13 @@
+Shader "Broken/UnclosedShader" {
+    SubShader {
+        Pass {
+            GLSLPROGRAM
+            #ifdef VERTEX
+            void main() {}
+            #endif
+            #ifdef FRAGMENT
+            void main() {}
+            #endif
+            ENDGLSL
+        }
+    }
