@@ -206,6 +206,7 @@ const char* kKeywordEffect = R"(Shader "Test/Keywords" {
 )";
 
 struct KeywordScene {
+    GpuContext& context = gpu();  // first: the members below need a GL context
     fs::path dir = scratchDir("keywords");
     AssetCache assets;
     Scene scene;
@@ -307,6 +308,7 @@ std::string solidEffect(const std::string& color) {
 }
 
 struct SolidScene {
+    GpuContext& context = gpu();  // first: the members below need a GL context
     fs::path dir;
     AssetCache assets;
     Scene scene;
