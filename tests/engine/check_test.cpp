@@ -41,6 +41,8 @@ std::vector<Expectation> readExpectations() {
     return all;
 }
 
+void PrintTo(const Expectation& e, std::ostream* os) { *os << e.folder << "/" << e.file; }
+
 bool isCorpusInput(const std::string& folder, const fs::path& file) {
     std::string ext = file.extension().string();
     if (folder == "gltf") return ext == ".gltf" || ext == ".glb";
