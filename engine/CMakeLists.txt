@@ -14,6 +14,7 @@ loom_library(engine
         src/renderer.cpp
         src/check.cpp
         src/behaviour.cpp
+        src/shadow_reference.cpp
     PUBLIC_DEPS
         glm::glm
         nlohmann_json::nlohmann_json
@@ -28,5 +29,6 @@ loom_library(engine
         PkgConfig::EPOXY
         PkgConfig::EGL
         glfw
+        embree
 )
 target_compile_definitions(engine PRIVATE LOOM_ENGINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

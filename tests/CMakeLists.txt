@@ -8,6 +8,7 @@ loom_test(render_test SOURCES engine/render_test.cpp DEPS engine)
 loom_test(check_test SOURCES engine/check_test.cpp DEPS engine)
 loom_test(golden_test SOURCES engine/golden_test.cpp DEPS engine)
 loom_test(behaviour_test SOURCES engine/behaviour_test.cpp DEPS engine)
+loom_test(shadow_reference_test SOURCES engine/shadow_reference_test.cpp DEPS engine)
 
 # The `loom` command as a user runs it: exit status and what it prints.
 function(loom_cli_test name status regex)
