@@ -12,6 +12,8 @@ loom_library(engine
         src/gl_context.cpp
         src/gpu.cpp
         src/renderer.cpp
+        src/shadow_maps.cpp
+        src/renderer_shadows.cpp
         src/check.cpp
         src/behaviour.cpp
         src/shadow_reference.cpp

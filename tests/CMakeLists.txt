@@ -9,6 +9,7 @@ loom_test(check_test SOURCES engine/check_test.cpp DEPS engine)
 loom_test(golden_test SOURCES engine/golden_test.cpp DEPS engine)
 loom_test(behaviour_test SOURCES engine/behaviour_test.cpp DEPS engine)
 loom_test(shadow_reference_test SOURCES engine/shadow_reference_test.cpp DEPS engine)
+loom_test(shadow_test SOURCES engine/shadow_test.cpp DEPS engine)
 
 # The `loom` command as a user runs it: exit status and what it prints.
 function(loom_cli_test name status regex)
@@ -38,10 +39,18 @@ loom_cli_test(variants_compare 0 "Light +[0-9]+/[0-9]+ +[0-9]+/[0-9]+ +1\\.00 +1
     variants content/shaders/glossy.shader --compare content/shaders/glossy.shader)
 loom_cli_test(bench_variants_json 0 "\"stage_compiles\":13,.*\"variants\":768"
     bench variants --json --repeat 1)
-loom_cli_test(render_lights 0 "wrote .*lights-cli\\.png \\(160x90, 12 draws"
+loom_cli_test(render_lights 0 "wrote .*lights-cli\\.png \\(160x90, [0-9]+ draws: 3 base, 9 light, [0-9]+ into 3 shadow maps"
     render content/scenes/lights.gltf -o ${CMAKE_CURRENT_BINARY_DIR}/lights-cli.png
            --width 160 --height 90)
 loom_cli_test(render_missing_camera_exits_1 1 "no camera named 'Nope'"
     render content/scenes/lights.gltf -o ${CMAKE_CURRENT_BINARY_DIR}/x.png --camera Nope)
 loom_cli_test(render_bad_keyword_exits_2 2 "NAME=on or NAME=off"
     render content/scenes/lights.gltf -o ${CMAKE_CURRENT_BINARY_DIR}/x.png --keyword SHADOW)
+loom_cli_test(shadowcheck_json 0
+    "\"covered_px\":[0-9]+.*\"iou\":0\\.99.*\"outside_band_px\":0.*\"reference_ms\""
+    shadowcheck content/scenes/shadow-wall-spot.gltf --json --width 256 --height 256)
+loom_cli_test(shadowcheck_zero_bias_exits_1 1 "Sun +directional .*FAILED"
+    shadowcheck content/scenes/shadow-resting-directional.gltf --width 256 --height 256
+                --normal-offset 0 --depth-bias 0 --slope-factor 0 --slope-units 0)
+loom_cli_test(shadowcheck_unknown_light_exits_1 1 "no shadow-casting light named 'Moon'"
+    shadowcheck content/scenes/shadows.gltf --light Moon)

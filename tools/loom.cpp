@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
     add(addCheck);
     add(addBench);
     add(addPlay);
+    add(addShadowcheck);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -59,7 +59,8 @@ int render(const RenderOptions& o) {
     }
     std::cout << "wrote " << o.output << " (" << o.width << "x" << o.height << ", "
               << stats.drawCalls << " draws: " << stats.basePasses << " base, "
-              << stats.lightPasses << " light; " << gpu->renderer() << ")\n";
+              << stats.lightPasses << " light, " << stats.shadowCasterDraws << " into "
+              << stats.shadowMaps << " shadow maps; " << gpu->renderer() << ")\n";
     return failed || !renderer.problems().empty() ? 1 : 0;
 }
 

@@ -74,7 +74,8 @@ Shader "Loom/Glossy" {
                 // The thesis's formula, over pi: Loom's light intensities are glTF's
                 // physical units, and a Lambert surface reflects irradiance / pi.
                 vec3 color = diffuse * texel.rgb * _Color.rgb + _SpecColor.rgb * spec;
-                vec3 light = loom_LightColor * loom_attenuation(worldPos) / 3.14159265;
+                vec3 light = loom_LightColor * loom_attenuation(worldPos) *
+                             loom_shadow(worldPos, n) / 3.14159265;
                 fragColor = vec4(color * light, 0.0);
             }
             #endif

@@ -63,7 +63,7 @@ Shader "Loom/Table91Ward" {
                              (4.0 * 3.14159265 * _AlphaX * _AlphaY * sqrt(max(nl * nv, 1e-8)));
                 vec3 albedo = _Color.rgb * texture(_MainTex, uv).rgb;
                 vec3 color = (albedo / 3.14159265 + _SpecColor.rgb * ward) * nl *
-                             loom_LightColor * loom_attenuation(worldPos);
+                             loom_LightColor * loom_attenuation(worldPos) * loom_shadow(worldPos, n);
             #ifndef HDR
                 color = min(color, vec3(1.0));
             #endif

@@ -80,6 +80,70 @@ float loom_attenuation(vec3 worldPos) {
     return loom_rangeAttenuation(length(loom_LightPos.xyz - worldPos));
 #endif
 }
+
+// [SECTION] Shadows: one lookup with a path per light type
+// Bound by the renderer for Light passes: the light's shadow map (a 1x1 "lit" map when the
+// light has none), hardware depth comparison, a 3x3 PCF kernel of bilinear taps.
+uniform sampler2DShadow loom_ShadowMap;    // directional, spot
+uniform samplerCubeShadow loom_ShadowCube; // point
+uniform mat4 loom_ShadowMatrix;            // world -> shadow clip (directional, spot)
+// x: world size of a shadow texel (directional) or of a texel per unit of distance (spot,
+// point); y: 1 / resolution; z, w: near and far planes of the point light's cube faces.
+uniform vec4 loom_ShadowParams;
+uniform vec2 loom_ShadowBias;  // x: normal offset in texels; y: depth bias in texels
+
+// World size of one shadow texel at `worldPos`.
+float loom_shadowTexel(vec3 worldPos) {
+#if defined(DIRECTIONAL)
+    return loom_ShadowParams.x;
+#else
+    return loom_ShadowParams.x * distance(loom_LightPos.xyz, worldPos);
+#endif
+}
+
+// One hardware-compared (bilinear) tap of the light's map at world point p.
+float loom_shadowTap(vec3 p) {
+#if defined(POINT)
+    vec3 v = p - loom_LightPos.xyz;
+    vec3 a = abs(v);
+    float z = max(a.x, max(a.y, a.z));
+    float n = loom_ShadowParams.z, f = loom_ShadowParams.w;
+    float depth = ((f + n) / (f - n) - 2.0 * f * n / ((f - n) * z)) * 0.5 + 0.5;
+    return texture(loom_ShadowCube, vec4(v, depth));
+#else
+    vec4 clip = loom_ShadowMatrix * vec4(p, 1.0);
+    vec3 uvz = clip.xyz / clip.w * 0.5 + 0.5;
+    if (any(lessThan(uvz, vec3(0.0))) || any(greaterThan(uvz, vec3(1.0)))) return 1.0;
+    return texture(loom_ShadowMap, uvz);
+#endif
+}
+
+// How much of the light reaches `worldPos` past the casters (1 lit, 0 shadowed), for a
+// surface with normal `worldNormal`. 1 without the SHADOW keyword. Multiply it with
+// loom_attenuation: `#pragma multi_compile SHADOW NOSHADOW` in the pass makes it switchable.
+float loom_shadow(vec3 worldPos, vec3 worldNormal) {
+#if defined(SHADOW)
+    vec3 n = normalize(worldNormal);
+    vec3 l = loom_lightDirection(worldPos);
+    float texel = loom_shadowTexel(worldPos);
+    // Normal offset, growing at grazing angles where acne would be, and a bias towards the
+    // light.
+    float grazing = clamp(1.0 - dot(n, l), 0.0, 1.0);
+    vec3 p = worldPos + n * texel * loom_ShadowBias.x * (0.5 + grazing) +
+             l * texel * loom_ShadowBias.y;
+    // 3x3 PCF with the taps spread over the receiver's own plane (not the light's), so each
+    // tap compares the surface with itself: no acne from the kernel on sloped receivers.
+    vec3 t1 = normalize(cross(n, abs(n.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
+    vec3 t2 = cross(n, t1);
+    float sum = 0.0;
+    for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x)
+            sum += loom_shadowTap(p + (t1 * float(x) + t2 * float(y)) * texel);
+    return sum / 9.0;
+#else
+    return 1.0;
+#endif
+}
 #endif  // FRAGMENT
 
 #endif  // LOOM_GLSL

@@ -98,7 +98,8 @@ Shader "Loom/DefaultTransparent" {
                 float power = exp2(10.0 * gloss + 1.0);
                 float nh = max(dot(n, normalize(l + v)), 0.0);
                 float specular = gloss * 0.04 * (power + 8.0) / 8.0 * pow(nh, power);
-                vec3 irradiance = loom_LightColor * loom_attenuation(worldPos) * nl;
+                vec3 irradiance =
+                    loom_LightColor * loom_attenuation(worldPos) * loom_shadow(worldPos, n) * nl;
                 fragColor = vec4(irradiance * (albedo.rgb + specular) / 3.14159265, albedo.a);
             }
             #endif

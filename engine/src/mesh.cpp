@@ -107,7 +107,9 @@ void Mesh::generateTangents() {
 
 // [SECTION] Camera and transform
 glm::mat4 Camera::projection(float viewportAspect) const {
-    float aspect = aspectRatio > 0.0f ? aspectRatio : viewportAspect;
+    // The image's shape wins over the authored aspectRatio (as in Unity, Godot and Blender's
+    // viewport): a 16:9 camera rendered into a square image is not stretched.
+    float aspect = viewportAspect;
     if (!(aspect > 0.0f)) aspect = 1.0f;
     if (!perspective) {
         float farPlane = zfar > znear ? zfar : znear + 1000.0f;

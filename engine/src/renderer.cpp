@@ -8,7 +8,7 @@
 #include <cmath>
 #include <set>
 
-#include "gpu_resources.h"
+#include "renderer_internal.h"
 
 namespace loom {
 
@@ -21,7 +21,7 @@ void setGlobalKeyword(const std::string& keyword, bool on) { globalSwitches()[ke
 void clearGlobalKeyword(const std::string& keyword) { globalSwitches().erase(keyword); }
 const KeywordSwitches& globalKeywords() { return globalSwitches(); }
 
-static Bounds sceneBounds(const Scene& scene) {
+Bounds sceneBounds(const Scene& scene) {
     Bounds all{glm::vec3(1e30f), glm::vec3(-1e30f)};
     for (NodeId id = 0; id < scene.nodes.size(); ++id)
         for (const MeshRenderer& r : scene.node(id).renderers) {
@@ -53,54 +53,6 @@ View sceneCameraView(const Scene& scene, NodeId camera, float aspect) {
 }
 
 // [SECTION] Per-effect state: variants, GL programs
-namespace {
-
-struct EffectState {
-    uint64_t revision = ~0ull;
-    std::unique_ptr<VariantCompiler> compiler;
-    std::vector<PassVariants> passes;
-    std::map<std::pair<size_t, VariantKey>, std::unique_ptr<GpuProgram>> programs;
-    // Working programs of earlier revisions: drawn while the newest edit does not compile.
-    std::map<std::pair<size_t, VariantKey>, std::unique_ptr<GpuProgram>> lastGood;
-};
-
-struct LightInfo {
-    const Light* light;
-    glm::vec3 position, direction;  // direction: where it shines
-};
-
-struct DrawItem {
-    NodeId node;
-    const MeshRenderer* renderer;
-    glm::mat4 world;
-    Bounds bounds;
-    const Effect* effect;
-    EffectAsset* asset;
-    float depth;  // view-space distance of the bounds' center
-    int queue;
-};
-
-constexpr int kFirstTransparentQueue = 2501;  // as Unity: queues past AlphaTest sort back to front
-
-}  // namespace
-
-struct Renderer::Impl {
-    AssetCache& assets;
-    GpuCache gpu;
-    std::map<const EffectAsset*, EffectState> effects;
-    std::shared_ptr<EffectAsset> errorEffect;
-    std::vector<Diagnostic> problems;
-    std::set<std::string> reported;
-    std::vector<DrawRecord> draws;
-    FrameStats stats;
-
-    explicit Impl(AssetCache& a) : assets(a), errorEffect(a.builtinEffect("Error")) {}
-
-    EffectState& stateFor(EffectAsset& asset);
-    const GpuProgram* program(EffectAsset& asset, size_t pass, VariantKey key);
-    void report(const std::vector<Diagnostic>& found);
-};
-
 void Renderer::Impl::report(const std::vector<Diagnostic>& found) {
     for (const Diagnostic& d : found)
         if (d.severity == Severity::Error && reported.insert(d.format()).second)
@@ -175,7 +127,7 @@ static GLenum glCompare(CompareFunc f) {
 
 // Defaults for what the effect leaves unset: Base/Always passes are opaque and write depth;
 // Light passes add onto what is there, test depth less-or-equal, and write no depth.
-static void applyState(const RenderState& s, LightMode mode) {
+void applyState(const RenderState& s, LightMode mode) {
     bool light = mode == LightMode::Light;
     BlendMode blend = s.blend.value_or(
         light ? BlendMode{true, BlendFactor::One, BlendFactor::One} : BlendMode{});
@@ -205,13 +157,13 @@ static void applyState(const RenderState& s, LightMode mode) {
 }
 
 // [SECTION] Uniforms
-static void setMat4(const GpuProgram& p, std::string_view name, const glm::mat4& m) {
+void setMat4(const GpuProgram& p, std::string_view name, const glm::mat4& m) {
     if (auto* u = p.find(name)) glProgramUniformMatrix4fv(p.id, u->location, 1, GL_FALSE, &m[0][0]);
 }
-static void setMat3(const GpuProgram& p, std::string_view name, const glm::mat3& m) {
+void setMat3(const GpuProgram& p, std::string_view name, const glm::mat3& m) {
     if (auto* u = p.find(name)) glProgramUniformMatrix3fv(p.id, u->location, 1, GL_FALSE, &m[0][0]);
 }
-static void setVec4(const GpuProgram& p, std::string_view name, glm::vec4 v) {
+void setVec4(const GpuProgram& p, std::string_view name, glm::vec4 v) {
     const GpuUniform* u = p.find(name);
     if (!u) return;
     switch (u->type) {
@@ -245,7 +197,7 @@ static void bindTexture(GpuCache& gpu, const GpuProgram& p, const Property& prop
     glBindTextureUnit(GLuint(u->unit), gpu.texture(*t).id);
 }
 
-static void applyMaterial(GpuCache& gpu, const GpuProgram& p, const Effect& effect,
+void applyMaterial(GpuCache& gpu, const GpuProgram& p, const Effect& effect,
                           const Material& material) {
     for (const Property& prop : effect.properties) {
         auto it = material.values.find(prop.name);
@@ -266,7 +218,7 @@ static void applyMaterial(GpuCache& gpu, const GpuProgram& p, const Effect& effe
     }
 }
 
-static void setLightUniforms(const GpuProgram& p, const LightInfo& l) {
+void setLightUniforms(const GpuProgram& p, const LightInfo& l) {
     const Light& light = *l.light;
     bool directional = light.type == LightType::Directional;
     setVec4(p, "loom_LightPos", directional ? glm::vec4(-l.direction, 0.0f)
@@ -331,26 +283,14 @@ Renderer::~Renderer() = default;
 const std::vector<DrawRecord>& Renderer::draws() const { return mImpl->draws; }
 const std::vector<Diagnostic>& Renderer::problems() const { return mImpl->problems; }
 
-namespace {
-
-struct FrameContext {
-    Renderer::Impl& impl;
-    const Scene& scene;
-    const View& view;
-    const RenderTarget& target;
-    float time;
-    bool scissor;
-    bool record;
-};
-
 void collect(const Scene& scene, const View& view, std::vector<DrawItem>& items,
              std::vector<LightInfo>& lights) {
     for (NodeId id = 0; id < scene.nodes.size(); ++id) {
         const Node& node = scene.node(id);
         glm::mat4 world = scene.worldMatrix(id);
         if (node.light)
-            lights.push_back({&*node.light, glm::vec3(world[3]),
-                              glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)))});
+            lights.push_back({id, &*node.light, glm::vec3(world[3]),
+                              glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0))), nullptr});
         for (const MeshRenderer& r : node.renderers) {
             if (!r.mesh || r.mesh->indices.empty() || !r.material || !r.material->effect) continue;
             EffectAsset* asset = r.material->effect.get();
@@ -364,20 +304,42 @@ void collect(const Scene& scene, const View& view, std::vector<DrawItem>& items,
     }
 }
 
-}  // namespace
+KeywordSwitches engineKeywords(const DrawItem& item, const LightInfo* light) {
+    KeywordSwitches engine;
+    if (!light) return engine;
+    static const char* kTypeKeyword[] = {"DIRECTIONAL", "POINT", "SPOT"};
+    engine[kTypeKeyword[int(light->light->type)]] = true;
+    bool shadowed = light->shadow && item.renderer->receiveShadows;
+    engine[shadowed ? "SHADOW" : "NOSHADOW"] = true;
+    return engine;
+}
+
+void setObjectUniforms(const FrameContext& f, const GpuProgram& p, const DrawItem& item,
+                       const glm::mat4& viewProj) {
+    setMat4(p, "loom_ObjectToWorld", item.world);
+    setMat4(p, "loom_WorldToObject", glm::inverse(item.world));
+    setMat3(p, "loom_NormalToWorld", glm::inverseTranspose(glm::mat3(item.world)));
+    setMat4(p, "loom_MatrixV", f.view.view);
+    setMat4(p, "loom_MatrixP", f.view.projection);
+    setMat4(p, "loom_MatrixVP", viewProj);
+    setVec4(p, "loom_CameraPos", glm::vec4(f.view.position, 1.0f));
+    setVec4(p, "loom_Time", glm::vec4(f.time, std::sin(f.time), std::cos(f.time), 0.0f));
+    setVec4(p, "loom_Ambient", glm::vec4(f.scene.ambient, 1.0f));
+}
+
+void drawMesh(Renderer::Impl& impl, const Mesh& mesh) {
+    const GpuMesh& gpu = impl.gpu.mesh(mesh);
+    glBindVertexArray(gpu.vao);
+    glDrawElements(GL_TRIANGLES, gpu.indexCount, GL_UNSIGNED_INT, nullptr);
+    ++impl.stats.drawCalls;
+}
 
 static void drawPass(FrameContext& f, const DrawItem& item, size_t passIndex,
                      const LightInfo* light) {
     Renderer::Impl& impl = f.impl;
     const Pass& pass = item.effect->subShaders.front().passes[passIndex];
     EffectState& state = impl.stateFor(*item.asset);
-    KeywordSwitches engine;
-    if (light) {
-        static const char* kTypeKeyword[] = {"DIRECTIONAL", "POINT", "SPOT"};
-        engine[kTypeKeyword[int(light->light->type)]] = true;
-        bool shadowed = light->light->castShadows && item.renderer->receiveShadows;
-        engine[shadowed ? "SHADOW" : "NOSHADOW"] = true;
-    }
+    KeywordSwitches engine = engineKeywords(item, light);
     const Material& material = *item.renderer->material;
     VariantKey key = state.passes[passIndex].select({&material.keywords, &globalKeywords(), &engine});
     const GpuProgram* program = impl.program(*item.asset, passIndex, key);
@@ -396,21 +358,13 @@ static void drawPass(FrameContext& f, const DrawItem& item, size_t passIndex,
     }
     applyState(renderState, mode);
     glUseProgram(program->id);
-    setMat4(*program, "loom_ObjectToWorld", item.world);
-    setMat4(*program, "loom_WorldToObject", glm::inverse(item.world));
-    setMat3(*program, "loom_NormalToWorld", glm::inverseTranspose(glm::mat3(item.world)));
-    setMat4(*program, "loom_MatrixV", f.view.view);
-    setMat4(*program, "loom_MatrixP", f.view.projection);
-    setMat4(*program, "loom_MatrixVP", f.view.projection * f.view.view);
-    setVec4(*program, "loom_CameraPos", glm::vec4(f.view.position, 1.0f));
-    setVec4(*program, "loom_Time", glm::vec4(f.time, std::sin(f.time), std::cos(f.time), 0.0f));
-    setVec4(*program, "loom_Ambient", glm::vec4(f.scene.ambient, 1.0f));
-    if (light) setLightUniforms(*program, *light);
+    setObjectUniforms(f, *program, item, f.view.projection * f.view.view);
+    if (light) {
+        setLightUniforms(*program, *light);
+        bindShadow(impl, *program, *light, f.tuning);
+    }
     applyMaterial(impl.gpu, *program, *effect, material);
-    const GpuMesh& mesh = impl.gpu.mesh(*item.renderer->mesh);
-    glBindVertexArray(mesh.vao);
-    glDrawElements(GL_TRIANGLES, mesh.indexCount, GL_UNSIGNED_INT, nullptr);
-    ++impl.stats.drawCalls;
+    drawMesh(impl, *item.renderer->mesh);
     ++(light ? impl.stats.lightPasses : impl.stats.basePasses);
     if (f.record) {
         static const char* kModeName[] = {"Always", "Base", "Light", "ShadowCaster"};
@@ -449,6 +403,8 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
     std::vector<DrawItem> items;
     std::vector<LightInfo> lights;
     collect(scene, view, items, lights);
+    FrameContext f{impl, scene, view, target, time, scissorLights, recordDraws, shadows};
+    renderShadowMaps(f, items, lights);
     auto opaqueEnd = std::partition(items.begin(), items.end(), [](const DrawItem& d) {
         return d.queue < kFirstTransparentQueue;
     });
@@ -469,7 +425,6 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
     glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
-    FrameContext f{impl, scene, view, target, time, scissorLights, recordDraws};
     for (const DrawItem& item : items) drawItem(f, item, lights);
     glBindVertexArray(0);
     glDepthMask(GL_TRUE);

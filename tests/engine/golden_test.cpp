@@ -95,7 +95,9 @@ std::string caseName(const testing::TestParamInfo<GoldenCase>& info) {
 INSTANTIATE_TEST_SUITE_P(
     Content, Golden,
     testing::Values(GoldenCase{"lights.gltf", "lights.png", 320, 180, {}},
-                    GoldenCase{"lights.gltf", "lights-square.png", 256, 256, {}}),
+                    GoldenCase{"lights.gltf", "lights-square.png", 256, 256, {}},
+                    GoldenCase{"shadows.gltf", "shadows.png", 320, 180, {}},
+                    GoldenCase{"shadows.gltf", "shadows-off.png", 320, 180, {{"SHADOW", false}}}),
     caseName);
 
 }  // namespace

@@ -35,7 +35,12 @@ struct LitFloor {
         renderer.render(scene, sceneCameraView(scene, camera, 1.0f), target);
         EXPECT_TRUE(renderer.problems().empty())
             << renderer.problems().front().format();
-        return target.readPixels();
+        Image image = target.readPixels();
+        if (std::getenv("LOOM_TEST_IMAGES"))  // look at what a test compared
+            writePng(std::string(std::getenv("LOOM_TEST_IMAGES")) + "/" +
+                         testing::UnitTest::GetInstance()->current_test_info()->name() + ".png",
+                     image);
+        return image;
     }
     static glm::vec3 worldAt(int column, int row) {
         return {-kHalf + 2 * kHalf * (column + 0.5f) / kSize, 0.0f,

@@ -293,9 +293,9 @@ TEST(CameraTest, PerspectiveWithAndWithoutFarPlane) {
     glm::vec4 p = infinite * glm::vec4(0, 0, -0.5f, 1);
     EXPECT_NEAR(p.z / p.w, -1.0f, 1e-5f);
     camera.zfar = 10.0f;
-    camera.aspectRatio = 1.0f;  // overrides the viewport's
+    camera.aspectRatio = 1.0f;  // the glTF's authored shape: the viewport's shape wins
     glm::mat4 finite = camera.projection(2.0f);
-    EXPECT_NEAR(finite[0][0], 1.0f, 1e-5f);
+    EXPECT_NEAR(finite[0][0], 0.5f, 1e-5f);
     glm::vec4 f = finite * glm::vec4(0, 0, -10.0f, 1);
     EXPECT_NEAR(f.z / f.w, 1.0f, 1e-5f);
 }

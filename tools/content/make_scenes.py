@@ -1,12 +1,35 @@
 #!/usr/bin/env python3
-"""Generates the glTF demo scenes in content/scenes (Python 3 standard library only).
+"""Generates the glTF scenes in content/scenes (Python 3 standard library only).
 
-    python3 tools/content/make_scenes.py            # writes every scene
-    python3 tools/content/make_scenes.py lights     # writes content/scenes/lights.gltf
+    python3 tools/content/make_scenes.py                  # writes every scene
+    python3 tools/content/make_scenes.py lights shadows   # writes only the scenes named
 
 The functions below are a small library for building scenes: geometry (plane, uv_sphere,
-cube), a GltfBuilder that adds meshes, materials, nodes, lights and cameras, and `write`,
+box, cube), a GltfBuilder that adds meshes, materials, nodes, lights and cameras, and `write`,
 which stores the .gltf with its buffer in a .bin beside it. Later scenes reuse them.
+
+The scenes and what they are for:
+- lights.gltf: one light of each type over a floor with a sphere and a cube, default
+  materials; the smallest scene that exercises every light path.
+- shadows.gltf: the thesis's shadow scene (fig. 8.10-8.11): a radius-0.7 sphere floating 0.5
+  above a 12x12 floor, lit at once by a white point light "Point", a blue spot "Spot" and an
+  orange directional "Sun", each throwing its own shadow of the sphere in another direction;
+  camera "Main" (16:9) from above and in front shows all three.
+- shadow-<setup>-<light>.gltf, setup in {resting, wall, sphere}, light in {directional, spot,
+  point}: test scenes for `loom shadowcheck`, which renders each light alone and compares the
+  GPU's shadow mask with Embree's pixel by pixel at 512x512. One shadow-casting light (2048
+  map; "Sun", "Spot" or "Point"), one square camera "Main" aimed where shadow mapping fails:
+  - resting: a unit cube and a radius-0.5 sphere resting exactly on a 10x10 floor, seen from
+    low and close, light from the left (a little in front), shadows to the right: the contact
+    lines on the shadowed side (peter-panning, leaks), the cube's front face lit at ~70 degrees
+    from its normal, the sphere's terminator and the floor under a 45-degree light (acne).
+  - wall: a thin wall (4 x 2 x 0.05) on the floor with a 0.3 cube against its base, lit from
+    the front left at ~40-45 degrees elevation so the wall's face takes the light at about 60
+    degrees from its normal (acne) and the wall's shadow leaves its base at the right end,
+    where the camera (front right) sees the thin occluder's contact with the floor.
+  - sphere: a radius-0.6 sphere floating 0.4 above a 10x10 floor, light from above left (a
+    little in front), so its elliptic shadow lies on the floor right of the sphere's foot, apart
+    from the sphere: any peter-panning shifts a shadow with no contact to hide it.
 """
 import json
 import math
@@ -61,11 +84,12 @@ def uv_sphere(radius, segments, rings):
     return geometry
 
 
-def cube(size):
-    """An axis-aligned cube around the origin with flat faces (4 vertices each)."""
+def box(width, height, depth):
+    """An axis-aligned box around the origin (x: width, y: height, z: depth) with flat faces
+    (4 vertices each, 24 in all), each face's UVs spanning the whole 0..1 square."""
     geometry = {"positions": [], "normals": [], "uvs": [], "indices": []}
-    h = size / 2.0
-    # (normal, right, up): the face's corners are normal*h +- right*h +- up*h.
+    half = (width / 2.0, height / 2.0, depth / 2.0)
+    # (normal, right, up): the face's corners are (normal +- right +- up) * half.
     faces = [((1, 0, 0), (0, 0, -1), (0, 1, 0)), ((-1, 0, 0), (0, 0, 1), (0, 1, 0)),
              ((0, 1, 0), (1, 0, 0), (0, 0, -1)), ((0, -1, 0), (1, 0, 0), (0, 0, 1)),
              ((0, 0, 1), (1, 0, 0), (0, 1, 0)), ((0, 0, -1), (-1, 0, 0), (0, 1, 0))]
@@ -73,12 +97,17 @@ def cube(size):
         base = len(geometry["positions"]) // 3
         for du, dv in ((0, 0), (1, 0), (1, 1), (0, 1)):
             sx, sy = du * 2 - 1, 1 - dv * 2
-            geometry["positions"] += [h * (normal[i] + sx * right[i] + sy * up[i])
+            geometry["positions"] += [half[i] * (normal[i] + sx * right[i] + sy * up[i])
                                       for i in range(3)]
             geometry["normals"] += list(normal)
             geometry["uvs"] += [du, dv]
         geometry["indices"] += [base, base + 2, base + 1, base, base + 3, base + 2]
     return geometry
+
+
+def cube(size):
+    """An axis-aligned cube around the origin with flat faces (4 vertices each)."""
+    return box(size, size, size)
 
 
 # [SECTION] Rotations: glTF quaternions [x, y, z, w].
@@ -199,10 +228,12 @@ class GltfBuilder:
             used.append("KHR_lights_punctual")
         return len(lights) - 1
 
-    def add_camera(self, name, yfov=0.8, znear=0.1, zfar=None):
+    def add_camera(self, name, yfov=0.8, znear=0.1, zfar=None, aspect_ratio=None):
         perspective = {"yfov": yfov, "znear": znear}
         if zfar is not None:
             perspective["zfar"] = zfar
+        if aspect_ratio is not None:
+            perspective["aspectRatio"] = aspect_ratio
         self.doc.setdefault("cameras", []).append(
             {"name": name, "type": "perspective", "perspective": perspective})
         return len(self.doc["cameras"]) - 1
@@ -258,7 +289,120 @@ def lights_scene():
     return b
 
 
-SCENE_BUILDERS = {"lights": lights_scene}
+def from_direction(azimuth, elevation):
+    """The unit vector toward a light: `azimuth` radians from +Z (the camera side) toward -X
+    (the left as the cameras here see it), `elevation` radians above the floor."""
+    c = math.cos(elevation)
+    return [-math.sin(azimuth) * c, math.sin(elevation), math.cos(azimuth) * c]
+
+
+def offset(point, direction, distance):
+    return [point[i] + direction[i] * distance for i in range(3)]
+
+
+SHADOW_EXTRAS = {"castShadows": True, "shadowResolution": 2048}
+
+
+def add_light_at(b, kind, position, target, color=(1.0, 1.0, 1.0), intensity=None):
+    """Adds light `kind` ("directional", "spot" or "point") at `position`, shining at `target`,
+    named "Sun", "Spot" or "Point" (light and node), casting 2048 shadows; the intensities,
+    ranges and cones of the shadow test scenes unless told otherwise."""
+    name = {"directional": "Sun", "spot": "Spot", "point": "Point"}[kind]
+    default_intensity = {"directional": 3.0, "spot": 40.0, "point": 25.0}[kind]
+    light = b.add_light(name, kind, color, default_intensity if intensity is None else intensity,
+                        range={"directional": None, "spot": 15.0, "point": 12.0}[kind],
+                        cone=(0.45, 0.6) if kind == "spot" else None, extras=dict(SHADOW_EXTRAS))
+    rotation = None if kind == "point" else look_down_from(position, target)
+    return b.add_node(name, translation=[round(c, 4) for c in position], rotation=rotation,
+                      light=light)
+
+
+def add_main_camera(b, eye, target, aspect_ratio=1.0):
+    camera = b.add_camera("Main", yfov=0.7, znear=0.1, zfar=50.0, aspect_ratio=aspect_ratio)
+    return b.add_node("Main", translation=eye, rotation=look_down_from(eye, target), camera=camera)
+
+
+# Per setup: the objects, the point the lights aim at, the camera, and where each light sits
+# as (azimuth, elevation, distance) from the aim point ("point": an absolute position).
+SHADOW_SETUPS = {
+    "resting": {"aim": [0.2, 0.4, 0.0], "eye": [0.3, 1.5, 4.6], "look": [0.5, 0.4, -0.1],
+                "directional": (math.radians(80), math.radians(45)),
+                "spot": (math.radians(80), math.radians(55), 3.6), "point": [-1.6, 2.5, 0.6]},
+    "wall": {"aim": [1.6, 0.3, -0.3], "eye": [4.0, 2.2, 2.8], "look": [1.9, 0.2, -0.5],
+             "directional": (math.radians(50), math.radians(40)),
+             "spot": (math.radians(50), math.radians(45), 3.6), "point": [-0.6, 2.5, 1.7]},
+    "sphere": {"aim": [0.3, 0.3, 0.0], "eye": [0.75, 1.9, 4.5], "look": [0.75, 0.5, -0.1],
+               "directional": (math.radians(80), math.radians(50)),
+               "spot": (math.radians(80), math.radians(55), 3.5), "point": [-1.0, 2.5, 0.2]},
+}
+
+
+def add_setup_objects(b, setup):
+    floor = b.add_material("Floor", (0.8, 0.8, 0.8, 1.0), roughness=0.8)
+    b.add_node("Floor", mesh=b.add_mesh("Floor", plane(10.0, 8), floor))
+    if setup == "resting":
+        red = b.add_material("Sphere", (0.8, 0.25, 0.2, 1.0), roughness=0.5)
+        blue = b.add_material("Cube", (0.2, 0.35, 0.8, 1.0), roughness=0.5)
+        b.add_node("Cube", translation=[-0.25, 0.5, 0.4],
+                   rotation=quat_axis_angle((0, 1, 0), -0.4),
+                   mesh=b.add_mesh("Cube", box(1.0, 1.0, 1.0), blue))
+        b.add_node("Sphere", translation=[0.95, 0.5, -0.6],
+                   mesh=b.add_mesh("Sphere", uv_sphere(0.5, 48, 24), red))
+    elif setup == "wall":
+        wall = b.add_material("Wall", (0.75, 0.7, 0.6, 1.0), roughness=0.7)
+        blue = b.add_material("Cube", (0.2, 0.35, 0.8, 1.0), roughness=0.5)
+        b.add_node("Wall", translation=[0.0, 1.0, 0.0],
+                   mesh=b.add_mesh("Wall", box(4.0, 2.0, 0.05), wall))
+        # Flush against the wall's lit face, near its right end.
+        b.add_node("Cube", translation=[1.2, 0.15, 0.025 + 0.15],
+                   mesh=b.add_mesh("Cube", box(0.3, 0.3, 0.3), blue))
+    elif setup == "sphere":
+        red = b.add_material("Sphere", (0.8, 0.25, 0.2, 1.0), roughness=0.5)
+        b.add_node("Sphere", translation=[0.0, 1.0, 0.0],
+                   mesh=b.add_mesh("Sphere", uv_sphere(0.6, 48, 24), red))
+
+
+def shadow_test_scene(setup, kind):
+    """One shadow test scene: `setup` objects, one `kind` light, the square camera "Main"."""
+    b = GltfBuilder()
+    add_setup_objects(b, setup)
+    spec = SHADOW_SETUPS[setup]
+    aim = spec["aim"]
+    if kind == "point":
+        position = spec["point"]
+    else:
+        azimuth, elevation, *distance = spec[kind]
+        position = offset(aim, from_direction(azimuth, elevation), distance[0] if distance else 6.0)
+    add_light_at(b, kind, position, aim)
+    add_main_camera(b, spec["eye"], spec["look"])
+    b.set_ambient((0.02, 0.02, 0.02))
+    return b
+
+
+def shadows_scene():
+    """The thesis's shadow scene (fig. 8.10-8.11): one floating sphere, three lights, three
+    shadows (Point: toward the camera, Spot: to the left, Sun: back right)."""
+    b = GltfBuilder()
+    floor = b.add_material("Floor", (0.75, 0.75, 0.75, 1.0), roughness=0.8)
+    ball = b.add_material("Sphere", (0.8, 0.8, 0.82, 1.0), roughness=0.3)
+    b.add_node("Floor", mesh=b.add_mesh("Floor", plane(12.0, 12), floor))
+    b.add_node("Sphere", translation=[0.0, 1.2, 0.0],
+               mesh=b.add_mesh("Sphere", uv_sphere(0.7, 48, 24), ball))
+    foot = [0.0, 0.0, 0.0]
+    add_light_at(b, "point", [-0.55, 4.0, -2.0], foot, color=(1.0, 1.0, 1.0), intensity=40.0)
+    add_light_at(b, "spot", [3.1, 4.5, 0.85], foot, color=(0.45, 0.6, 1.0), intensity=80.0)
+    sun = offset(foot, from_direction(math.radians(45), math.radians(40)), 6.0)
+    add_light_at(b, "directional", sun, foot, color=(1.0, 0.65, 0.3), intensity=1.5)
+    add_main_camera(b, [0.0, 4.8, 5.9], [-0.1, 0.2, 0.2], aspect_ratio=round(16.0 / 9.0, 6))
+    b.set_ambient((0.02, 0.02, 0.02))
+    return b
+
+
+SCENE_BUILDERS = {"lights": lights_scene, "shadows": shadows_scene}
+for _setup in SHADOW_SETUPS:
+    for _kind in ("directional", "spot", "point"):
+        SCENE_BUILDERS["shadow-%s-%s" % (_setup, _kind)] = (
+            lambda setup=_setup, kind=_kind: shadow_test_scene(setup, kind))
 
 
 def main(names):

@@ -20,6 +20,7 @@
 #include "engine/assets.h"
 #include "engine/gpu.h"
 #include "engine/scene.h"
+#include "engine/shadow_reference.h"
 #include "engine/variants.h"
 
 namespace loom {
@@ -44,6 +45,8 @@ struct FrameStats {
     int drawCalls = 0;
     int basePasses = 0;
     int lightPasses = 0;
+    int shadowMaps = 0;      // maps rendered (a point light's cube counts once)
+    int shadowCasterDraws = 0;
     int errorDraws = 0;      // draws made with the error shader
     int programsBuilt = 0;   // GL programs linked during this frame
 };
@@ -56,6 +59,16 @@ struct DrawRecord {
     bool error = false;
 };
 
+// How shadow maps are biased (defaults tuned with `loom shadowcheck` on the content's
+// shadow scenes; a light's `shadowBias` scales the first two).
+struct ShadowTuning {
+    float normalOffsetTexels = 0.25f; // lookup point moved along the normal
+    float depthBiasTexels = 0.25f;    // ... and towards the light
+    float slopeFactor = 1.5f;         // glPolygonOffset while drawing casters
+    float slopeUnits = 2.0f;
+    glm::vec2 shiftTexels{0.0f};      // moves every 2D shadow matrix (to test the checks)
+};
+
 class Renderer {
 public:
     explicit Renderer(AssetCache& assets);
@@ -65,7 +78,14 @@ public:
 
     FrameStats render(const Scene& scene, const View& view, RenderTarget& target);
 
+    // What the GPU's shadows give for `light` at every pixel (DESIGN.md §5, `loom
+    // shadowcheck`): the shaded point, its visibility, its geometric normal, whether the
+    // light reaches it. Drawn with only that light, into float targets of the given size.
+    SurfaceBuffer renderShadowDebug(const Scene& scene, const View& view, NodeId light,
+                                    int width, int height);
+
     float time = 0.0f;           // seconds, for loom_Time
+    ShadowTuning shadows;
     bool scissorLights = true;   // limit light passes to the light's screen rectangle
     bool recordDraws = false;    // fill `draws()` each frame
     const std::vector<DrawRecord>& draws() const;

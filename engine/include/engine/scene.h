@@ -77,7 +77,7 @@ struct Light {
 struct Camera {
     bool perspective = true;
     float yfov = 0.8f;        // radians
-    float aspectRatio = 0.0f; // 0: the viewport's
+    float aspectRatio = 0.0f; // as authored (0: none); projection() uses the viewport's
     float znear = 0.05f;
     float zfar = 0.0f;        // 0: infinite
     float xmag = 1.0f, ymag = 1.0f;  // orthographic half extents

@@ -1,0 +1,106 @@
+#pragma once
+// Renderer internals shared by renderer.cpp (frames, passes) and renderer_shadows.cpp
+// (shadow maps, the shadow debug render).
+#include <map>
+#include <memory>
+#include <set>
+
+#include "engine/renderer.h"
+#include "gpu_resources.h"
+#include "shadow_maps.h"
+
+namespace loom {
+
+
+struct EffectState {
+    uint64_t revision = ~0ull;
+    std::unique_ptr<VariantCompiler> compiler;
+    std::vector<PassVariants> passes;
+    std::map<std::pair<size_t, VariantKey>, std::unique_ptr<GpuProgram>> programs;
+    // Working programs of earlier revisions: drawn while the newest edit does not compile.
+    std::map<std::pair<size_t, VariantKey>, std::unique_ptr<GpuProgram>> lastGood;
+};
+
+struct LightInfo {
+    NodeId node;
+    const Light* light;
+    glm::vec3 position, direction;  // direction: where it shines
+    const ShadowMap* shadow;        // nullptr when the light casts none this frame
+};
+
+struct DrawItem {
+    NodeId node;
+    const MeshRenderer* renderer;
+    glm::mat4 world;
+    Bounds bounds;
+    const Effect* effect;
+    EffectAsset* asset;
+    float depth;  // view-space distance of the bounds' center
+    int queue;
+};
+
+constexpr int kFirstTransparentQueue = 2501;  // as Unity: queues past AlphaTest sort back to front
+
+struct Renderer::Impl {
+    AssetCache& assets;
+    GpuCache gpu;
+    std::map<const EffectAsset*, EffectState> effects;
+    std::shared_ptr<EffectAsset> errorEffect;
+    std::vector<Diagnostic> problems;
+    std::set<std::string> reported;
+    std::vector<DrawRecord> draws;
+    FrameStats stats;
+
+    // Shadows
+    std::map<NodeId, std::unique_ptr<ShadowMap>> shadowMaps;
+    ShadowFallback shadowFallback;
+    std::shared_ptr<EffectAsset> depthEffect, debugEffect;
+
+    explicit Impl(AssetCache& a)
+        : assets(a),
+          errorEffect(a.builtinEffect("Error")),
+          depthEffect(a.builtinEffect("ShadowDepth")),
+          debugEffect(a.builtinEffect("ShadowDebug")) {}
+
+    EffectState& stateFor(EffectAsset& asset);
+    const GpuProgram* program(EffectAsset& asset, size_t pass, VariantKey key);
+    void report(const std::vector<Diagnostic>& found);
+};
+
+struct FrameContext {
+    Renderer::Impl& impl;
+    const Scene& scene;
+    const View& view;
+    const RenderTarget& target;
+    float time;
+    bool scissor;
+    bool record;
+    const ShadowTuning& tuning;
+};
+
+// [SECTION] Shared helpers (renderer.cpp)
+Bounds sceneBounds(const Scene& scene);
+void applyState(const RenderState& s, LightMode mode);
+void setMat4(const GpuProgram& p, std::string_view name, const glm::mat4& m);
+void setMat3(const GpuProgram& p, std::string_view name, const glm::mat3& m);
+void setVec4(const GpuProgram& p, std::string_view name, glm::vec4 v);
+void applyMaterial(GpuCache& gpu, const GpuProgram& p, const Effect& effect,
+                   const Material& material);
+void setLightUniforms(const GpuProgram& p, const LightInfo& l);
+void setObjectUniforms(const FrameContext& f, const GpuProgram& p, const DrawItem& item,
+                       const glm::mat4& viewProj);
+void collect(const Scene& scene, const View& view, std::vector<DrawItem>& items,
+             std::vector<LightInfo>& lights);
+KeywordSwitches engineKeywords(const DrawItem& item, const LightInfo* light);
+void drawMesh(Renderer::Impl& impl, const Mesh& mesh);
+
+// [SECTION] Shadows (renderer_shadows.cpp)
+// Renders the shadow map of every light in `lights` that casts shadows, and points the
+// lights at them.
+void renderShadowMaps(FrameContext& f, const std::vector<DrawItem>& items,
+                      std::vector<LightInfo>& lights);
+// Binds a Light pass program's shadow samplers and uniforms for `light`.
+void bindShadow(Renderer::Impl& impl, const GpuProgram& p, const LightInfo& light,
+                const ShadowTuning& tuning);
+
+}  // namespace loom

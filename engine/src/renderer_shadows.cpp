@@ -1,0 +1,222 @@
+// Shadow maps (directional: fitted orthographic; spot: perspective; point: cube) drawn with
+// each material's ShadowCaster pass or the built-in depth pass, their binding for Light
+// passes, and the shadow debug render that `loom shadowcheck` compares with Embree.
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cstring>
+
+#include "renderer_internal.h"
+
+namespace loom {
+
+// [SECTION] Casters
+static std::optional<size_t> shadowCasterPass(const Effect& effect) {
+    const auto& passes = effect.subShaders.front().passes;
+    for (size_t p = 0; p < passes.size(); ++p)
+        if (passes[p].lightMode == LightMode::ShadowCaster) return p;
+    return std::nullopt;
+}
+
+static void drawCaster(FrameContext& f, const DrawItem& item, const LightInfo& light,
+                       const glm::mat4& viewProj) {
+    Renderer::Impl& impl = f.impl;
+    // The material's own ShadowCaster pass (so vertex displacement moves the shadow), or
+    // the engine's depth pass.
+    EffectAsset* asset = item.asset;
+    std::optional<size_t> pass = shadowCasterPass(*item.effect);
+    if (!pass) {
+        asset = impl.depthEffect.get();
+        pass = 0;
+        if (!asset->effect) return;
+    }
+    EffectState& state = impl.stateFor(*asset);
+    KeywordSwitches engine = engineKeywords(item, &light);
+    const Material& material = *item.renderer->material;
+    VariantKey key = state.passes[*pass].select({&material.keywords, &globalKeywords(), &engine});
+    const GpuProgram* program = impl.program(*asset, *pass, key);
+    if (!program) return;
+    const Pass& casterPass = asset->effect->subShaders.front().passes[*pass];
+    CullMode cull = casterPass.state.cull.value_or(item.effect->subShaders.front().passes.empty()
+                                                       ? CullMode::Back
+                                                       : item.effect->subShaders.front()
+                                                             .passes.front()
+                                                             .state.cull.value_or(CullMode::Back));
+    if (cull == CullMode::Off) {
+        glDisable(GL_CULL_FACE);
+    } else {
+        glEnable(GL_CULL_FACE);
+        glCullFace(cull == CullMode::Back ? GL_BACK : GL_FRONT);
+    }
+    glUseProgram(program->id);
+    setObjectUniforms(f, *program, item, viewProj);
+    setLightUniforms(*program, light);
+    applyMaterial(impl.gpu, *program, *asset->effect, material);
+    drawMesh(impl, *item.renderer->mesh);
+    ++impl.stats.shadowCasterDraws;
+}
+
+static ShadowProjection fit(const FrameContext& f, const LightInfo& l, const Bounds& bounds) {
+    int resolution = std::clamp(l.light->shadowResolution, 16, 8192);
+    switch (l.light->type) {
+        case LightType::Directional: return fitDirectional(l.direction, f.view, bounds, resolution);
+        case LightType::Spot:
+            return fitSpot(l.position, l.direction, l.light->outerConeAngle, l.light->range, bounds,
+                           resolution);
+        case LightType::Point: return fitPoint(l.position, l.light->range, bounds, resolution);
+    }
+    return {};
+}
+
+void renderShadowMaps(FrameContext& f, const std::vector<DrawItem>& items,
+                      std::vector<LightInfo>& lights) {
+    Renderer::Impl& impl = f.impl;
+    impl.shadowFallback.create();
+    Bounds bounds = sceneBounds(f.scene);
+    for (LightInfo& light : lights) {
+        light.shadow = nullptr;
+        if (!light.light->castShadows) continue;
+        auto& map = impl.shadowMaps[light.node];
+        if (!map) map = std::make_unique<ShadowMap>();
+        map->allocate(light.light->type == LightType::Point,
+                      std::clamp(light.light->shadowResolution, 16, 8192));
+        map->projection = fit(f, light, bounds);
+        glDisable(GL_BLEND);
+        glDisable(GL_SCISSOR_TEST);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glDepthMask(GL_TRUE);
+        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        glEnable(GL_POLYGON_OFFSET_FILL);
+        glPolygonOffset(f.tuning.slopeFactor, f.tuning.slopeUnits);
+        for (int face = 0; face < map->projection.faces; ++face) {
+            map->bindFace(face);
+            glClear(GL_DEPTH_BUFFER_BIT);
+            for (const DrawItem& item : items)
+                if (item.renderer->castShadows)
+                    drawCaster(f, item, light, map->projection.viewProj[face]);
+        }
+        glDisable(GL_POLYGON_OFFSET_FILL);
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        light.shadow = map.get();
+        ++impl.stats.shadowMaps;
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, f.target.framebuffer());
+    glViewport(0, 0, f.target.width(), f.target.height());
+}
+
+// [SECTION] Binding for Light passes
+static void bindSampler(const GpuProgram& p, std::string_view name, GLuint texture) {
+    if (const GpuUniform* u = p.find(name); u && u->unit >= 0)
+        glBindTextureUnit(GLuint(u->unit), texture);
+}
+
+void bindShadow(Renderer::Impl& impl, const GpuProgram& p, const LightInfo& light,
+                const ShadowTuning& tuning) {
+    const ShadowMap* map = light.shadow;
+    bool cube = map && map->cube;
+    bindSampler(p, "loom_ShadowMap", map && !cube ? map->texture : impl.shadowFallback.texture2D);
+    bindSampler(p, "loom_ShadowCube", cube ? map->texture : impl.shadowFallback.cube);
+    if (!map) {
+        setVec4(p, "loom_ShadowParams", glm::vec4(0.0f, 1.0f, 0.1f, 1.0f));
+        setMat4(p, "loom_ShadowMatrix", glm::mat4(1.0f));
+        return;
+    }
+    const ShadowProjection& s = map->projection;
+    float texelUv = 1.0f / float(map->resolution);
+    glm::mat4 matrix = s.viewProj[0];
+    if (tuning.shiftTexels != glm::vec2(0.0f))  // clip space spans 2: a texel is 2/resolution
+        matrix = glm::translate(glm::mat4(1.0f),
+                                glm::vec3(tuning.shiftTexels * 2.0f * texelUv, 0.0f)) * matrix;
+    setMat4(p, "loom_ShadowMatrix", matrix);
+    setVec4(p, "loom_ShadowParams", glm::vec4(s.texelWorld, texelUv, s.nearPlane, s.farPlane));
+    float scale = light.light->shadowBias;
+    setVec4(p, "loom_ShadowBias", glm::vec4(tuning.normalOffsetTexels * scale,
+                                            tuning.depthBiasTexels * scale, 0.0f, 0.0f));
+}
+
+// [SECTION] The shadow debug render
+namespace {
+
+struct FloatTargets {
+    GLuint framebuffer = 0, colors[2] = {0, 0}, depth = 0;
+    FloatTargets(int width, int height) {
+        glCreateTextures(GL_TEXTURE_2D, 2, colors);
+        for (GLuint c : colors) glTextureStorage2D(c, 1, GL_RGBA32F, width, height);
+        glCreateRenderbuffers(1, &depth);
+        glNamedRenderbufferStorage(depth, GL_DEPTH_COMPONENT32F, width, height);
+        glCreateFramebuffers(1, &framebuffer);
+        glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT0, colors[0], 0);
+        glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT1, colors[1], 0);
+        glNamedFramebufferRenderbuffer(framebuffer, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+        const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+        glNamedFramebufferDrawBuffers(framebuffer, 2, buffers);
+    }
+    ~FloatTargets() {
+        glDeleteFramebuffers(1, &framebuffer);
+        glDeleteTextures(2, colors);
+        glDeleteRenderbuffers(1, &depth);
+    }
+    std::vector<glm::vec4> read(int attachment, int width, int height) const {
+        std::vector<glm::vec4> bottomUp(size_t(width) * height), out(bottomUp.size());
+        glNamedFramebufferReadBuffer(framebuffer, GL_COLOR_ATTACHMENT0 + attachment);
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+        glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, bottomUp.data());
+        for (int y = 0; y < height; ++y)
+            std::memcpy(&out[size_t(y) * width], &bottomUp[size_t(height - 1 - y) * width],
+                        sizeof(glm::vec4) * width);
+        return out;
+    }
+};
+
+}  // namespace
+
+SurfaceBuffer Renderer::renderShadowDebug(const Scene& scene, const View& view, NodeId lightNode,
+                                          int width, int height) {
+    Impl& impl = *mImpl;
+    impl.stats = FrameStats{};
+    SurfaceBuffer out;
+    out.width = width;
+    out.height = height;
+    std::vector<DrawItem> items;
+    std::vector<LightInfo> lights;
+    collect(scene, view, items, lights);
+    lights.erase(std::remove_if(lights.begin(), lights.end(),
+                                [&](const LightInfo& l) { return l.node != lightNode; }),
+                 lights.end());
+    if (lights.empty() || !impl.debugEffect->effect) return out;
+    RenderTarget target(width, height);
+    FrameContext f{impl, scene, view, target, time, false, false, shadows};
+    renderShadowMaps(f, items, lights);
+
+    FloatTargets targets(width, height);
+    glBindFramebuffer(GL_FRAMEBUFFER, targets.framebuffer);
+    glViewport(0, 0, width, height);
+    glDisable(GL_FRAMEBUFFER_SRGB);
+    const float noSurface[4] = {0, 0, 0, -1}, zero[4] = {0, 0, 0, 0};
+    glClearNamedFramebufferfv(targets.framebuffer, GL_COLOR, 0, noSurface);
+    glClearNamedFramebufferfv(targets.framebuffer, GL_COLOR, 1, zero);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    EffectAsset& debug = *impl.debugEffect;
+    EffectState& state = impl.stateFor(debug);
+    for (const DrawItem& item : items) {
+        KeywordSwitches engine = engineKeywords(item, &lights[0]);
+        VariantKey key = state.passes[0].select({nullptr, nullptr, &engine});
+        const GpuProgram* program = impl.program(debug, 0, key);
+        if (!program) continue;
+        RenderState s = debug.effect->subShaders.front().passes[0].state;
+        s.cull = item.effect->subShaders.front().passes.front().state.cull;
+        applyState(s, LightMode::Base);
+        glUseProgram(program->id);
+        setObjectUniforms(f, *program, item, view.projection * view.view);
+        setLightUniforms(*program, lights[0]);
+        bindShadow(impl, *program, lights[0], shadows);
+        drawMesh(impl, *item.renderer->mesh);
+    }
+    glBindVertexArray(0);
+    out.positionVisibility = targets.read(0, width, height);
+    out.normalReached = targets.read(1, width, height);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    return out;
+}
+
+}  // namespace loom

@@ -1,0 +1,207 @@
+// GPU shadows against the Embree reference on the content's shadow scenes, that the check
+// catches broken shadows, and SHADOW / cast-shadows switches taking effect the next frame.
+#include <gtest/gtest.h>
+
+#include "render_support.h"
+
+namespace loom {
+namespace {
+
+using namespace loom::test;
+
+constexpr int kSize = 512;
+
+struct ShadowScene {
+    GpuContext& context = gpu();
+    AssetCache assets;
+    std::unique_ptr<Scene> scene;
+    NodeId light = kNoNode;
+    View view;
+
+    explicit ShadowScene(const std::string& name) {
+        std::vector<Diagnostic> problems;
+        scene = loadGltfScene(sourcePath("content/scenes/" + name + ".gltf"), assets, problems);
+        EXPECT_TRUE(scene);
+        EXPECT_FALSE(hasErrors(problems));
+        for (NodeId id = 0; id < scene->nodes.size(); ++id)
+            if (scene->node(id).light) light = id;
+        view = sceneCameraView(*scene, scene->firstCamera(), 1.0f);
+    }
+    ShadowLight shadowLight() const {
+        glm::mat4 world = scene->worldMatrix(light);
+        return {scene->node(light).light->type, glm::vec3(world[3]),
+                glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)))};
+    }
+    ShadowComparison check(const ShadowTuning& tuning = {}) {
+        Renderer renderer(assets);
+        renderer.shadows = tuning;
+        SurfaceBuffer gpuSurfaces = renderer.renderShadowDebug(*scene, view, light, kSize, kSize);
+        ShadowReference reference(*scene);
+        return compareShadows(gpuSurfaces, shadowLight(), reference, 1);
+    }
+};
+
+bool passes(const ShadowComparison& c) {
+    return c.outsideBandPixels == 0 && c.mismatchPercent <= 0.1 && c.iou >= 0.99;
+}
+
+std::string describe(const ShadowComparison& c) {
+    return std::to_string(c.wrongPixels) + " wrong of " + std::to_string(c.coveredPixels) +
+           " (" + std::to_string(c.mismatchPercent) + " %), IoU " + std::to_string(c.iou) +
+           ", outside band " + std::to_string(c.outsideBandPixels);
+}
+
+// "shadow-wall-spot" -> "wall_spot"
+std::string sceneName(const testing::TestParamInfo<std::string>& param) {
+    std::string name = param.param.substr(7);
+    for (char& c : name)
+        if (c == '-') c = '_';
+    return name;
+}
+
+// [SECTION] Every light type on every setup meets the bar
+class ShadowBar : public testing::TestWithParam<std::string> {};
+
+TEST_P(ShadowBar, MatchesEmbreeWithinTheEdgeBand) {
+    ShadowScene s(GetParam());
+    ASSERT_NE(s.light, kNoNode);
+    ShadowComparison c = s.check();
+    EXPECT_GT(c.coveredPixels, kSize * kSize / 4) << "the light must reach most of the view";
+    // The scene really has a shadow in view, a few thousand pixels at least.
+    long shadowed = 0;
+    for (size_t i = 0; i < c.difference.rgba.size(); i += 4)
+        shadowed += c.difference.rgba[i] == 40;  // agreement, shadowed
+    EXPECT_GT(shadowed, 3000);
+    EXPECT_EQ(c.outsideBandPixels, 0) << describe(c);
+    EXPECT_LE(c.mismatchPercent, 0.1) << describe(c);
+    EXPECT_GE(c.iou, 0.99) << describe(c);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Content, ShadowBar,
+    testing::Values("shadow-resting-directional", "shadow-resting-spot", "shadow-resting-point",
+                    "shadow-wall-directional", "shadow-wall-spot", "shadow-wall-point",
+                    "shadow-sphere-directional", "shadow-sphere-spot", "shadow-sphere-point"),
+    sceneName);
+
+// [SECTION] The check catches broken shadows
+class BrokenShadows : public testing::TestWithParam<std::string> {};
+
+TEST_P(BrokenShadows, NoBiasAtAllFailsWithAcne) {
+    ShadowScene s(GetParam());
+    ShadowTuning none;
+    none.normalOffsetTexels = none.depthBiasTexels = none.slopeFactor = none.slopeUnits = 0.0f;
+    ShadowComparison c = s.check(none);
+    EXPECT_FALSE(passes(c)) << describe(c);
+    EXPECT_GT(c.falseShadow, c.falseLit) << "acne is false shadow";
+}
+
+TEST_P(BrokenShadows, FarTooMuchBiasFailsWithLightLeaking) {
+    ShadowScene s(GetParam());
+    ShadowTuning huge;
+    huge.normalOffsetTexels = huge.depthBiasTexels = 25.0f;
+    ShadowComparison c = s.check(huge);
+    EXPECT_FALSE(passes(c)) << describe(c);
+    EXPECT_GT(c.falseLit, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Content, BrokenShadows,
+                         testing::Values("shadow-resting-directional", "shadow-wall-spot",
+                                         "shadow-sphere-point"),
+                         sceneName);
+
+TEST(BrokenShadows, ShadowMatrixOffByTexelsFails) {
+    for (const char* name : {"shadow-resting-directional", "shadow-sphere-spot"}) {
+        ShadowScene s(name);
+        ShadowTuning shifted;
+        shifted.shiftTexels = {2.0f, 1.0f};
+        ShadowComparison c = s.check(shifted);
+        EXPECT_FALSE(passes(c)) << name << ": " << describe(c);
+    }
+}
+
+// [SECTION] Switching shadows at runtime
+// Pixels of an upward-facing surface that the light reaches but the GPU shadows.
+std::vector<size_t> shadowedFloorPixels(ShadowScene& s) {
+    Renderer renderer(s.assets);
+    SurfaceBuffer b = renderer.renderShadowDebug(*s.scene, s.view, s.light, kSize, kSize);
+    std::vector<size_t> out;
+    for (size_t i = 0; i < b.positionVisibility.size(); ++i)
+        if (b.positionVisibility[i].w == 0.0f && b.normalReached[i].w > 0.5f &&
+            b.normalReached[i].y > 0.99f)
+            out.push_back(i);
+    return out;
+}
+
+double meanLuma(const Image& image, const std::vector<size_t>& pixels) {
+    double sum = 0.0;
+    for (size_t i : pixels)
+        sum += image.rgba[i * 4] + image.rgba[i * 4 + 1] + image.rgba[i * 4 + 2];
+    return pixels.empty() ? 0.0 : sum / (3.0 * double(pixels.size()));
+}
+
+TEST(ShadowSwitches, MaterialShadowKeywordChangesTheNextFrame) {
+    ShadowScene s("shadow-resting-directional");
+    std::vector<size_t> region = shadowedFloorPixels(s);
+    ASSERT_GT(region.size(), 3000u);
+    Renderer renderer(s.assets);
+    RenderTarget target(kSize, kSize);
+    auto frame = [&] {
+        renderer.render(*s.scene, s.view, target);
+        return meanLuma(target.readPixels(), region);
+    };
+    double shadowed = frame();
+    auto& floor = s.scene->node(s.scene->find("Floor")).renderers.at(0).material;
+    floor->setKeyword("SHADOW", false);  // game code: this material draws without shadows
+    double lit = frame();
+    EXPECT_GT(lit, shadowed + 40.0) << "the shadow region must light up";
+    floor->clearKeyword("SHADOW");
+    EXPECT_NEAR(frame(), shadowed, 0.5);
+    setGlobalKeyword("NOSHADOW", true);  // globally, the same
+    EXPECT_NEAR(frame(), lit, 0.5);
+    clearGlobalKeyword("NOSHADOW");
+    EXPECT_NEAR(frame(), shadowed, 0.5);
+}
+
+TEST(ShadowSwitches, LightCastShadowsOffAndOn) {
+    ShadowScene s("shadow-wall-point");
+    std::vector<size_t> region = shadowedFloorPixels(s);
+    ASSERT_GT(region.size(), 3000u);
+    Renderer renderer(s.assets);
+    renderer.recordDraws = true;
+    RenderTarget target(kSize, kSize);
+    auto frame = [&] {
+        FrameStats stats = renderer.render(*s.scene, s.view, target);
+        EXPECT_EQ(stats.shadowMaps, s.scene->node(s.light).light->castShadows ? 1 : 0);
+        return meanLuma(target.readPixels(), region);
+    };
+    double shadowed = frame();
+    s.scene->node(s.light).light->castShadows = false;
+    double lit = frame();
+    EXPECT_GT(lit, shadowed + 40.0);
+    for (const DrawRecord& d : renderer.draws()) {
+        if (d.pass == "Light") {
+            EXPECT_EQ(d.keywords.at(1), "NOSHADOW");
+        }
+    }
+    s.scene->node(s.light).light->castShadows = true;
+    EXPECT_NEAR(frame(), shadowed, 0.5);
+}
+
+TEST(ShadowSwitches, ReceiveShadowsOffLightsTheReceiver) {
+    ShadowScene s("shadow-sphere-spot");
+    std::vector<size_t> region = shadowedFloorPixels(s);
+    ASSERT_GT(region.size(), 1000u);
+    Renderer renderer(s.assets);
+    RenderTarget target(kSize, kSize);
+    renderer.render(*s.scene, s.view, target);
+    double shadowed = meanLuma(target.readPixels(), region);
+    for (MeshRenderer& r : s.scene->node(s.scene->find("Floor")).renderers) {
+        r.receiveShadows = false;
+    }
+    renderer.render(*s.scene, s.view, target);
+    EXPECT_GT(meanLuma(target.readPixels(), region), shadowed + 20.0);
+}
+
+}  // namespace
+}  // namespace loom

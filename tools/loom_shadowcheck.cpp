@@ -1,0 +1,135 @@
+#include <engine/renderer.h>
+#include <engine/shadow_reference.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+
+namespace loom::tools {
+
+namespace {
+
+struct ShadowCheckOptions {
+    std::string scene;
+    std::string light;
+    int width = 512, height = 512;
+    std::string out;
+    bool json = false;
+    int band = 1;
+    double maxMismatchPercent = 0.1;
+    double minIou = 0.99;
+    ShadowTuning tuning;
+    std::vector<float> shift;
+};
+
+const char* typeName(LightType t) {
+    switch (t) {
+        case LightType::Directional: return "directional";
+        case LightType::Point: return "point";
+        case LightType::Spot: return "spot";
+    }
+    return "?";
+}
+
+// DIFF.png -> DIFF-Sun.png when several lights are checked.
+std::string diffPath(const std::string& out, const std::string& light, bool several) {
+    if (!several) return out;
+    std::filesystem::path p(out);
+    return (p.parent_path() / (p.stem().string() + "-" + light + p.extension().string())).string();
+}
+
+int shadowcheck(const ShadowCheckOptions& o) {
+    std::string error;
+    auto gpu = GpuContext::createOffscreen(error);
+    if (!gpu) {
+        std::cerr << "loom shadowcheck: " << error << '\n';
+        return 1;
+    }
+    AssetCache assets;
+    std::vector<Diagnostic> problems;
+    std::unique_ptr<Scene> scene = loadGltfScene(o.scene, assets, problems);
+    if (printProblems(problems) || !scene) return 1;
+    std::vector<NodeId> lights;
+    for (NodeId id = 0; id < scene->nodes.size(); ++id)
+        if (scene->node(id).light && scene->node(id).light->castShadows &&
+            (o.light.empty() || scene->node(id).name == o.light))
+            lights.push_back(id);
+    if (lights.empty()) {
+        std::cerr << o.scene << ": no shadow-casting light"
+                  << (o.light.empty() ? "" : " named '" + o.light + "'") << '\n';
+        return 1;
+    }
+    Renderer renderer(assets);
+    renderer.shadows = o.tuning;
+    if (o.shift.size() == 2) renderer.shadows.shiftTexels = {o.shift[0], o.shift[1]};
+    View view = sceneCameraView(*scene, scene->firstCamera(), float(o.width) / float(o.height));
+    ShadowReference reference(*scene);
+    nlohmann::json results = nlohmann::json::array();
+    bool failed = false;
+    for (NodeId id : lights) {
+        const Node& node = scene->node(id);
+        glm::mat4 world = scene->worldMatrix(id);
+        ShadowLight light{node.light->type, glm::vec3(world[3]),
+                          glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)))};
+        SurfaceBuffer surfaces = renderer.renderShadowDebug(*scene, view, id, o.width, o.height);
+        ShadowComparison c = compareShadows(surfaces, light, reference, o.band);
+        bool pass = c.outsideBandPixels == 0 && c.mismatchPercent <= o.maxMismatchPercent &&
+                    c.iou >= o.minIou;
+        failed |= !pass;
+        if (!o.out.empty()) writePng(diffPath(o.out, node.name, lights.size() > 1), c.difference);
+        results.push_back({{"light", node.name}, {"type", typeName(light.type)},
+                           {"covered_px", c.coveredPixels}, {"mismatch_pct", c.mismatchPercent},
+                           {"false_shadow_px", c.falseShadow}, {"false_lit_px", c.falseLit},
+                           {"iou", c.iou}, {"outside_band_px", c.outsideBandPixels},
+                           {"band_px", c.bandPixels}, {"reference_ms", c.referenceMs},
+                           {"pass", pass}});
+        if (!o.json)
+            std::printf("%-12s %-11s covered %7ld px  wrong %5.3f %% (%ld false shadow, %ld false "
+                        "lit)  IoU %.4f  outside %d-px band %ld  reference %.1f ms  %s\n",
+                        node.name.c_str(), typeName(light.type), c.coveredPixels,
+                        c.mismatchPercent, c.falseShadow, c.falseLit, c.iou, c.bandPixels,
+                        c.outsideBandPixels, c.referenceMs, pass ? "ok" : "FAILED");
+    }
+    printProblems(renderer.problems());
+    if (o.json)
+        std::cout << nlohmann::json{{"scene", o.scene}, {"width", o.width}, {"height", o.height},
+                                    {"lights", results}}
+                         .dump()
+                  << '\n';
+    return failed ? 1 : 0;
+}
+
+}  // namespace
+
+Run addShadowcheck(CLI::App& app) {
+    auto o = std::make_shared<ShadowCheckOptions>();
+    auto* cmd = app.add_subcommand(
+        "shadowcheck",
+        "Compare the GPU's shadows with Embree's for each shadow-casting light: shadow rays from "
+        "the exact points the GPU shaded. Fails (exit 1) unless every light has 0 wrong pixels "
+        "outside the edge band, at most 0.1 % wrong overall and shadow IoU >= 0.99.");
+    cmd->add_option("scene", o->scene, ".gltf or .glb file")->required()->check(CLI::ExistingFile);
+    cmd->add_option("--light", o->light, "check only the light with this node name");
+    cmd->add_option("--width", o->width, "view width in pixels")->check(CLI::Range(16, 8192));
+    cmd->add_option("--height", o->height, "view height in pixels")->check(CLI::Range(16, 8192));
+    cmd->add_option("--out", o->out, "difference image (PNG; -LIGHT is added with several lights)");
+    cmd->add_option("--band", o->band, "edge band in pixels (default 1)")->check(CLI::Range(0, 64));
+    cmd->add_flag("--json", o->json, "one JSON object on standard output");
+    auto* tuning = "shadow tuning (to explore biases; defaults are the engine's)";
+    cmd->add_option("--normal-offset", o->tuning.normalOffsetTexels, "normal offset in texels")
+        ->group(tuning);
+    cmd->add_option("--depth-bias", o->tuning.depthBiasTexels, "bias towards the light in texels")
+        ->group(tuning);
+    cmd->add_option("--slope-factor", o->tuning.slopeFactor, "polygon offset factor")
+        ->group(tuning);
+    cmd->add_option("--slope-units", o->tuning.slopeUnits, "polygon offset units")->group(tuning);
+    cmd->add_option("--shift", o->shift, "shift the 2D shadow matrices by X Y texels")
+        ->expected(2)
+        ->group(tuning);
+    return [o] { return shadowcheck(*o); };
+}
+
+}  // namespace loom::tools
