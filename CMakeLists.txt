@@ -29,6 +29,7 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 
+add_subdirectory(shadergraph)
 add_subdirectory(engine)
 add_subdirectory(tools)
 

@@ -54,3 +54,4 @@ loom_cli_test(shadowcheck_zero_bias_exits_1 1 "Sun +directional .*FAILED"
                 --normal-offset 0 --depth-bias 0 --slope-factor 0 --slope-units 0)
 loom_cli_test(shadowcheck_unknown_light_exits_1 1 "no shadow-casting light named 'Moon'"
     shadowcheck content/scenes/shadows.gltf --light Moon)
+add_subdirectory(shadergraph)

@@ -1,0 +1,1 @@
+// Replaced by the graph model (issue 4).

@@ -1,0 +1,1 @@
+# Shader graph tests: no GL, no engine.
