@@ -55,3 +55,4 @@ loom_cli_test(shadowcheck_zero_bias_exits_1 1 "Sun +directional .*FAILED"
 loom_cli_test(shadowcheck_unknown_light_exits_1 1 "no shadow-casting light named 'Moon'"
     shadowcheck content/scenes/shadows.gltf --light Moon)
 add_subdirectory(shadergraph)
+target_include_directories(shadow_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)

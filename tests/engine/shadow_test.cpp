@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "render_support.h"
+#include "shadow_maps.h"  // engine/src: the fitting functions
+
+#include <glm/gtc/matrix_transform.hpp>
 
 namespace loom {
 namespace {
@@ -201,6 +204,128 @@ TEST(ShadowSwitches, ReceiveShadowsOffLightsTheReceiver) {
     }
     renderer.render(*s.scene, s.view, target);
     EXPECT_GT(meanLuma(target.readPixels(), region), shadowed + 20.0);
+}
+
+}  // namespace
+}  // namespace loom
+
+namespace loom {
+namespace {
+
+using namespace loom::test;
+
+// [SECTION] ShadowCaster passes move the shadow with the vertices
+const char* kDisplacedEffect = R"(Shader "Test/Displaced" {
+    SubShader {
+        Pass {
+            Tags { "LightMode" = "Base" }
+            GLSLPROGRAM
+            #include "Loom.glsl"
+            #ifdef VERTEX
+            void main() {
+                gl_Position = loom_worldToClip(loom_objectToWorld(loom_Position) + vec3(OFFSET));
+            }
+            #endif
+            #ifdef FRAGMENT
+            out vec4 c;
+            void main() { c = vec4(1.0); }
+            #endif
+            ENDGLSL
+        }
+        Pass {
+            Tags { "LightMode" = "ShadowCaster" }
+            GLSLPROGRAM
+            #include "Loom.glsl"
+            #ifdef VERTEX
+            void main() {
+                gl_Position = loom_worldToClip(loom_objectToWorld(loom_Position) + vec3(OFFSET));
+            }
+            #endif
+            #ifdef FRAGMENT
+            void main() {}
+            #endif
+            ENDGLSL
+        }
+    }
+}
+)";
+
+// Floor pixels (normal up) the GPU shadows, as a mask over the image.
+std::vector<uint8_t> floorShadowMask(const SurfaceBuffer& b) {
+    std::vector<uint8_t> mask(b.positionVisibility.size(), 0);
+    for (size_t i = 0; i < mask.size(); ++i)
+        mask[i] = b.positionVisibility[i].w >= 0.0f && b.positionVisibility[i].w < 0.5f &&
+                  b.normalReached[i].y > 0.99f && b.positionVisibility[i].y < 1e-3f;
+    return mask;
+}
+
+double iou(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
+    long both = 0, either = 0;
+    for (size_t i = 0; i < a.size(); ++i) both += a[i] && b[i], either += a[i] || b[i];
+    return either ? double(both) / double(either) : 1.0;
+}
+
+TEST(ShadowCasters, AShadowCasterPassDisplacesTheShadowLikeTheObject) {
+    GpuContext& context = gpu();
+    (void)context;
+    const float offset = 0.8f;  // along +X, in world units
+    auto dir = scratchDir("displaced");
+    std::string text = kDisplacedEffect;
+    for (size_t at; (at = text.find("OFFSET")) != std::string::npos;)
+        text.replace(at, 6, std::to_string(offset) + ", 0.0, 0.0");
+    writeFile(dir / "displaced.shader", text);
+
+    std::vector<Diagnostic> problems;
+    AssetCache assets;
+    auto scene = loadGltfScene(sourcePath("content/scenes/shadow-sphere-directional.gltf"), assets,
+                               problems);
+    ASSERT_TRUE(scene);
+    NodeId sphere = scene->find("Sphere"), sun = scene->find("Sun");
+    ASSERT_NE(sphere, kNoNode);
+    View view = sceneCameraView(*scene, scene->firstCamera(), 1.0f);
+    Renderer renderer(assets);
+    auto original = floorShadowMask(renderer.renderShadowDebug(*scene, view, sun, 256, 256));
+
+    // The same sphere, really moved.
+    scene->node(sphere).local.translation.x += offset;
+    auto moved = floorShadowMask(renderer.renderShadowDebug(*scene, view, sun, 256, 256));
+    scene->node(sphere).local.translation.x -= offset;
+
+    // The sphere in place, displaced by its material's vertex code (and ShadowCaster pass).
+    auto material = std::make_shared<Material>();
+    material->effect = assets.effect((dir / "displaced.shader").string());
+    ASSERT_TRUE(material->effect->effect);
+    for (MeshRenderer& r : scene->node(sphere).renderers) r.material = material;
+    auto displaced = floorShadowMask(renderer.renderShadowDebug(*scene, view, sun, 256, 256));
+
+    EXPECT_LT(iou(original, moved), 0.7) << "the offset must move the shadow visibly";
+    // The debug render draws the sphere undisplaced, so it hides different floor pixels than
+    // the moved sphere: compare where both see the floor.
+    EXPECT_GT(iou(displaced, moved), 0.9);
+}
+
+// [SECTION] The directional map does not swim
+TEST(ShadowFit, DirectionalMapIsSnappedToTexelsAsTheCameraMoves) {
+    Bounds scene{glm::vec3(-5, 0, -5), glm::vec3(5, 2, 5)};
+    glm::vec3 dir = glm::normalize(glm::vec3(0.3f, -1.0f, 0.2f));
+    const int resolution = 1024;
+    auto texelOfOrigin = [&](float cameraX) {
+        View v;
+        v.position = {cameraX, 3.0f, 6.0f};
+        v.view = glm::lookAt(v.position, glm::vec3(cameraX, 0, 0), glm::vec3(0, 1, 0));
+        v.projection = glm::perspective(0.8f, 1.0f, 0.1f, 40.0f);
+        ShadowProjection p = fitDirectional(dir, v, scene, resolution);
+        glm::vec4 clip = p.viewProj[0] * glm::vec4(0, 0, 0, 1);
+        return glm::vec2(clip) * 0.5f * float(resolution);  // in texels from the centre
+    };
+    glm::vec2 first = texelOfOrigin(0.0f);
+    for (float x = 0.001f; x < 0.05f; x += 0.0037f) {
+        glm::vec2 t = texelOfOrigin(x);
+        // The world moves across the map only by whole texels.
+        glm::vec2 d = t - first;
+        EXPECT_NEAR(d.x, std::round(d.x), 1e-2f) << x;
+        EXPECT_NEAR(d.y, std::round(d.y), 1e-2f) << x;
+    }
 }
 
 }  // namespace
