@@ -1,7 +1,10 @@
+#include <engine/renderer.h>
 #include <engine/variants.h>
+#include <epoxy/gl.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -57,6 +60,65 @@ int benchVariants(const VariantBench& o) {
     return 0;
 }
 
+struct FrameBench {
+    std::string scene;
+    int width = 1280, height = 720;
+    int frames = 30;
+    bool json = false;
+};
+
+// Renders the scene offscreen `frames` times after two warm-up frames (which build the
+// programs), each frame finished on the GPU before the clock stops.
+int benchFrame(const FrameBench& o) {
+    std::string error;
+    auto gpu = GpuContext::createOffscreen(error);
+    if (!gpu) {
+        std::cerr << "loom bench frame: " << error << '\n';
+        return 1;
+    }
+    AssetCache assets;
+    std::vector<Diagnostic> problems;
+    auto scene = loadGltfScene(o.scene, assets, problems);
+    if (printProblems(problems) || !scene) return 1;
+    Renderer renderer(assets);
+    RenderTarget target(o.width, o.height);
+    View view = sceneCameraView(*scene, scene->firstCamera(), float(o.width) / float(o.height));
+    FrameStats stats;
+    std::vector<double> ms;
+    for (int i = 0; i < o.frames + 2; ++i) {
+        auto start = std::chrono::steady_clock::now();
+        stats = renderer.render(*scene, view, target);
+        glFinish();
+        double t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
+                                                              start).count();
+        if (i >= 2) ms.push_back(t);
+    }
+    std::sort(ms.begin(), ms.end());
+    double p50 = ms[ms.size() / 2];
+    int lights = 0;
+    for (const Node& n : scene->nodes) lights += n.light.has_value();
+    if (o.json) {
+        std::cout << nlohmann::json{{"scene", o.scene}, {"width", o.width}, {"height", o.height},
+                                    {"lights", lights}, {"fps", 1000.0 / p50},
+                                    {"frame_ms_p50", p50}, {"frame_ms_min", ms.front()},
+                                    {"frame_ms_max", ms.back()}, {"draw_calls", stats.drawCalls},
+                                    {"base_passes", stats.basePasses},
+                                    {"light_passes", stats.lightPasses},
+                                    {"shadow_maps", stats.shadowMaps},
+                                    {"shadow_caster_draws", stats.shadowCasterDraws},
+                                    {"renderer", gpu->renderer()}}
+                         .dump()
+                  << '\n';
+    } else {
+        std::printf("%s at %dx%d, %d lights: %.1f fps (frame p50 %.1f ms, min %.1f, max %.1f; "
+                    "%d draws: %d base, %d light, %d into %d shadow maps) on %s\n",
+                    o.scene.c_str(), o.width, o.height, lights, 1000.0 / p50, p50, ms.front(),
+                    ms.back(), stats.drawCalls, stats.basePasses, stats.lightPasses,
+                    stats.shadowCasterDraws, stats.shadowMaps, gpu->renderer().c_str());
+    }
+    return 0;
+}
+
 }  // namespace
 
 Run addBench(CLI::App& app) {
@@ -74,8 +136,20 @@ Run addBench(CLI::App& app) {
     variants->add_option("--repeat", v->repeat, "timed runs (median reported)")
         ->check(CLI::Range(1, 100));
     variants->add_option("--threads", v->threads, "worker threads (default: all cores)");
-    return [variants, v] {
+    auto f = std::make_shared<FrameBench>();
+    f->scene = contentPath("scenes/shadows.gltf");
+    auto* frame = cmd->add_subcommand(
+        "frame", "Frame time of a scene rendered offscreen (default: content/scenes/shadows.gltf, "
+                 "three lights with shadows, 1280x720).");
+    frame->add_option("scene", f->scene, ".gltf or .glb file")->check(CLI::ExistingFile);
+    frame->add_option("--width", f->width)->check(CLI::Range(16, 8192));
+    frame->add_option("--height", f->height)->check(CLI::Range(16, 8192));
+    frame->add_option("--frames", f->frames, "timed frames (median reported)")
+        ->check(CLI::Range(1, 10000));
+    frame->add_flag("--json", f->json, "one JSON object on standard output");
+    return [variants, v, frame, f] {
         if (variants->parsed()) return benchVariants(*v);
+        if (frame->parsed()) return benchFrame(*f);
         return 2;
     };
 }
