@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     add(addBench);
     add(addPlay);
     add(addShadowcheck);
+    add(addTextures);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
