@@ -52,6 +52,53 @@ std::shared_ptr<EffectAsset> AssetCache::effect(const std::string& path) {
     return asset;
 }
 
+std::shared_ptr<EffectAsset> AssetCache::generatedEffect(const std::string& key,
+                                                        const std::string& text) {
+    auto& asset = mEffects[key];
+    if (!asset) {
+        asset = std::make_shared<EffectAsset>();
+        asset->path = key;
+    }
+    std::vector<Diagnostic> problems;
+    std::optional<Effect> parsed = parseEffect(text, key, defaultIncludeResolver(), problems);
+    bool ok = parsed && !hasErrors(problems);
+    asset->problems = std::move(problems);
+    if (ok) {
+        asset->effect = std::move(parsed);
+        ++asset->revision;
+    }
+    return asset;
+}
+
+// [SECTION] Effect importers
+namespace {
+std::vector<std::pair<std::string, EffectImporter>>& importers() {
+    static std::vector<std::pair<std::string, EffectImporter>> all;
+    return all;
+}
+}  // namespace
+
+void registerEffectImporter(const std::string& section, EffectImporter importer) {
+    for (auto& [name, existing] : importers())
+        if (name == section) {
+            existing = std::move(importer);
+            return;
+        }
+    importers().emplace_back(section, std::move(importer));
+}
+
+std::vector<std::string> effectImporterSections() {
+    std::vector<std::string> names;
+    for (const auto& [name, importer] : importers()) names.push_back(name);
+    return names;
+}
+
+const EffectImporter* findEffectImporter(const std::string& section) {
+    for (const auto& [name, importer] : importers())
+        if (name == section) return &importer;
+    return nullptr;
+}
+
 std::shared_ptr<EffectAsset> AssetCache::builtinEffect(const std::string& name) {
     return effect(std::string(LOOM_ENGINE_DIR) + "/shaders/" + name + ".shader");
 }

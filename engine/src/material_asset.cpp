@@ -104,6 +104,7 @@ private:
 
     std::optional<Json> parse();
     std::shared_ptr<EffectAsset> resolveEffect(const Json& root);
+    std::shared_ptr<EffectAsset> importEffect(const Json& root);
     void readProperties(const Json& properties, const Effect* effect);
     void readProperty(const std::string& name, const Json& value, const Effect* effect);
     void readNumber(const std::string& name, const Json& value, const Property* declared);
@@ -192,12 +193,7 @@ bool MaterialReader::read() {
 // [SECTION] Effect
 std::shared_ptr<EffectAsset> MaterialReader::resolveEffect(const Json& root) {
     Position at = locate("shader");
-    if (!root.contains("shader")) {
-        // Graph materials are compiled by the shader graph plugin, which fills in the effect.
-        if (!root.contains("graph"))
-            error(DiagnosticCode::MaterialNoShader, {1, 1}, "the material names no \"shader\"");
-        return nullptr;
-    }
+    if (!root.contains("shader")) return importEffect(root);
     if (!root["shader"].is_string()) {
         error(DiagnosticCode::MaterialNoShader, at, "\"shader\" must be a path string");
         return nullptr;
@@ -216,6 +212,28 @@ std::shared_ptr<EffectAsset> MaterialReader::resolveEffect(const Json& root) {
               "shader \"" + name + "\" has errors" + (asset ? firstError(*asset) : ""));
     }
     return asset;
+}
+
+// A material without "shader" (a graph material): the registered importer of one of its
+// sections makes the effect text.
+std::shared_ptr<EffectAsset> MaterialReader::importEffect(const Json& root) {
+    for (const std::string& section : effectImporterSections()) {
+        if (!root.contains(section)) continue;
+        std::vector<Diagnostic> problems;
+        std::optional<std::string> text =
+            (*findEffectImporter(section))(root[section], mPath, problems);
+        for (Diagnostic& d : problems) mProblems.push_back(std::move(d));
+        if (!text) return nullptr;
+        std::shared_ptr<EffectAsset> asset = mAssets.generatedEffect(mPath + "#" + section, *text);
+        for (const Diagnostic& d : asset->problems) mProblems.push_back(d);
+        return asset;
+    }
+    if (root.contains("graph"))
+        error(DiagnosticCode::MaterialNoShader, locate("graph"),
+              "a graph material needs the shader graph plugin to compile it");
+    else
+        error(DiagnosticCode::MaterialNoShader, {1, 1}, "the material names no \"shader\"");
+    return nullptr;
 }
 
 // [SECTION] Properties

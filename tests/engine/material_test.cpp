@@ -608,3 +608,51 @@ TEST(MaterialCorpus, ValidFilesHaveNoProblems) {
     }
     EXPECT_GT(count, 0);
 }
+
+// [SECTION] Effect importers (how graph materials reach the engine)
+TEST(MaterialImporter, ASectionWithAnImporterBecomesTheMaterialsEffect) {
+    static int calls = 0;
+    registerEffectImporter("testgraph", [](const Json& section, const std::string& path,
+                                           std::vector<Diagnostic>& problems) {
+        ++calls;
+        if (!section.contains("color")) {
+            problems.push_back(makeDiagnostic(DiagnosticCode::MaterialBadValue, Severity::Error,
+                                              path, "", 0, 0, "no color"));
+            return std::optional<std::string>();
+        }
+        return std::optional<std::string>(
+            "Shader \"Generated\" { Properties { _Tint (\"Tint\", Color) = (1, 1, 1, 1) }\n"
+            "SubShader { Pass {\nGLSLPROGRAM\n#ifdef VERTEX\nvoid main() { gl_Position = "
+            "vec4(0.0); }\n#endif\n#ifdef FRAGMENT\nout vec4 c;\nvoid main() { c = vec4(" +
+            section["color"].get<std::string>() + "); }\n#endif\nENDGLSL\n} } }\n");
+    });
+    fs::path dir = testDir();
+    std::ofstream(dir / "generated.mat")
+        << R"({"testgraph": {"color": "1.0"}, "properties": {"_Tint": [1, 0, 0, 1]}})";
+    AssetCache assets;
+    auto material = assets.material((dir / "generated.mat").string());
+    ASSERT_TRUE(material->effect);
+    ASSERT_TRUE(material->effect->effect);
+    EXPECT_EQ(material->effect->effect->name, "Generated");
+    EXPECT_NE(material->effect->path.find("generated.mat#testgraph"), std::string::npos);
+    EXPECT_EQ(std::get<glm::vec4>(material->values.at("_Tint")), glm::vec4(1, 0, 0, 1));
+    EXPECT_FALSE(hasErrors(assets.problems()));
+    EXPECT_EQ(calls, 1);
+
+    std::ofstream(dir / "broken.mat") << R"({"testgraph": {}})";
+    AssetCache other;
+    auto broken = other.material((dir / "broken.mat").string());
+    EXPECT_FALSE(broken->effect);
+    EXPECT_TRUE(hasErrors(other.problems()));
+}
+
+TEST(MaterialImporter, AGraphMaterialWithoutThePluginSaysSo) {
+    fs::path dir = testDir();
+    std::ofstream(dir / "graph.mat") << R"({"graph": {"nodes": []}})";
+    AssetCache assets;
+    assets.material((dir / "graph.mat").string());
+    auto problems = assets.problems();
+    ASSERT_FALSE(problems.empty());
+    EXPECT_EQ(problems[0].code, DiagnosticCode::MaterialNoShader);
+    EXPECT_NE(problems[0].message.find("shader graph plugin"), std::string::npos);
+}

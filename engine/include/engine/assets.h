@@ -12,6 +12,9 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +24,17 @@
 #include "engine/material.h"
 
 namespace loom {
+
+// Makes effect-file text from a section of a material document, for materials that name no
+// "shader": the shader graph plugin registers one for "graph" (the engine never knows what
+// a graph is). Returns the text, or nullopt with problems appended.
+using EffectImporter = std::function<std::optional<std::string>(
+    const nlohmann::json& section, const std::string& materialPath,
+    std::vector<Diagnostic>& problems)>;
+void registerEffectImporter(const std::string& section, EffectImporter importer);
+// The section names with an importer, in registration order.
+std::vector<std::string> effectImporterSections();
+const EffectImporter* findEffectImporter(const std::string& section);
 
 class AssetCache {
 public:
@@ -34,6 +48,11 @@ public:
     // Built-in effects in engine/shaders: "Default" (glTF PBR base color + normal map,
     // Lambert + Blinn-Phong), "Error" (magenta, drawn for failed shaders).
     std::shared_ptr<EffectAsset> builtinEffect(const std::string& name);
+
+    // An effect made in memory (by an EffectImporter), under a key such as
+    // "materials/silver.mat#graph". Calling it again with new text updates the same asset:
+    // its revision grows when the text parses, and the last good effect stays otherwise.
+    std::shared_ptr<EffectAsset> generatedEffect(const std::string& key, const std::string& text);
 
     // Reloads changed files when at least `interval` has passed since the last check.
     // Returns the paths reloaded (successfully or not).
