@@ -14,6 +14,7 @@ loom_library(engine
         src/renderer.cpp
         src/shadow_maps.cpp
         src/renderer_shadows.cpp
+        src/editor.cpp
         src/check.cpp
         src/behaviour.cpp
         src/shadow_reference.cpp
@@ -32,5 +33,6 @@ loom_library(engine
         PkgConfig::EGL
         glfw
         embree
+        PkgConfig::IMGUI
 )
 target_compile_definitions(engine PRIVATE LOOM_ENGINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

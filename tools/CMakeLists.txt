@@ -7,6 +7,7 @@ add_executable(loom
     loom_play.cpp
     loom_shadowcheck.cpp
     loom_textures.cpp
+    loom_edit.cpp
 )
 target_link_libraries(loom PRIVATE engine CLI11::CLI11 glfw)
 target_compile_definitions(loom PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -20,6 +20,7 @@ Run addBench(CLI::App& app);
 Run addPlay(CLI::App& app);
 Run addShadowcheck(CLI::App& app);
 Run addTextures(CLI::App& app);
+Run addEdit(CLI::App& app);
 
 // The content folder of the source tree (for default scene and effect paths).
 std::string contentPath(const std::string& relative);

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
         Run run = make(app);
         commands.emplace_back(app.get_subcommands({})[before], std::move(run));
     };
+    add(addEdit);
     add(addRender);
     add(addVariants);
     add(addCheck);

@@ -102,7 +102,8 @@ void RenderTarget::release() {
     if (mFbo) glDeleteFramebuffers(1, &mFbo);
     if (mColor) glDeleteTextures(1, &mColor);
     if (mDepth) glDeleteRenderbuffers(1, &mDepth);
-    mFbo = mColor = mDepth = 0;
+    if (mDisplay) glDeleteTextures(1, &mDisplay);
+    mFbo = mColor = mDepth = mDisplay = 0;
 }
 
 void RenderTarget::resize(int width, int height) {
@@ -117,6 +118,15 @@ void RenderTarget::resize(int width, int height) {
     glCreateFramebuffers(1, &mFbo);
     glNamedFramebufferTexture(mFbo, GL_COLOR_ATTACHMENT0, mColor, 0);
     glNamedFramebufferRenderbuffer(mFbo, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, mDepth);
+}
+
+unsigned RenderTarget::displayTexture() {
+    if (!mColor) return 0;
+    if (!mDisplay) {
+        glGenTextures(1, &mDisplay);
+        glTextureView(mDisplay, GL_TEXTURE_2D, mColor, GL_RGBA8, 0, 1, 0, 1);
+    }
+    return mDisplay;
 }
 
 Image RenderTarget::readPixels() const {

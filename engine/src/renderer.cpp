@@ -394,6 +394,35 @@ static void drawItem(FrameContext& f, const DrawItem& item, const std::vector<Li
     }
 }
 
+void Renderer::drawOutline(const Scene& scene, const View& view, RenderTarget& target,
+                           NodeId node, glm::vec4 color) {
+    Impl& impl = *mImpl;
+    auto outline = impl.assets.builtinEffect("Outline");
+    if (!outline->effect || node >= scene.nodes.size()) return;
+    const GpuProgram* program = impl.program(*outline, 0, 0);
+    if (!program) return;
+    glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer());
+    glViewport(0, 0, target.width(), target.height());
+    glEnable(GL_FRAMEBUFFER_SRGB);
+    applyState(outline->effect->subShaders.front().passes[0].state, LightMode::Always);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    glEnable(GL_POLYGON_OFFSET_LINE);
+    glPolygonOffset(-1.0f, -4.0f);
+    glUseProgram(program->id);
+    FrameContext f{impl, scene, view, target, time, false, false, shadows};
+    glm::mat4 world = scene.worldMatrix(node);
+    for (const MeshRenderer& r : scene.node(node).renderers) {
+        if (!r.mesh) continue;
+        DrawItem item{node, &r, world, r.mesh->bounds.transformed(world), nullptr, nullptr, 0, 0};
+        setObjectUniforms(f, *program, item, view.projection * view.view);
+        setVec4(*program, "_Color", color);
+        drawMesh(impl, *r.mesh);
+    }
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    glDisable(GL_POLYGON_OFFSET_LINE);
+    glBindVertexArray(0);
+}
+
 FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& target) {
     Impl& impl = *mImpl;
     impl.stats = FrameStats{};

@@ -51,12 +51,15 @@ public:
     int height() const { return mHeight; }
     unsigned framebuffer() const { return mFbo; }
     Image readPixels() const;  // rows top to bottom, sRGB-encoded bytes
+    // The color as a plain RGBA8 texture (a view of the sRGB one: sampling it gives the stored
+    // bytes), for showing the image in a UI that draws without sRGB conversion.
+    unsigned displayTexture();
 
 private:
     void release();
     bool mOffscreen = false;
     int mWidth = 0, mHeight = 0;
-    unsigned mFbo = 0, mColor = 0, mDepth = 0;
+    unsigned mFbo = 0, mColor = 0, mDepth = 0, mDisplay = 0;
 };
 
 }  // namespace loom

@@ -84,6 +84,10 @@ public:
     SurfaceBuffer renderShadowDebug(const Scene& scene, const View& view, NodeId light,
                                     int width, int height);
 
+    // Draws `node`'s meshes as an outline (wireframe over what is there), for the editor.
+    void drawOutline(const Scene& scene, const View& view, RenderTarget& target, NodeId node,
+                     glm::vec4 color);
+
     float time = 0.0f;           // seconds, for loom_Time
     ShadowTuning shadows;
     bool scissorLights = true;   // limit light passes to the light's screen rectangle

@@ -1,0 +1,67 @@
+#pragma once
+// The editor: the engine running with an ImGui shell (DESIGN.md §7) — scene view (the real
+// renderer, orbit camera, click to pick, selection outline), hierarchy, inspector, problems
+// and a Play / Stop toolbar — and the plugin API through which the shader graph plugin (or
+// any other) adds panels, inspector sections and asset importers. The engine never calls a
+// plugin by name: plugins register a factory, the editor makes one of each at start-up.
+//
+//     struct Stats : loom::EditorPlugin {
+//         const char* name() const override { return "Stats"; }
+//         void drawPanel(loom::EditorContext& e) override { ImGui::Text("%zu nodes", ...); }
+//     };
+//     loom::registerEditorPlugin([] { return std::make_unique<Stats>(); });
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/assets.h"
+#include "engine/renderer.h"
+#include "engine/scene.h"
+
+namespace loom {
+
+// What plugins see of the running editor.
+struct EditorContext {
+    Scene& scene;
+    AssetCache& assets;
+    Renderer& renderer;
+    NodeId selection = kNoNode;
+    bool playing = false;
+    std::vector<Diagnostic> log;  // problems and messages shown in the Problems panel
+    void message(const std::string& text);
+};
+
+class EditorPlugin {
+public:
+    virtual ~EditorPlugin() = default;
+    virtual const char* name() const = 0;
+    // A panel of its own (an ImGui window body), drawn beside the scene view when wanted.
+    virtual bool hasPanel() const { return false; }
+    virtual void drawPanel(EditorContext&) {}
+    // Extra inspector section for the selected node (after the engine's own sections).
+    virtual void drawInspector(EditorContext&, NodeId) {}
+    // Events.
+    virtual void onSelect(EditorContext&, NodeId) {}
+    virtual void onFrame(EditorContext&, float /*dt*/) {}
+    virtual void onPlay(EditorContext&, bool /*playing*/) {}
+};
+
+using EditorPluginFactory = std::function<std::unique_ptr<EditorPlugin>()>;
+void registerEditorPlugin(EditorPluginFactory factory);
+
+struct EditorOptions {
+    std::string scene;
+    int width = 1600, height = 900;
+    int frames = 0;              // stop after this many frames (0: until closed), for scripts
+    std::string screenshot;      // write the last frame here
+    bool startPlaying = false;
+};
+
+// Opens the editor window; returns the exit status (0, or 1 when the scene cannot load).
+int runEditor(const EditorOptions& options);
+
+// The first node whose triangles the ray hits (world space), kNoNode when none.
+NodeId pickNode(const Scene& scene, glm::vec3 origin, glm::vec3 direction);
+
+}  // namespace loom

@@ -1,0 +1,391 @@
+// The editor shell: a GLFW window with Dear ImGui panels around the real renderer.
+#include "engine/editor.h"
+
+#include <epoxy/gl.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#define GLM_ENABLE_EXPERIMENTAL
+#include <glm/gtx/euler_angles.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include "engine/behaviour.h"
+
+namespace loom {
+
+void EditorContext::message(const std::string& text) {
+    log.push_back(makeDiagnostic(DiagnosticCode::FileNotFound, Severity::Note, "", "", 0, 0, text));
+}
+
+static std::vector<EditorPluginFactory>& pluginFactories() {
+    static std::vector<EditorPluginFactory> factories;
+    return factories;
+}
+void registerEditorPlugin(EditorPluginFactory factory) {
+    pluginFactories().push_back(std::move(factory));
+}
+
+// [SECTION] Orbit camera
+namespace {
+
+struct OrbitCamera {
+    glm::vec3 target{0.0f};
+    float yaw = 0.0f, pitch = -0.4f, distance = 5.0f;
+    float fov = 0.8f;
+
+    glm::vec3 position() const {
+        glm::vec3 back(std::cos(pitch) * std::sin(yaw), -std::sin(pitch),
+                       std::cos(pitch) * std::cos(yaw));
+        return target + back * distance;
+    }
+    View view(float aspect) const {
+        View v;
+        v.position = position();
+        v.view = glm::lookAt(v.position, target, glm::vec3(0, 1, 0));
+        v.projection = glm::perspective(fov, aspect, std::max(0.01f, distance * 0.01f),
+                                        distance * 50.0f + 100.0f);
+        return v;
+    }
+    // Starts where the scene's camera looks, orbiting the point it looks at.
+    void frame(const Scene& scene) {
+        View v = sceneCameraView(scene, scene.firstCamera(), 1.0f);
+        glm::vec3 forward = -glm::vec3(glm::inverse(v.view)[2]);
+        glm::vec3 center(0.0f);
+        int count = 0;
+        for (NodeId id = 0; id < scene.nodes.size(); ++id)
+            for (const MeshRenderer& r : scene.node(id).renderers)
+                if (r.mesh) center += r.mesh->bounds.transformed(scene.worldMatrix(id)).center(), ++count;
+        if (count) center /= float(count);
+        distance = std::max(0.5f, glm::dot(center - v.position, forward));
+        target = v.position + forward * distance;
+        pitch = std::asin(std::clamp(forward.y, -1.0f, 1.0f));
+        yaw = std::atan2(-forward.x, -forward.z);
+    }
+};
+
+// [SECTION] Editor state
+struct EditorState {
+    std::unique_ptr<Scene> scene;
+    AssetCache assets;
+    std::unique_ptr<Renderer> renderer;
+    std::unique_ptr<EditorContext> context;
+    std::vector<std::unique_ptr<EditorPlugin>> plugins;
+    OrbitCamera camera;
+    RenderTarget sceneTarget{16, 16};
+    std::vector<Node> beforePlay;  // restored by Stop
+    std::unique_ptr<BehaviourRunner> behaviours;
+    glm::vec2 viewOrigin{0.0f}, viewSize{0.0f};
+};
+
+void select(EditorState& s, NodeId node) {
+    s.context->selection = node;
+    for (auto& p : s.plugins) p->onSelect(*s.context, node);
+}
+
+void setPlaying(EditorState& s, bool playing) {
+    if (playing == s.context->playing) return;
+    if (playing) {
+        s.beforePlay = s.scene->nodes;
+        std::vector<Diagnostic> problems;
+        s.behaviours = std::make_unique<BehaviourRunner>(*s.scene, problems);
+        s.context->log.insert(s.context->log.end(), problems.begin(), problems.end());
+    } else {
+        // Stop restores every scene object; material asset edits stay (as in Unity).
+        s.behaviours.reset();
+        s.scene->nodes = s.beforePlay;
+    }
+    s.context->playing = playing;
+    for (auto& p : s.plugins) p->onPlay(*s.context, playing);
+}
+
+// [SECTION] Panels
+void drawToolbar(EditorState& s) {
+    if (ImGui::Button(s.context->playing ? "Stop" : "Play")) setPlaying(s, !s.context->playing);
+    ImGui::SameLine();
+    ImGui::TextDisabled("%s", s.scene->path.c_str());
+}
+
+void drawHierarchyNode(EditorState& s, NodeId id) {
+    const Node& node = s.scene->node(id);
+    ImGuiTreeNodeFlags flags = ImGuiTreeNodeFlags_OpenOnArrow | ImGuiTreeNodeFlags_DefaultOpen;
+    if (node.children.empty()) flags |= ImGuiTreeNodeFlags_Leaf;
+    if (s.context->selection == id) flags |= ImGuiTreeNodeFlags_Selected;
+    const char* kind = node.light ? " (light)" : node.camera ? " (camera)" : "";
+    bool open = ImGui::TreeNodeEx(reinterpret_cast<void*>(uintptr_t(id) + 1), flags, "%s%s",
+                                  node.name.c_str(), kind);
+    if (ImGui::IsItemClicked()) select(s, id);
+    if (!open) return;
+    for (NodeId child : node.children) drawHierarchyNode(s, child);
+    ImGui::TreePop();
+}
+
+void drawLightInspector(Light& light) {
+    int type = int(light.type);
+    const char* types[] = {"Directional", "Point", "Spot"};
+    ImGui::Combo("Type", &type, types, 3);
+    light.type = LightType(type);
+    ImGui::ColorEdit3("Color", &light.color.x);
+    ImGui::DragFloat("Intensity", &light.intensity, 0.1f, 0.0f, 1e5f);
+    ImGui::DragFloat("Range (0: infinite)", &light.range, 0.05f, 0.0f, 1e4f);
+    if (light.type == LightType::Spot) {
+        float inner = glm::degrees(light.innerConeAngle), outer = glm::degrees(light.outerConeAngle);
+        ImGui::DragFloat("Inner cone", &inner, 0.2f, 0.0f, outer);
+        ImGui::DragFloat("Outer cone", &outer, 0.2f, inner, 90.0f);
+        light.innerConeAngle = glm::radians(inner);
+        light.outerConeAngle = glm::radians(outer);
+    }
+    ImGui::Checkbox("Cast shadows", &light.castShadows);
+    ImGui::InputInt("Shadow resolution", &light.shadowResolution, 256, 1024);
+    light.shadowResolution = std::clamp(light.shadowResolution, 16, 8192);
+    ImGui::DragFloat("Shadow bias", &light.shadowBias, 0.01f, 0.0f, 20.0f);
+}
+
+void drawInspector(EditorState& s) {
+    NodeId id = s.context->selection;
+    if (id == kNoNode || id >= s.scene->nodes.size()) {
+        ImGui::TextDisabled("Click an object in the scene or the hierarchy.");
+        return;
+    }
+    Node& node = s.scene->node(id);
+    ImGui::Text("%s", node.name.c_str());
+    if (ImGui::CollapsingHeader("Transform", ImGuiTreeNodeFlags_DefaultOpen)) {
+        ImGui::DragFloat3("Position", &node.local.translation.x, 0.01f);
+        glm::vec3 euler = glm::degrees(glm::eulerAngles(node.local.rotation));
+        if (ImGui::DragFloat3("Rotation", &euler.x, 0.5f))
+            node.local.rotation = glm::quat(glm::radians(euler));
+        ImGui::DragFloat3("Scale", &node.local.scale.x, 0.01f);
+    }
+    for (size_t i = 0; i < node.renderers.size(); ++i) {
+        MeshRenderer& r = node.renderers[i];
+        ImGui::PushID(int(i));
+        if (ImGui::CollapsingHeader("Renderer", ImGuiTreeNodeFlags_DefaultOpen)) {
+            std::string material = r.material ? (r.material->path.empty() ? r.material->name
+                                                                           : r.material->path)
+                                              : "(none)";
+            ImGui::TextWrapped("Material: %s", material.c_str());
+            if (r.material && r.material->effect && r.material->effect->effect)
+                ImGui::TextDisabled("Effect: %s", r.material->effect->effect->name.c_str());
+            ImGui::Checkbox("Cast shadows", &r.castShadows);
+            ImGui::Checkbox("Receive shadows", &r.receiveShadows);
+        }
+        ImGui::PopID();
+    }
+    if (node.light && ImGui::CollapsingHeader("Light", ImGuiTreeNodeFlags_DefaultOpen))
+        drawLightInspector(*node.light);
+    for (auto& p : s.plugins) p->drawInspector(*s.context, id);
+}
+
+void drawProblems(EditorState& s) {
+    auto show = [](const Diagnostic& d) {
+        ImVec4 color = d.severity == Severity::Error     ? ImVec4(1.0f, 0.45f, 0.4f, 1.0f)
+                       : d.severity == Severity::Warning ? ImVec4(1.0f, 0.8f, 0.3f, 1.0f)
+                                                         : ImVec4(0.8f, 0.8f, 0.8f, 1.0f);
+        ImGui::TextColored(color, "%s", d.format().c_str());
+    };
+    for (const Diagnostic& d : s.assets.problems()) show(d);
+    for (const Diagnostic& d : s.renderer->problems()) show(d);
+    for (const Diagnostic& d : s.context->log) show(d);
+}
+
+// Orbit with the right mouse button, pan with the middle, zoom with the wheel; a left click
+// picks the object under the cursor.
+void handleSceneInput(EditorState& s) {
+    ImGuiIO& io = ImGui::GetIO();
+    if (!ImGui::IsItemHovered()) return;
+    OrbitCamera& c = s.camera;
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Right)) {
+        c.yaw -= io.MouseDelta.x * 0.01f;
+        c.pitch = std::clamp(c.pitch - io.MouseDelta.y * 0.01f, -1.5f, 1.5f);
+    }
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Middle)) {
+        View v = c.view(1.0f);
+        glm::mat4 toWorld = glm::inverse(v.view);
+        float scale = c.distance * 0.0015f;
+        c.target += (-glm::vec3(toWorld[0]) * io.MouseDelta.x + glm::vec3(toWorld[1]) * io.MouseDelta.y) * scale;
+    }
+    if (io.MouseWheel != 0.0f) c.distance = std::max(0.05f, c.distance * std::pow(0.9f, io.MouseWheel));
+    bool click = ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
+                 io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < 16.0f;
+    if (click) {
+        glm::vec2 local = (glm::vec2(io.MousePos.x, io.MousePos.y) - s.viewOrigin) / s.viewSize;
+        glm::vec2 ndc(local.x * 2.0f - 1.0f, 1.0f - local.y * 2.0f);
+        View v = c.view(s.viewSize.x / s.viewSize.y);
+        glm::mat4 inverse = glm::inverse(v.projection * v.view);
+        glm::vec4 a = inverse * glm::vec4(ndc, -1.0f, 1.0f), b = inverse * glm::vec4(ndc, 1.0f, 1.0f);
+        glm::vec3 from = glm::vec3(a) / a.w, to = glm::vec3(b) / b.w;
+        select(s, pickNode(*s.scene, from, glm::normalize(to - from)));
+    }
+}
+
+void drawSceneView(EditorState& s) {
+    ImVec2 size = ImGui::GetContentRegionAvail();
+    int w = std::max(16, int(size.x)), h = std::max(16, int(size.y));
+    if (w != s.sceneTarget.width() || h != s.sceneTarget.height()) s.sceneTarget.resize(w, h);
+    View view = s.camera.view(float(w) / float(h));
+    s.renderer->render(*s.scene, view, s.sceneTarget);
+    if (s.context->selection != kNoNode && s.context->selection < s.scene->nodes.size())
+        s.renderer->drawOutline(*s.scene, view, s.sceneTarget, s.context->selection,
+                                glm::vec4(1.0f, 0.55f, 0.1f, 1.0f));
+    glDisable(GL_FRAMEBUFFER_SRGB);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    ImVec2 origin = ImGui::GetCursorScreenPos();
+    s.viewOrigin = {origin.x, origin.y};
+    s.viewSize = {float(w), float(h)};
+    ImGui::Image(reinterpret_cast<ImTextureID>(uintptr_t(s.sceneTarget.displayTexture())),
+                 ImVec2(float(w), float(h)), ImVec2(0, 1), ImVec2(1, 0));
+    handleSceneInput(s);
+}
+
+// Fixed layout: toolbar on top, hierarchy left, inspector right, problems below, the scene
+// view in the middle — split with the first plugin panel when a plugin has one.
+void drawLayout(EditorState& s, int width, int height) {
+    const float toolbar = 36, left = 240, right = 320, bottom = 150;
+    auto place = [](float x, float y, float w, float h) {
+        ImGui::SetNextWindowPos(ImVec2(x, y));
+        ImGui::SetNextWindowSize(ImVec2(std::max(w, 32.0f), std::max(h, 32.0f)));
+    };
+    const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                   ImGuiWindowFlags_NoCollapse;
+    float W = float(width), H = float(height);
+    place(0, 0, W, toolbar);
+    ImGui::Begin("Toolbar", nullptr, fixed | ImGuiWindowFlags_NoTitleBar);
+    drawToolbar(s);
+    ImGui::End();
+    place(0, toolbar, left, H - toolbar);
+    ImGui::Begin("Hierarchy", nullptr, fixed);
+    for (NodeId root : s.scene->roots) drawHierarchyNode(s, root);
+    ImGui::End();
+    place(W - right, toolbar, right, H - toolbar);
+    ImGui::Begin("Inspector", nullptr, fixed);
+    drawInspector(s);
+    ImGui::End();
+    float centerW = W - left - right, centerH = H - toolbar - bottom;
+    EditorPlugin* panel = nullptr;
+    for (auto& p : s.plugins)
+        if (p->hasPanel()) panel = panel ? panel : p.get();
+    float sceneW = panel ? std::floor(centerW * 0.5f) : centerW;
+    place(left, toolbar, sceneW, centerH);
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+    ImGui::Begin("Scene", nullptr, fixed | ImGuiWindowFlags_NoScrollbar);
+    drawSceneView(s);
+    ImGui::End();
+    ImGui::PopStyleVar();
+    if (panel) {
+        place(left + sceneW, toolbar, centerW - sceneW, centerH);
+        ImGui::Begin(panel->name(), nullptr, fixed);
+        panel->drawPanel(*s.context);
+        ImGui::End();
+    }
+    place(left, toolbar + centerH, centerW, bottom);
+    ImGui::Begin("Problems", nullptr, fixed);
+    drawProblems(s);
+    ImGui::End();
+}
+
+}  // namespace
+
+// [SECTION] Main loop
+int runEditor(const EditorOptions& o) {
+    std::string error;
+    auto gpu = GpuContext::createWindow(o.width, o.height, "Loom editor - " + o.scene, error);
+    if (!gpu) {
+        std::cerr << "loom edit: " << error << '\n';
+        return 1;
+    }
+    EditorState s;
+    std::vector<Diagnostic> problems;
+    s.scene = loadGltfScene(o.scene, s.assets, problems);
+    for (const Diagnostic& d : problems) std::cerr << d.format() << '\n';
+    if (!s.scene) return 1;
+    s.renderer = std::make_unique<Renderer>(s.assets);
+    s.context = std::make_unique<EditorContext>(EditorContext{*s.scene, s.assets, *s.renderer});
+    s.context->log = problems;
+    for (auto& make : pluginFactories()) s.plugins.push_back(make());
+    s.camera.frame(*s.scene);
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForOpenGL(gpu->window(), true);
+    ImGui_ImplOpenGL3_Init("#version 450");
+    if (o.startPlaying) setPlaying(s, true);
+
+    auto last = std::chrono::steady_clock::now();
+    for (int frame = 0; !glfwWindowShouldClose(gpu->window()); ++frame) {
+        glfwPollEvents();
+        auto now = std::chrono::steady_clock::now();
+        float dt = std::chrono::duration<float>(now - last).count();
+        last = now;
+        if (s.behaviours) s.behaviours->update(dt);
+        for (auto& p : s.plugins) p->onFrame(*s.context, dt);
+        if (s.behaviours) s.renderer->time = s.behaviours->time();
+        int w = 0, h = 0;
+        gpu->framebufferSize(w, h);
+        ImGui_ImplOpenGL3_NewFrame();
+        ImGui_ImplGlfw_NewFrame();
+        ImGui::NewFrame();
+        drawLayout(s, w, h);
+        ImGui::Render();
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        glDisable(GL_FRAMEBUFFER_SRGB);
+        glViewport(0, 0, w, h);
+        glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        bool lastFrame = o.frames > 0 && frame + 1 >= o.frames;
+        if (lastFrame && !o.screenshot.empty()) {
+            RenderTarget window;
+            window.resize(w, h);
+            writePng(o.screenshot, window.readPixels());
+        }
+        gpu->swapBuffers();
+        if (lastFrame) break;
+    }
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    return 0;
+}
+
+// [SECTION] Picking
+// Moller-Trumbore against every triangle of every renderer: scenes an editor opens are small.
+NodeId pickNode(const Scene& scene, glm::vec3 origin, glm::vec3 direction) {
+    NodeId best = kNoNode;
+    float nearest = 1e30f;
+    for (NodeId id = 0; id < scene.nodes.size(); ++id) {
+        glm::mat4 world = scene.worldMatrix(id);
+        for (const MeshRenderer& r : scene.node(id).renderers) {
+            if (!r.mesh) continue;
+            const auto& v = r.mesh->vertices;
+            const auto& idx = r.mesh->indices;
+            for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+                if (idx[t] >= v.size() || idx[t + 1] >= v.size() || idx[t + 2] >= v.size()) continue;
+                glm::vec3 a = glm::vec3(world * glm::vec4(v[idx[t]].position, 1.0f));
+                glm::vec3 e1 = glm::vec3(world * glm::vec4(v[idx[t + 1]].position, 1.0f)) - a;
+                glm::vec3 e2 = glm::vec3(world * glm::vec4(v[idx[t + 2]].position, 1.0f)) - a;
+                glm::vec3 p = glm::cross(direction, e2);
+                float det = glm::dot(e1, p);
+                if (std::abs(det) < 1e-12f) continue;
+                glm::vec3 s = origin - a;
+                float u = glm::dot(s, p) / det;
+                if (u < 0.0f || u > 1.0f) continue;
+                glm::vec3 q = glm::cross(s, e1);
+                float w = glm::dot(direction, q) / det;
+                if (w < 0.0f || u + w > 1.0f) continue;
+                float distance = glm::dot(e2, q) / det;
+                if (distance > 0.0f && distance < nearest) nearest = distance, best = id;
+            }
+        }
+    }
+    return best;
+}
+
+}  // namespace loom

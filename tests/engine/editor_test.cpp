@@ -1,0 +1,65 @@
+// The editor shell: picking, and the real window under Xvfb with a plugin attached.
+#include <engine/editor.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "render_support.h"
+
+namespace loom {
+namespace {
+
+using namespace loom::test;
+
+TEST(Picking, TheNearestObjectUnderTheRayIsPicked) {
+    AssetCache assets;
+    std::vector<Diagnostic> problems;
+    auto scene = loadGltfScene(sourcePath("content/scenes/shadows.gltf"), assets, problems);
+    ASSERT_TRUE(scene);
+    NodeId sphere = scene->find("Sphere"), floor = scene->find("Floor");
+    glm::vec3 center = glm::vec3(scene->worldMatrix(sphere)[3]);
+    // Straight down through the sphere: the sphere is above the floor, so it wins.
+    EXPECT_EQ(pickNode(*scene, center + glm::vec3(0, 5, 0), {0, -1, 0}), sphere);
+    // Down beside it: the floor.
+    EXPECT_EQ(pickNode(*scene, center + glm::vec3(3, 5, 0), {0, -1, 0}), floor);
+    // Up into the sky: nothing.
+    EXPECT_EQ(pickNode(*scene, center + glm::vec3(0, 5, 0), {0, 1, 0}), kNoNode);
+}
+
+struct CountingPlugin : EditorPlugin {
+    static inline int frames = 0, panels = 0;
+    const char* name() const override { return "Counting"; }
+    bool hasPanel() const override { return true; }
+    void drawPanel(EditorContext& e) override {
+        ++panels;
+        EXPECT_GT(e.scene.nodes.size(), 0u);
+    }
+    void onFrame(EditorContext&, float) override { ++frames; }
+};
+
+TEST(EditorWindow, OpensTheSceneWithPanelsAndPlugins) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    registerEditorPlugin([] { return std::make_unique<CountingPlugin>(); });
+    auto shot = scratchDir("editor") / "editor.png";
+    EditorOptions o;
+    o.scene = sourcePath("content/scenes/shadows.gltf");
+    o.width = 1280;
+    o.height = 720;
+    o.frames = 3;
+    o.screenshot = shot.string();
+    ASSERT_EQ(runEditor(o), 0);
+    EXPECT_EQ(CountingPlugin::frames, 3);
+    EXPECT_EQ(CountingPlugin::panels, 3);
+    std::vector<Diagnostic> problems;
+    auto image = loadImage(shot.string(), problems);
+    ASSERT_TRUE(image);
+    // The scene view (left half of the centre, since the plugin takes the right half) shows
+    // the lit floor; the hierarchy on the left is UI-dark.
+    glm::u8vec4 scene = pixel(*image, 240 + 180, 500);
+    EXPECT_GT(int(scene.r) + scene.g + scene.b, 300);
+    glm::u8vec4 hierarchy = pixel(*image, 120, 600);
+    EXPECT_LT(int(hierarchy.r) + hierarchy.g + hierarchy.b, 120);
+}
+
+}  // namespace
+}  // namespace loom

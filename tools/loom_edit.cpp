@@ -1,0 +1,23 @@
+#include <engine/editor.h>
+
+#include "commands.h"
+
+namespace loom::tools {
+
+Run addEdit(CLI::App& app) {
+    auto o = std::make_shared<EditorOptions>();
+    o->scene = contentPath("scenes/shadows.gltf");
+    auto* cmd = app.add_subcommand(
+        "edit", "Open the editor on a scene: scene view (right-drag orbits, middle-drag pans, "
+                "wheel zooms, click selects), hierarchy, inspector, problems, Play / Stop.");
+    cmd->add_option("scene", o->scene, ".gltf or .glb file (default: the demo scene)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--width", o->width, "window width")->check(CLI::Range(320, 8192));
+    cmd->add_option("--height", o->height, "window height")->check(CLI::Range(240, 8192));
+    cmd->add_option("--frames", o->frames, "stop after N frames (for scripts)");
+    cmd->add_option("--screenshot", o->screenshot, "write the last frame to this PNG");
+    cmd->add_flag("--play", o->startPlaying, "start in play mode");
+    return [o] { return runEditor(*o); };
+}
+
+}  // namespace loom::tools
