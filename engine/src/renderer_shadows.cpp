@@ -35,12 +35,10 @@ static void drawCaster(FrameContext& f, const DrawItem& item, const LightInfo& l
     VariantKey key = state.passes[*pass].select({&material.keywords, &globalKeywords(), &engine});
     const GpuProgram* program = impl.program(*asset, *pass, key);
     if (!program) return;
+    // Culling: the caster pass's own, else what the material's first pass draws with.
     const Pass& casterPass = asset->effect->subShaders.front().passes[*pass];
-    CullMode cull = casterPass.state.cull.value_or(item.effect->subShaders.front().passes.empty()
-                                                       ? CullMode::Back
-                                                       : item.effect->subShaders.front()
-                                                             .passes.front()
-                                                             .state.cull.value_or(CullMode::Back));
+    const Pass& firstPass = item.effect->subShaders.front().passes.front();
+    CullMode cull = casterPass.state.cull.value_or(firstPass.state.cull.value_or(CullMode::Back));
     if (cull == CullMode::Off) {
         glDisable(GL_CULL_FACE);
     } else {

@@ -1,6 +1,8 @@
 // Images, cube maps and built-in textures (engine/src/image.cpp) and `.mat` material assets
 // (engine/src/material_asset.cpp).
 #include <gtest/gtest.h>
+
+#include "test_files.h"
 #include <unistd.h>
 
 #include <OpenImageIO/imageio.h>
@@ -27,22 +29,7 @@ using namespace loom;
 namespace {
 
 // [SECTION] Helpers
-// Files the tests write go under one folder per process, removed when the process ends.
-struct TempRoot {
-    fs::path path = fs::temp_directory_path() / ("loom_material_test_" + std::to_string(getpid()));
-    ~TempRoot() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-};
-
-fs::path testDir() {
-    static TempRoot root;
-    auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    fs::path dir = root.path / (std::string(info->test_suite_name()) + "." + info->name());
-    fs::create_directories(dir);
-    return dir;
-}
+using loom::test::testDir;
 
 std::set<std::string> codes(const std::vector<Diagnostic>& problems) {
     std::set<std::string> out;

@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "test_files.h"
+
 namespace loom::test {
 
 inline std::string sourcePath(const std::string& relative) {
@@ -102,9 +104,9 @@ inline void writeFile(const std::filesystem::path& path, const std::string& text
     std::ofstream(path, std::ios::binary) << text;
 }
 
-// A fresh folder per test under the system's temp folder.
+// A fresh folder `name` in this test's folder.
 inline std::filesystem::path scratchDir(const std::string& name) {
-    auto dir = std::filesystem::temp_directory_path() / ("loom_test_" + name);
+    auto dir = testDir() / name;
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;

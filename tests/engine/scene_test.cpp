@@ -1,5 +1,7 @@
 // Meshes, cameras, the scene graph and the glTF loader (engine/src/mesh.cpp, gltf_loader.cpp).
 #include <gtest/gtest.h>
+
+#include "test_files.h"
 #include <unistd.h>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -23,22 +25,7 @@ using namespace loom;
 namespace {
 
 // [SECTION] Helpers
-// Files the tests write go under one folder per process, removed when the process ends.
-struct TempRoot {
-    fs::path path = fs::temp_directory_path() / ("loom_scene_test_" + std::to_string(getpid()));
-    ~TempRoot() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-};
-
-fs::path testDir() {
-    static TempRoot root;
-    auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    fs::path dir = root.path / (std::string(info->test_suite_name()) + "." + info->name());
-    fs::create_directories(dir);
-    return dir;
-}
+using loom::test::testDir;
 
 std::string base64(const std::vector<uint8_t>& bytes) {
     static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
