@@ -6,6 +6,7 @@ loom_library(engine
         src/mesh.cpp
         src/material_asset.cpp
         src/gltf_loader.cpp
+        src/gltf_writer.cpp
         src/assets.cpp
         src/keywords.cpp
         src/variant_compiler.cpp

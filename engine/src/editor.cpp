@@ -106,8 +106,23 @@ void setPlaying(EditorState& s, bool playing) {
 }
 
 // [SECTION] Panels
+// Saves the scene over the file it came from (not while playing: Play changes are temporary).
+void saveScene(EditorState& s) {
+    if (s.context->playing) {
+        s.context->message("stop playing to save the scene");
+        return;
+    }
+    std::vector<Diagnostic> problems;
+    if (saveGltfScene(*s.scene, s.scene->path, problems))
+        s.context->message("saved " + s.scene->path);
+    s.context->log.insert(s.context->log.end(), problems.begin(), problems.end());
+}
+
 void drawToolbar(EditorState& s) {
     if (ImGui::Button(s.context->playing ? "Stop" : "Play")) setPlaying(s, !s.context->playing);
+    ImGui::SameLine();
+    bool ctrlS = ImGui::GetIO().KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S);
+    if (ImGui::Button("Save") || ctrlS) saveScene(s);
     ImGui::SameLine();
     ImGui::TextDisabled("%s", s.scene->path.c_str());
 }

@@ -37,6 +37,7 @@ std::unique_ptr<GpuContext> GpuContext::createOffscreen(std::string& error) {
         eglTerminate(display);
         return nullptr;
     }
+    glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);  // filter across cube faces: no seams
     std::unique_ptr<GpuContext> gpu(new GpuContext());
     gpu->mEglDisplay = display;
     gpu->mEglContext = context;
@@ -63,6 +64,7 @@ std::unique_ptr<GpuContext> GpuContext::createWindow(int width, int height,
     }
     glfwMakeContextCurrent(window);
     glfwSwapInterval(0);
+    glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
     std::unique_ptr<GpuContext> gpu(new GpuContext());
     gpu->mWindow = window;
     return gpu;

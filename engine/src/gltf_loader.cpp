@@ -389,7 +389,7 @@ const std::vector<MeshRenderer>& GltfReader::renderersFor(int meshIndex) {
         std::shared_ptr<Mesh> mesh = buildPrimitive(gltf.primitives[p], what);
         if (!mesh) continue;
         mesh->name = gltf.primitives.size() > 1 ? name + "/" + std::to_string(p) : name;
-        renderers.push_back({mesh, materialFor(gltf.primitives[p].material)});
+        renderers.push_back({mesh, materialFor(gltf.primitives[p].material), true, true, int(p)});
     }
     return renderers;
 }
@@ -631,6 +631,7 @@ Node GltfReader::readNode(int index) {
     const tinygltf::Node& gltf = mModel.nodes[size_t(index)];
     Node node;
     node.name = gltf.name.empty() ? "Node " + std::to_string(index) : gltf.name;
+    node.sourceIndex = index;
     node.local = localTransform(gltf, index);
     if (gltf.mesh >= 0 && size_t(gltf.mesh) < mModel.meshes.size())
         node.renderers = renderersFor(gltf.mesh);

@@ -899,3 +899,70 @@ TEST(ContentTest, LightsSceneHasOneLightOfEachTypeOverAFloor) {
         materials.insert(scene->node(scene->find(name)).renderers.at(0).material);
     EXPECT_EQ(materials.size(), 3u);
 }
+
+// [SECTION] Saving
+TEST(SceneSave, AnEditedSceneSavesAndOpensAgainIdentically) {
+    AssetCache assets;
+    std::vector<Diagnostic> problems;
+    std::string source = std::string(LOOM_SOURCE_DIR) + "/content/scenes/shadows.gltf";
+    auto scene = loadGltfScene(source, assets, problems);
+    ASSERT_TRUE(scene);
+    NodeId sphere = scene->find("Sphere"), spot = scene->find("Spot");
+    scene->node(sphere).local.translation += glm::vec3(0.5f, 0.25f, -1.0f);
+    scene->node(sphere).local.rotation = glm::angleAxis(0.3f, glm::vec3(0, 1, 0));
+    scene->node(sphere).renderers[0].castShadows = false;
+    scene->node(sphere).renderers[0].material =
+        assets.material(std::string(LOOM_TEST_DIR) + "/corpus/materials/valid/glossy.mat");
+    Light& light = *scene->node(spot).light;
+    light.intensity = 12.5f;
+    light.outerConeAngle = 0.7f;
+    light.castShadows = false;
+    light.shadowResolution = 512;
+    scene->ambient = {0.1f, 0.2f, 0.3f};
+
+    fs::path saved = testDir() / "elsewhere" / "saved.gltf";  // another folder: URIs rebase
+    fs::create_directories(saved.parent_path());
+    ASSERT_TRUE(saveGltfScene(*scene, saved.string(), problems));
+    EXPECT_FALSE(fs::exists(saved.string() + ".saving"));
+
+    AssetCache again;
+    std::vector<Diagnostic> reloadProblems;
+    auto reloaded = loadGltfScene(saved.string(), again, reloadProblems);
+    ASSERT_TRUE(reloaded);
+    EXPECT_FALSE(hasErrors(reloadProblems)) << reloadProblems.front().format();
+    ASSERT_EQ(reloaded->nodes.size(), scene->nodes.size());
+    for (NodeId id = 0; id < scene->nodes.size(); ++id) {
+        const Node& a = scene->node(id);
+        const Node& b = reloaded->node(id);
+        EXPECT_EQ(a.name, b.name);
+        EXPECT_LT(glm::length(a.local.translation - b.local.translation), 1e-6f) << a.name;
+        EXPECT_LT(std::abs(std::abs(glm::dot(a.local.rotation, b.local.rotation)) - 1.0f), 1e-6f);
+        ASSERT_EQ(a.renderers.size(), b.renderers.size());
+        for (size_t r = 0; r < a.renderers.size(); ++r) {
+            EXPECT_EQ(a.renderers[r].castShadows, b.renderers[r].castShadows);
+            EXPECT_EQ(a.renderers[r].mesh->vertices.size(), b.renderers[r].mesh->vertices.size());
+            EXPECT_EQ(fs::path(a.renderers[r].material->path).filename(),
+                      fs::path(b.renderers[r].material->path).filename());
+        }
+        EXPECT_EQ(a.light.has_value(), b.light.has_value());
+        if (a.light) {
+            EXPECT_EQ(a.light->type, b.light->type);
+            EXPECT_FLOAT_EQ(a.light->intensity, b.light->intensity);
+            EXPECT_FLOAT_EQ(a.light->outerConeAngle, b.light->outerConeAngle);
+            EXPECT_EQ(a.light->castShadows, b.light->castShadows);
+            EXPECT_EQ(a.light->shadowResolution, b.light->shadowResolution);
+        }
+    }
+    EXPECT_EQ(reloaded->ambient, scene->ambient);
+    EXPECT_NE(reloaded->node(sphere).renderers[0].material->path.find("glossy.mat"),
+              std::string::npos);
+}
+
+TEST(SceneSave, AGlbSourceIsRefusedWithAMessage) {
+    Scene scene;
+    scene.path = "model.glb";
+    std::vector<Diagnostic> problems;
+    EXPECT_FALSE(saveGltfScene(scene, (testDir() / "out.gltf").string(), problems));
+    ASSERT_EQ(problems.size(), 1u);
+    EXPECT_EQ(problems[0].code, DiagnosticCode::GltfUnsupported);
+}

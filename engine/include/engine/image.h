@@ -2,7 +2,7 @@
 // CPU-side images and textures, loaded with OpenImageIO. GPU upload is the renderer's job.
 //
 //     std::vector<loom::Diagnostic> problems;
-//     auto tex = loom::loadTexture("content/textures/brick.png", loom::ColorSpace::Srgb, problems);
+//     auto tex = loom::loadTexture("content/textures/brick-color.png", loom::ColorSpace::Srgb, problems);
 #include <cstdint>
 #include <memory>
 #include <optional>

@@ -90,6 +90,7 @@ struct MeshRenderer {
     std::shared_ptr<Material> material;
     bool castShadows = true;
     bool receiveShadows = true;
+    int sourcePrimitive = -1;  // the glTF primitive it was loaded from (for saving)
 };
 
 // A behaviour named in a node's `extras.behaviours`: {"type": "...", ...parameters}.
@@ -111,6 +112,7 @@ struct Transform {
 
 struct Node {
     std::string name;
+    int sourceIndex = -1;  // the glTF node it was loaded from (for saving); -1: made in code
     Transform local;
     NodeId parent = kNoNode;
     std::vector<NodeId> children;
@@ -139,5 +141,12 @@ public:
 // could be read. Meshes without normals get smooth normals, without tangents generated ones.
 std::unique_ptr<Scene> loadGltfScene(const std::string& path, AssetCache& assets,
                                      std::vector<Diagnostic>& problems);
+
+// Writes the scene back as glTF (`.gltf` with its buffers referenced, not copied): the
+// file it was loaded from, with every loaded node's name, transform, light and shadow flags,
+// and the `.mat` assignment of its primitives, as they are now. Atomic: written beside,
+// then renamed, so a crash leaves the old or the new file. Nodes made in code are not
+// written. Returns false (with problems) when it cannot.
+bool saveGltfScene(const Scene& scene, const std::string& path, std::vector<Diagnostic>& problems);
 
 }  // namespace loom
