@@ -97,7 +97,8 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(GoldenCase{"lights.gltf", "lights.png", 320, 180, {}},
                     GoldenCase{"lights.gltf", "lights-square.png", 256, 256, {}},
                     GoldenCase{"shadows.gltf", "shadows.png", 320, 180, {}},
-                    GoldenCase{"shadows.gltf", "shadows-off.png", 320, 180, {{"SHADOW", false}}}),
+                    GoldenCase{"shadows.gltf", "shadows-off.png", 320, 180, {{"SHADOW", false}}},
+                    GoldenCase{"effects.gltf", "effects.png", 320, 180, {}}),
     caseName);
 
 }  // namespace

@@ -398,7 +398,31 @@ def shadows_scene():
     return b
 
 
-SCENE_BUILDERS = {"lights": lights_scene, "shadows": shadows_scene}
+def effects_scene():
+    """The hand-written effect files on spheres: content/shaders/glossy.shader with the brick
+    texture (gloss in its alpha, thesis fig. 8.1 / appendix B.1) and the table 9.1 Ward
+    shader, beside a default-material sphere, over a floor, lit by a point and a sun."""
+    b = GltfBuilder()
+    floor = b.add_material("Floor", (0.5, 0.5, 0.5, 1.0), roughness=0.9)
+    glossy = b.add_material("Glossy", (1.0, 1.0, 1.0, 1.0),
+                            extras={"material": "../materials/glossy-brick.mat"})
+    ward = b.add_material("Ward", (1.0, 1.0, 1.0, 1.0),
+                          extras={"material": "../materials/ward-table91.mat"})
+    default = b.add_material("Default", (0.8, 0.3, 0.2, 1.0), roughness=0.35)
+    b.add_node("Floor", mesh=b.add_mesh("Floor", plane(10.0, 8), floor))
+    for name, material, x in (("Glossy", glossy, -1.4), ("Ward", ward, 0.0),
+                              ("Default", default, 1.4)):
+        b.add_node(name, translation=[x, 0.6, 0.0],
+                   mesh=b.add_mesh(name, uv_sphere(0.6, 48, 24), material))
+    add_light_at(b, "point", [-1.5, 2.6, 2.0], [0.0, 0.6, 0.0], intensity=30.0)
+    sun = offset([0.0, 0.0, 0.0], from_direction(math.radians(-40), math.radians(50)), 6.0)
+    add_light_at(b, "directional", sun, [0.0, 0.0, 0.0], color=(1.0, 0.9, 0.8), intensity=1.2)
+    add_main_camera(b, [0.0, 1.9, 4.2], [0.0, 0.5, 0.0], aspect_ratio=round(16.0 / 9.0, 6))
+    b.set_ambient((0.04, 0.04, 0.05))
+    return b
+
+
+SCENE_BUILDERS = {"lights": lights_scene, "shadows": shadows_scene, "effects": effects_scene}
 for _setup in SHADOW_SETUPS:
     for _kind in ("directional", "spot", "point"):
         SCENE_BUILDERS["shadow-%s-%s" % (_setup, _kind)] = (
