@@ -81,4 +81,21 @@ void BehaviourRunner::update(float dt) {
     for (auto& [node, behaviour] : mBehaviours) behaviour->update(mScene, node, dt);
 }
 
+// [SECTION] Play mode
+void PlayMode::play(std::vector<Diagnostic>& problems) {
+    if (mRunner) return;
+    mBefore = mScene.nodes;
+    mRunner = std::make_unique<BehaviourRunner>(mScene, problems);
+}
+
+void PlayMode::stop() {
+    if (!mRunner) return;
+    mRunner.reset();
+    mScene.nodes = mBefore;
+}
+
+void PlayMode::update(float dt) {
+    if (mRunner) mRunner->update(dt);
+}
+
 }  // namespace loom

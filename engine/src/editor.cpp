@@ -79,8 +79,7 @@ struct EditorState {
     std::vector<std::unique_ptr<EditorPlugin>> plugins;
     OrbitCamera camera;
     RenderTarget sceneTarget{16, 16};
-    std::vector<Node> beforePlay;  // restored by Stop
-    std::unique_ptr<BehaviourRunner> behaviours;
+    std::unique_ptr<PlayMode> play;
     glm::vec2 viewOrigin{0.0f}, viewSize{0.0f};
 };
 
@@ -92,14 +91,11 @@ void select(EditorState& s, NodeId node) {
 void setPlaying(EditorState& s, bool playing) {
     if (playing == s.context->playing) return;
     if (playing) {
-        s.beforePlay = s.scene->nodes;
         std::vector<Diagnostic> problems;
-        s.behaviours = std::make_unique<BehaviourRunner>(*s.scene, problems);
+        s.play->play(problems);
         s.context->log.insert(s.context->log.end(), problems.begin(), problems.end());
     } else {
-        // Stop restores every scene object; material asset edits stay (as in Unity).
-        s.behaviours.reset();
-        s.scene->nodes = s.beforePlay;
+        s.play->stop();  // every scene object as before Play; material asset edits stay
     }
     s.context->playing = playing;
     for (auto& p : s.plugins) p->onPlay(*s.context, playing);
@@ -320,6 +316,7 @@ int runEditor(const EditorOptions& o) {
     for (const Diagnostic& d : problems) std::cerr << d.format() << '\n';
     if (!s.scene) return 1;
     s.renderer = std::make_unique<Renderer>(s.assets);
+    s.play = std::make_unique<PlayMode>(*s.scene);
     s.context = std::make_unique<EditorContext>(EditorContext{*s.scene, s.assets, *s.renderer});
     s.context->log = problems;
     for (auto& make : pluginFactories()) s.plugins.push_back(make());
@@ -339,9 +336,9 @@ int runEditor(const EditorOptions& o) {
         auto now = std::chrono::steady_clock::now();
         float dt = std::chrono::duration<float>(now - last).count();
         last = now;
-        if (s.behaviours) s.behaviours->update(dt);
+        s.play->update(dt);
         for (auto& p : s.plugins) p->onFrame(*s.context, dt);
-        if (s.behaviours) s.renderer->time = s.behaviours->time();
+        if (s.play->playing()) s.renderer->time = s.play->time();
         int w = 0, h = 0;
         gpu->framebufferSize(w, h);
         ImGui_ImplOpenGL3_NewFrame();

@@ -94,3 +94,43 @@ TEST(Window, TheDemoSceneDrawsInARealWindow) {
 
 }  // namespace
 }  // namespace loom
+
+namespace loom {
+namespace {
+
+TEST(PlayModeTest, StopRestoresEveryNodeButKeepsMaterialEdits) {
+    Scene scene;
+    Node spinner;
+    spinner.name = "Spinner";
+    spinner.local.translation = {1, 2, 3};
+    spinner.behaviours.push_back({"Rotate", {{"degreesPerSecond", 90}}});
+    auto material = std::make_shared<Material>();
+    spinner.renderers.push_back({nullptr, material});
+    NodeId id = scene.add(spinner);
+    Node lamp;
+    lamp.name = "Lamp";
+    lamp.light = Light{};
+    NodeId lampId = scene.add(lamp);
+    Scene before = scene;
+
+    PlayMode play(scene);
+    std::vector<Diagnostic> problems;
+    play.play(problems);
+    EXPECT_TRUE(play.playing());
+    play.update(0.5f);
+    EXPECT_GT(std::abs(glm::angle(scene.node(id).local.rotation)), 0.5f);
+    // Game code and the designer change things while playing.
+    scene.node(lampId).light->castShadows = false;
+    scene.node(id).local.translation.x = 40.0f;
+    material->setKeyword("SHADOW", false);
+    play.stop();
+    EXPECT_FALSE(play.playing());
+    EXPECT_EQ(scene.node(id).local.rotation, before.node(id).local.rotation);
+    EXPECT_EQ(scene.node(id).local.translation, before.node(id).local.translation);
+    EXPECT_TRUE(scene.node(lampId).light->castShadows);
+    EXPECT_EQ(material->keywords.at("SHADOW"), false);  // the material asset's edit stays
+    EXPECT_EQ(play.time(), 0.0f);
+}
+
+}  // namespace
+}  // namespace loom

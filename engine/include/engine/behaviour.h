@@ -44,4 +44,22 @@ private:
     float mTime = 0.0f;
 };
 
+// Play mode (the editor's Play / Stop): runs the scene's behaviours; stop() puts every node
+// back as it was at play() — transforms, lights, renderers. Materials are shared assets, so
+// edits made to them while playing stay (as in Unity).
+class PlayMode {
+public:
+    explicit PlayMode(Scene& scene) : mScene(scene) {}
+    bool playing() const { return mRunner != nullptr; }
+    void play(std::vector<Diagnostic>& problems);  // no-op when playing
+    void stop();                                    // no-op when stopped
+    void update(float dt);
+    float time() const { return mRunner ? mRunner->time() : 0.0f; }
+
+private:
+    Scene& mScene;
+    std::vector<Node> mBefore;
+    std::unique_ptr<BehaviourRunner> mRunner;
+};
+
 }  // namespace loom
