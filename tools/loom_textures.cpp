@@ -459,20 +459,8 @@ constexpr std::array<glm::ivec2, 6> kCrossBlocks{
     {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {3, 1}}};  // +X -X +Y -Y +Z -Z
 
 glm::vec3 faceDirection(int face, float s, float t) {
-    switch (face) {
-        case 0:
-            return {1.0f, -t, -s};
-        case 1:
-            return {-1.0f, -t, s};
-        case 2:
-            return {s, 1.0f, t};
-        case 3:
-            return {s, -1.0f, -t};
-        case 4:
-            return {s, -t, 1.0f};
-        default:
-            return {-s, -t, -1.0f};
-    }
+    auto [x, y, z] = cubeFaceDirection(face, s, t);
+    return {x, y, z};
 }
 
 // The sun: about 37 degrees up, 30 degrees to the right of -Z (a glTF camera's view).

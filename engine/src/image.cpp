@@ -115,25 +115,6 @@ std::vector<Image> cutCross(const Image& cross, int size, const std::array<FaceB
     return faces;
 }
 
-// The direction through texel (s, t) of a face, s and t in -1..1 with t = -1 at the top row
-// (OpenGL spec table "Selection of cube map images", inverted).
-std::array<float, 3> faceDirection(int face, float s, float t) {
-    switch (face) {
-        case 0:
-            return {1.0f, -t, -s};
-        case 1:
-            return {-1.0f, -t, s};
-        case 2:
-            return {s, 1.0f, t};
-        case 3:
-            return {s, -1.0f, -t};
-        case 4:
-            return {s, -t, 1.0f};
-        default:
-            return {-s, -t, -1.0f};
-    }
-}
-
 std::array<float, 4> texel(const Image& image, int x, int y) {
     x = ((x % image.width) + image.width) % image.width;  // longitude wraps
     y = std::clamp(y, 0, image.height - 1);               // latitude does not
@@ -162,7 +143,7 @@ std::vector<Image> resampleEquirect(const Image& panorama) {
         Image image{size, size, std::vector<uint8_t>(size_t(size) * size * 4)};
         for (int y = 0; y < size; ++y) {
             for (int x = 0; x < size; ++x) {
-                auto [dx, dy, dz] = faceDirection(face, 2.0f * (x + 0.5f) / size - 1.0f,
+                auto [dx, dy, dz] = cubeFaceDirection(face, 2.0f * (x + 0.5f) / size - 1.0f,
                                                   2.0f * (y + 0.5f) / size - 1.0f);
                 float length = std::sqrt(dx * dx + dy * dy + dz * dz);
                 float u = 0.5f + std::atan2(dx, -dz) / (2.0f * std::numbers::pi_v<float>);
@@ -219,6 +200,26 @@ Image solid(uint8_t r, uint8_t g, uint8_t b, uint8_t a) {
 }
 
 }  // namespace
+
+// The direction through texel (s, t) of a face, s and t in -1..1 with t = -1 at the top row
+// (OpenGL spec table "Selection of cube map images", inverted).
+std::array<float, 3> cubeFaceDirection(int face, float s, float t) {
+    switch (face) {
+        case 0:
+            return {1.0f, -t, -s};
+        case 1:
+            return {-1.0f, -t, s};
+        case 2:
+            return {s, 1.0f, t};
+        case 3:
+            return {s, -1.0f, -t};
+        case 4:
+            return {s, -t, 1.0f};
+        default:
+            return {-s, -t, -1.0f};
+    }
+}
+
 
 // [SECTION] Public API
 std::optional<Image> loadImage(const std::string& path, std::vector<Diagnostic>& problems) {

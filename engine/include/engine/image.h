@@ -3,6 +3,7 @@
 //
 //     std::vector<loom::Diagnostic> problems;
 //     auto tex = loom::loadTexture("content/textures/brick-color.png", loom::ColorSpace::Srgb, problems);
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -45,6 +46,11 @@ std::shared_ptr<Texture> loadTexture(const std::string& path, ColorSpace colorSp
 // (2:1) image; or from six files given in +X -X +Y -Y +Z -Z order.
 std::shared_ptr<Texture> loadCubeTexture(const std::vector<std::string>& paths,
                                          std::vector<Diagnostic>& problems);
+
+// The direction through point (s, t) of cube face `face` (+X -X +Y -Y +Z -Z), s and t in
+// -1..1 with t = -1 at the face's top row: OpenGL's cube-map face orientation, which
+// loadCubeTexture's faces follow.
+std::array<float, 3> cubeFaceDirection(int face, float s, float t);
 
 // 1x1 (or 1x1x6) built-ins: "white", "black", "gray", "bump" (flat tangent normal).
 // Returns nullptr for other names.
