@@ -1,7 +1,28 @@
 # The shader graph library: plain C++, no GL, no ImGui, no engine (DESIGN.md §2).
 loom_library(shadergraph
     SOURCES
-        src/placeholder.cpp
+        src/builtins.cpp
+        src/compile_graph.cpp
+        src/diagnostics.cpp
+        src/flat_view.cpp
+        src/graph.cpp
+        src/group_operations.cpp
+        src/json_format.cpp
+        src/library.cpp
+        src/library_file.cpp
+        src/material_file.cpp
+        src/nodes_channel.cpp
+        src/nodes_input.cpp
+        src/nodes_lighting.cpp
+        src/nodes_math.cpp
+        src/nodes_output.cpp
+        src/nodes_texture.cpp
+        src/nodes_transform.cpp
+        src/operations.cpp
+        src/reference_doc.cpp
+        src/resolve.cpp
+        src/rules.cpp
+        src/snippets.cpp
     PUBLIC_DEPS
         nlohmann_json::nlohmann_json
 )
