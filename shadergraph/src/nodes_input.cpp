@@ -83,8 +83,9 @@ NodeDefinition lightNode() {
         "The light being drawn (Loom draws each light in its own pass). Using Attenuation "
         "compiles the graph once per light type; using Shadow adds shadowed and unshadowed "
         "variants. In the Base pass there is no light: color and attenuation are 0.";
-    PortDefinition attenuation = computed("Attenuation", T::Float, "$lightAttenuation",
-                                          "distance and spot-cone falloff, 0 to 1");
+    PortDefinition attenuation =
+        computed("Attenuation", T::Float, "$lightAttenuation",
+                 "the share of color x intensity that arrives (distance, spot cone)");
     attenuation.keywords = {"POINT SPOT DIRECTIONAL"};
     attenuation.stage = Stage::Fragment;
     PortDefinition shadow =
