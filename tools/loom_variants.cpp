@@ -51,7 +51,7 @@ std::optional<VariantReport> analyse(const std::string& file) {
     for (size_t p = 0; p < passes.size(); ++p) {
         PassVariants variants(passes[p]);
         for (VariantKey k = 0; k < variants.count(); ++k) {
-            CompiledVariant v = compiler.compile(*effect, p, k);
+            CompiledVariant v = compiler.compile(*effect, p, variants, k);
             vertex.insert(v.vertex.get());
             fragment.insert(v.fragment.get());
             report.rows.push_back({lightModeName(passes[p].lightMode), passes[p].name,

@@ -18,7 +18,7 @@ static void checkVariants(const Effect& effect, std::vector<Diagnostic>& problem
     for (size_t p = 0; p < effect.subShaders.front().passes.size(); ++p) {
         PassVariants variants(effect.subShaders.front().passes[p]);
         for (VariantKey k = 0; k < variants.count(); ++k) {
-            CompiledVariant v = compiler.compile(effect, p, k);
+            CompiledVariant v = compiler.compile(effect, p, variants, k);
             for (const auto* stage : {v.vertex.get(), v.fragment.get()})
                 for (const Diagnostic& d : stage->problems)
                     if (seen.insert(d.format()).second) problems.push_back(d);

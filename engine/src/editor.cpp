@@ -9,8 +9,6 @@
 #include <backends/imgui_impl_opengl3.h>
 
 #include <glm/gtc/matrix_transform.hpp>
-#define GLM_ENABLE_EXPERIMENTAL
-#include <glm/gtx/euler_angles.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -21,7 +19,7 @@
 namespace loom {
 
 void EditorContext::message(const std::string& text) {
-    log.push_back(makeDiagnostic(DiagnosticCode::FileNotFound, Severity::Note, "", "", 0, 0, text));
+    log.push_back(makeDiagnostic(DiagnosticCode::EditorMessage, Severity::Note, "", "", 0, 0, text));
 }
 
 static std::vector<EditorPluginFactory>& pluginFactories() {

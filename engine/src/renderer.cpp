@@ -80,7 +80,8 @@ const GpuProgram* Renderer::Impl::program(EffectAsset& asset, size_t pass, Varia
     auto& slot = state.programs[{pass, key}];
     if (!slot) {
         // First use: compile this one variant (at most one compile per draw) and link it.
-        CompiledVariant variant = state.compiler->compile(*asset.effect, pass, key);
+        CompiledVariant variant =
+            state.compiler->compile(*asset.effect, pass, state.passes[pass], key);
         if (variant.vertex) report(variant.vertex->problems);
         if (variant.fragment) report(variant.fragment->problems);
         std::vector<Diagnostic> linkProblems;

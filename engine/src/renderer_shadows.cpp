@@ -182,7 +182,8 @@ SurfaceBuffer Renderer::renderShadowDebug(const Scene& scene, const View& view, 
                                 [&](const LightInfo& l) { return l.node != lightNode; }),
                  lights.end());
     if (lights.empty() || !impl.debugEffect->effect) return out;
-    RenderTarget target(width, height);
+    RenderTarget target;  // only its size: the debug render draws into FloatTargets
+    target.resize(width, height);
     FrameContext f{impl, scene, view, target, time, false, false, shadows};
     renderShadowMaps(f, items, lights);
 

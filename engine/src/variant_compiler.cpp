@@ -214,7 +214,11 @@ static const Pass& passAt(const Effect& effect, size_t passIndex) {
 }
 
 CompiledVariant VariantCompiler::compile(const Effect& effect, size_t passIndex, VariantKey key) {
-    PassVariants variants(passAt(effect, passIndex));
+    return compile(effect, passIndex, PassVariants(passAt(effect, passIndex)), key);
+}
+
+CompiledVariant VariantCompiler::compile(const Effect& effect, size_t passIndex,
+                                         const PassVariants& variants, VariantKey key) {
     CompiledVariant out;
     out.key = key;
     out.vertex = stage(effect, passIndex, variants, key, kVertexStage);

@@ -541,18 +541,7 @@ TEST(MaterialTest, AssetCacheLoadsTheValidCorpusMaterial) {
 // [SECTION] Corpus
 namespace {
 
-std::map<std::string, std::set<std::string>> expectedCodes(const fs::path& folder) {
-    std::map<std::string, std::set<std::string>> expected;
-    std::ifstream in(folder / "expected.txt");
-    std::string line;
-    while (std::getline(in, line)) {
-        std::istringstream words(line);
-        std::string file, code;
-        if (!(words >> file) || file[0] == '#') continue;
-        while (words >> code) expected[file].insert(code);
-    }
-    return expected;
-}
+using loom::test::expectedCodes;
 
 std::vector<Diagnostic> loadCorpusMaterial(const fs::path& file) {
     AssetCache assets;

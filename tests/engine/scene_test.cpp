@@ -805,19 +805,7 @@ TEST(GltfTest, MissingFileIsReported) {
 // [SECTION] Corpus and content
 namespace {
 
-// expected.txt: `<file> <code> [<code>...]` a line.
-std::map<std::string, std::set<std::string>> expectedCodes(const fs::path& folder) {
-    std::map<std::string, std::set<std::string>> expected;
-    std::ifstream in(folder / "expected.txt");
-    std::string line;
-    while (std::getline(in, line)) {
-        std::istringstream words(line);
-        std::string file, code;
-        if (!(words >> file) || file[0] == '#') continue;
-        while (words >> code) expected[file].insert(code);
-    }
-    return expected;
-}
+using loom::test::expectedCodes;
 
 std::vector<fs::path> gltfFiles(const fs::path& folder) {
     std::vector<fs::path> files;

@@ -5,6 +5,10 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
 #include <string>
 
 namespace loom::test {
@@ -26,6 +30,21 @@ inline std::filesystem::path testDir() {
         root.path / (std::string(info->test_suite_name()) + "." + info->name());
     std::filesystem::create_directories(dir);
     return dir;
+}
+
+// A corpus folder's expected.txt: `<file> <code> [<code>...]` a line, `#` comments.
+inline std::map<std::string, std::set<std::string>> expectedCodes(
+    const std::filesystem::path& folder) {
+    std::map<std::string, std::set<std::string>> expected;
+    std::ifstream in(folder / "expected.txt");
+    std::string line;
+    while (std::getline(in, line)) {
+        std::istringstream words(line);
+        std::string file, code;
+        if (!(words >> file) || file[0] == '#') continue;
+        while (words >> code) expected[file].insert(code);
+    }
+    return expected;
 }
 
 }  // namespace loom::test

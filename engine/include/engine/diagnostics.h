@@ -65,7 +65,9 @@ namespace loom {
     X(GltfBadLight, "gltf.bad_light")                                                    \
     X(GltfUnsupported, "gltf.unsupported")         /* e.g. points/lines primitives */    \
     X(GltfMissingMaterial, "gltf.missing_material") /* extras.material file not found */ \
-    X(GltfBadExtras, "gltf.bad_extras")
+    X(GltfBadExtras, "gltf.bad_extras")                                                  \
+    /* the editor */                                                                     \
+    X(EditorMessage, "editor.message")             /* "saved ...", notes to the user */
 
 enum class DiagnosticCode {
 #define LOOM_X(name, text) name,

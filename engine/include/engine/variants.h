@@ -97,6 +97,9 @@ public:
     explicit VariantCompiler(bool optimize = true) : mOptimize(optimize) {}
 
     CompiledVariant compile(const Effect& effect, size_t passIndex, VariantKey key);
+    // The same with the pass's variants already built (they scan the program's source).
+    CompiledVariant compile(const Effect& effect, size_t passIndex, const PassVariants& variants,
+                            VariantKey key);
     // Every variant of every pass, on `threads` workers (0: all cores). With `deduplicate`
     // off every variant compiles both stages itself (for comparison).
     CompileStats compileAll(const Effect& effect, unsigned threads = 0, bool deduplicate = true);
