@@ -31,6 +31,7 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 
 add_subdirectory(shadergraph)
 add_subdirectory(engine)
+add_subdirectory(plugin)
 add_subdirectory(tools)
 
 include(CTest)

@@ -3,6 +3,7 @@ loom_library(shadergraph
     SOURCES
         src/builtins.cpp
         src/compile_graph.cpp
+        src/compiler.cpp
         src/diagnostics.cpp
         src/flat_view.cpp
         src/graph.cpp
@@ -19,6 +20,7 @@ loom_library(shadergraph
         src/nodes_texture.cpp
         src/nodes_transform.cpp
         src/operations.cpp
+        src/optimise.cpp
         src/reference_doc.cpp
         src/resolve.cpp
         src/rules.cpp

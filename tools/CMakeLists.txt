@@ -8,7 +8,8 @@ add_executable(loom
     loom_shadowcheck.cpp
     loom_textures.cpp
     loom_edit.cpp
+    loom_compile.cpp
 )
-target_link_libraries(loom PRIVATE engine CLI11::CLI11 glfw)
+target_link_libraries(loom PRIVATE engine shadergraph_plugin CLI11::CLI11 glfw)
 target_compile_definitions(loom PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 loom_warnings(loom)

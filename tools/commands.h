@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <engine/diagnostics.h>
+#include <engine/effect.h>
 
 namespace loom::tools {
 
@@ -21,9 +22,14 @@ Run addPlay(CLI::App& app);
 Run addShadowcheck(CLI::App& app);
 Run addTextures(CLI::App& app);
 Run addEdit(CLI::App& app);
+Run addCompile(CLI::App& app);
 
 // The content folder of the source tree (for default scene and effect paths).
 std::string contentPath(const std::string& relative);
+// An effect file, or the effect of a material (a graph material's generated effect, with
+// `explain` set to say GLSL problems in terms of its nodes).
+std::optional<Effect> loadEffectOrMaterial(const std::string& file, std::vector<Diagnostic>& problems,
+                                           std::function<void(Diagnostic&)>& explain);
 // Prints problems to stderr; returns true when there was an error among them.
 bool printProblems(const std::vector<Diagnostic>& problems);
 

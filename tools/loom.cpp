@@ -1,5 +1,9 @@
 // loom: the engine's command-line program. `loom --help`, `loom <command> --help`.
+#include <filesystem>
 #include <iostream>
+
+#include <engine/assets.h>
+#include <plugin/graph_materials.h>
 
 #include "commands.h"
 
@@ -7,6 +11,17 @@ namespace loom::tools {
 
 std::string contentPath(const std::string& relative) {
     return std::string(LOOM_SOURCE_DIR) + "/content/" + relative;
+}
+
+std::optional<Effect> loadEffectOrMaterial(const std::string& file, std::vector<Diagnostic>& problems,
+                                           std::function<void(Diagnostic&)>& explain) {
+    if (std::filesystem::path(file).extension() != ".mat") return loadEffectFile(file, problems);
+    AssetCache assets;
+    std::shared_ptr<Material> material = assets.material(file);
+    problems = assets.problems();
+    if (!material->effect || !material->effect->effect) return std::nullopt;
+    explain = material->effect->explain;
+    return material->effect->effect;
 }
 
 bool printProblems(const std::vector<Diagnostic>& problems) {
@@ -18,6 +33,8 @@ bool printProblems(const std::vector<Diagnostic>& problems) {
 
 int main(int argc, char** argv) {
     using namespace loom::tools;
+    // Graph materials load wherever a material does (render, check, variants, play, edit).
+    loom::plugin::registerGraphMaterials();
     CLI::App app{"loom: a forward-rendering engine with keyword variants and a shader graph.\n"
                  "Exit status: 0 success, 1 a failed check or bad input, 2 bad usage."};
     app.require_subcommand(1);
@@ -35,6 +52,7 @@ int main(int argc, char** argv) {
     add(addPlay);
     add(addShadowcheck);
     add(addTextures);
+    add(addCompile);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

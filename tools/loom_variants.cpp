@@ -38,7 +38,8 @@ const char* lightModeName(LightMode m) {
 
 std::optional<VariantReport> analyse(const std::string& file) {
     std::vector<Diagnostic> problems;
-    std::optional<Effect> effect = loadEffectFile(file, problems);
+    std::function<void(Diagnostic&)> explain;
+    std::optional<Effect> effect = loadEffectOrMaterial(file, problems, explain);
     if (printProblems(problems) || !effect || effect->subShaders.empty()) return std::nullopt;
     VariantReport report;
     report.file = file;
@@ -59,8 +60,12 @@ std::optional<VariantReport> analyse(const std::string& file) {
                                    v.fragment->instructions, v.vertex->interpolatorSlots,
                                    v.ok()});
             if (!v.ok()) {
-                printProblems(v.vertex->problems);
-                printProblems(v.fragment->problems);
+                for (auto* stage : {v.vertex.get(), v.fragment.get()}) {
+                    std::vector<Diagnostic> found = stage->problems;
+                    if (explain)
+                        for (Diagnostic& d : found) explain(d);
+                    printProblems(found);
+                }
             }
         }
     }
@@ -145,9 +150,12 @@ Run addVariants(CLI::App& app) {
         "variants", "List every pass x keyword combination of an effect with its vertex and "
                     "fragment SPIR-V instruction counts (after spirv-opt -O) and interpolator "
                     "slots; the distinct stage programs compiled; the compile time.");
-    cmd->add_option("file", o->file, ".shader file")->required()->check(CLI::ExistingFile);
+    cmd->add_option("file", o->file, ".shader file, or a graph .mat")
+        ->required()
+        ->check(CLI::ExistingFile);
     cmd->add_flag("--json", o->json, "one JSON object on standard output");
-    cmd->add_option("--compare", o->other, "another .shader: print both side by side with ratios")
+    cmd->add_option("--compare", o->other,
+                    "another .shader or graph .mat: print both side by side with ratios (a/b)")
         ->check(CLI::ExistingFile);
     return [o] {
         std::optional<VariantReport> report = analyse(o->file);

@@ -44,6 +44,12 @@ vec3 loom_lightDirection(vec3 worldPos) {
                                   : normalize(loom_LightPos.xyz - worldPos);
 }
 
+// Unnormalized vector from a surface point towards the light: the light's position minus the
+// point for point and spot lights, the direction to the light for directional ones. Linear in
+// the point, so it interpolates exactly: a vertex stage can compute it (or turn it into
+// tangent space) and leave the normalization to the fragment stage.
+vec3 loom_lightVector(vec3 worldPos) { return loom_LightPos.xyz - worldPos * loom_LightPos.w; }
+
 // 8-bit normal maps store 0 as 128: decode so that a flat texel is exactly (0, 0, 1).
 vec3 loom_unpackNormal(vec4 texel) {
     vec2 xy = clamp((texel.xy * 255.0 - 128.0) / 127.0, -1.0, 1.0);

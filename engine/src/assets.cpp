@@ -53,7 +53,8 @@ std::shared_ptr<EffectAsset> AssetCache::effect(const std::string& path) {
 }
 
 std::shared_ptr<EffectAsset> AssetCache::generatedEffect(const std::string& key,
-                                                        const std::string& text) {
+                                                        const std::string& text,
+                                                        std::function<void(Diagnostic&)> explain) {
     auto& asset = mEffects[key];
     if (!asset) {
         asset = std::make_shared<EffectAsset>();
@@ -62,9 +63,12 @@ std::shared_ptr<EffectAsset> AssetCache::generatedEffect(const std::string& key,
     std::vector<Diagnostic> problems;
     std::optional<Effect> parsed = parseEffect(text, key, defaultIncludeResolver(), problems);
     bool ok = parsed && !hasErrors(problems);
+    if (explain)
+        for (Diagnostic& d : problems) explain(d);
     asset->problems = std::move(problems);
     if (ok) {
         asset->effect = std::move(parsed);
+        asset->explain = std::move(explain);
         ++asset->revision;
     }
     return asset;

@@ -10,7 +10,8 @@
 namespace loom {
 
 // Every distinct stage program of every pass, compiled once; their GLSL problems, each once.
-static void checkVariants(const Effect& effect, std::vector<Diagnostic>& problems) {
+static void checkVariants(const Effect& effect, std::vector<Diagnostic>& problems,
+                          const std::function<void(Diagnostic&)>& explain = {}) {
     if (effect.subShaders.empty()) return;
     VariantCompiler compiler(false);
     compiler.compileAll(effect);
@@ -20,8 +21,10 @@ static void checkVariants(const Effect& effect, std::vector<Diagnostic>& problem
         for (VariantKey k = 0; k < variants.count(); ++k) {
             CompiledVariant v = compiler.compile(effect, p, variants, k);
             for (const auto* stage : {v.vertex.get(), v.fragment.get()})
-                for (const Diagnostic& d : stage->problems)
+                for (Diagnostic d : stage->problems) {
+                    if (explain) explain(d);
                     if (seen.insert(d.format()).second) problems.push_back(d);
+                }
         }
     }
 }
@@ -30,7 +33,8 @@ static void checkVariants(const Effect& effect, std::vector<Diagnostic>& problem
 // already among the asset cache's).
 static void checkEffectAssets(const AssetCache& assets, std::vector<Diagnostic>& problems) {
     for (const auto& asset : assets.effects())
-        if (asset->effect && !hasErrors(asset->problems)) checkVariants(*asset->effect, problems);
+        if (asset->effect && !hasErrors(asset->problems))
+            checkVariants(*asset->effect, problems, asset->explain);
 }
 
 std::vector<Diagnostic> checkFile(const std::string& path) {

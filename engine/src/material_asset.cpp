@@ -122,6 +122,7 @@ private:
     Material& mInto;
     std::vector<Diagnostic>& mProblems;
     size_t mSection = 0;  // where "properties" or "keywords" starts, to find keys inside it
+    Json mImported = Json::object();  // property values an importer made (texture paths)
 };
 
 Position MaterialReader::positionOf(size_t offset) const {
@@ -178,6 +179,7 @@ bool MaterialReader::read() {
     mInto.path = mPath;
     mInto.effect = resolveEffect(*root);
     const Effect* effect = mInto.effect && mInto.effect->effect ? &*mInto.effect->effect : nullptr;
+    if (!mImported.empty()) readProperties(mImported, effect);
     if (root->contains("properties")) {
         mSection = offsetOf("properties");
         readProperties((*root)["properties"], effect);
@@ -220,11 +222,13 @@ std::shared_ptr<EffectAsset> MaterialReader::importEffect(const Json& root) {
     for (const std::string& section : effectImporterSections()) {
         if (!root.contains(section)) continue;
         std::vector<Diagnostic> problems;
-        std::optional<std::string> text =
+        std::optional<ImportedEffect> imported =
             (*findEffectImporter(section))(root[section], mPath, problems);
         for (Diagnostic& d : problems) mProblems.push_back(std::move(d));
-        if (!text) return nullptr;
-        std::shared_ptr<EffectAsset> asset = mAssets.generatedEffect(mPath + "#" + section, *text);
+        if (!imported) return nullptr;
+        mImported = imported->properties;
+        std::shared_ptr<EffectAsset> asset = mAssets.generatedEffect(
+            mPath + "#" + section, imported->text, std::move(imported->explain));
         for (const Diagnostic& d : asset->problems) mProblems.push_back(d);
         return asset;
     }

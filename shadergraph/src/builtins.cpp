@@ -10,7 +10,9 @@ namespace {
 using T = SlotType;
 using S = Space;
 const std::vector<std::string> kLightTypes = {"POINT SPOT DIRECTIONAL"};
-const std::vector<std::string> kShadow = {"SHADOW NOSHADOW"};
+// A shadow lookup reads the light type's map (a cube for point lights), so it needs the
+// light-type keywords as well.
+const std::vector<std::string> kShadow = {"POINT SPOT DIRECTIONAL", "SHADOW NOSHADOW"};
 
 BuiltinValue value(std::string name, SlotType type, Space space, bool normalized, std::string glsl,
                    std::string description, bool linear = true) {
@@ -31,7 +33,6 @@ BuiltinValue light(BuiltinValue v, std::string baseGlsl, Stage stage = Stage::Ei
     v.baseGlsl = std::move(baseGlsl);
     v.stage = stage;
     v.keywords = std::move(keywords);
-    v.linear = false;
     return v;
 }
 
@@ -57,17 +58,19 @@ std::vector<BuiltinValue> makeBuiltins() {
         value("tangentSign", T::Float, S::Generic, false, "loom_Tangent.w",
               "the bitangent's sign (mirrored UVs)"),
         value("objectBitangent", T::Vec3, S::Object, true,
-              "cross(loom_Normal, loom_Tangent.xyz) * loom_Tangent.w", "surface bitangent"),
+              "cross($objectNormal, $objectTangent) * $tangentSign", "surface bitangent"),
         value("worldBitangent", T::Vec3, S::World, true,
-              "cross($worldNormal, $worldTangent) * loom_Tangent.w", "surface bitangent"),
+              "cross($worldNormal, $worldTangent) * $tangentSign", "surface bitangent"),
         value("viewBitangent", T::Vec3, S::View, true,
               "normalize(mat3(loom_MatrixV) * $worldBitangent)", "surface bitangent"),
+        // Matrices do not cross between the stages: a fragment stage builds them from the
+        // interpolated basis vectors.
         value("tangentToObject", T::Mat3, S::Generic, false,
-              "mat3(loom_Tangent.xyz, $objectBitangent, loom_Normal)",
-              "tangent-space basis in object space"),
+              "mat3($objectTangent, $objectBitangent, $objectNormal)",
+              "tangent-space basis in object space", false),
         value("tangentToWorld", T::Mat3, S::Generic, false,
               "mat3($worldTangent, $worldBitangent, $worldNormal)",
-              "tangent-space basis in world space"),
+              "tangent-space basis in world space", false),
         value("uv0", T::Vec2, S::Generic, false, "loom_UV0", "first texture coordinates"),
         value("uv1", T::Vec2, S::Generic, false, "loom_UV1", "second texture coordinates"),
         // [SECTION] Camera
@@ -78,12 +81,17 @@ std::vector<BuiltinValue> makeBuiltins() {
               "normalize(loom_CameraPos - $worldPosition)", "from the surface to the camera",
               false),
         value("objectViewDirection", T::Vec3, S::Object, true,
-              "normalize($objectCameraPosition - loom_Position)", "from the surface to the camera",
-              false),
+              "normalize($objectCameraPosition - $objectPosition)",
+              "from the surface to the camera", false),
         value("viewViewDirection", T::Vec3, S::View, true, "normalize(-$viewPosition)",
               "from the surface to the camera", false),
-        value("tangentViewDirection", T::Vec3, S::Tangent, true,
-              "normalize(transpose($tangentToWorld) * (loom_CameraPos - $worldPosition))",
+        // Rotated into tangent space per vertex and normalized per fragment, as every
+        // normal-mapping shader does (thesis §8.1): the rotation of an interpolated vector
+        // by the interpolated basis is the approximation the thesis and its peers accept.
+        value("tangentViewVector", T::Vec3, S::Tangent, false,
+              "(loom_CameraPos - $worldPosition) * $tangentToWorld",
+              "towards the camera, unnormalized"),
+        value("tangentViewDirection", T::Vec3, S::Tangent, true, "normalize($tangentViewVector)",
               "from the surface to the camera", false),
         value("worldReflection", T::Vec3, S::World, true,
               "reflect(-$worldViewDirection, $worldNormal)",
@@ -95,18 +103,25 @@ std::vector<BuiltinValue> makeBuiltins() {
         value("ambient", T::Color, S::Generic, false, "loom_Ambient", "the scene's ambient light"),
         // [SECTION] The light being drawn (Light pass; the Base pass draws no light)
         light(value("lightDirection", T::Vec3, S::World, true,
-                    "loom_lightDirection($worldPosition)", "from the surface to the light"),
+                    "loom_lightDirection($worldPosition)", "from the surface to the light", false),
+              "vec3(0.0, 0.0, 1.0)"),
+        light(value("tangentLightVector", T::Vec3, S::Tangent, false,
+                    "loom_lightVector($worldPosition) * $tangentToWorld",
+                    "towards the light, unnormalized (rotated per vertex, as tangentViewVector)"),
+              "vec3(0.0, 0.0, 1.0)"),
+        light(value("tangentLightDirection", T::Vec3, S::Tangent, true,
+                    "normalize($tangentLightVector)", "from the surface to the light", false),
               "vec3(0.0, 0.0, 1.0)"),
         light(value("lightColor", T::Color, S::Generic, false, "loom_LightColor",
                     "the light's color times its intensity"),
               "vec3(0.0)"),
         light(value("lightAttenuation", T::Float, S::Generic, false,
                     "loom_attenuation($worldPosition)",
-                    "how much of the light reaches the surface (distance and spot cone)"),
+                    "how much of the light reaches the surface (distance and spot cone)", false),
               "0.0", Stage::Fragment, kLightTypes),
         light(value("lightShadow", T::Float, S::Generic, false,
                     "loom_shadow($worldPosition, $worldNormal)",
-                    "1 where the light is not shadowed, 0 in shadow"),
+                    "1 where the light is not shadowed, 0 in shadow", false),
               "1.0", Stage::Fragment, kShadow),
     };
 }

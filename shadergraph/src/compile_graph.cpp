@@ -45,6 +45,17 @@ std::string propertyName(const std::string& displayName) {
     return name;
 }
 
+// "worldViewDirection" in tangent space: "tangentViewDirection", if there is one.
+const BuiltinValue* builtinInSpace(const BuiltinValue& builtin, Space space) {
+    std::string base = builtin.name;
+    std::string_view from = spaceName(builtin.space);
+    if (base.rfind(from, 0) == 0) base = base.substr(from.size());
+    if (base.empty()) return nullptr;
+    base[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(base[0])));
+    const BuiltinValue* same = findBuiltin(std::string(spaceName(space)) + base);
+    return same && same->space == space && same->type == builtin.type ? same : nullptr;
+}
+
 // [SECTION] Building
 struct CompileBuilder {
     const Graph& graph;
@@ -155,6 +166,8 @@ struct CompileBuilder {
             const Value* stage = user.setting("Stage");
             auto* name = stage ? std::get_if<std::string>(stage) : nullptr;
             if (auto forced = name ? stageFromName(*name) : std::nullopt) node.stage = *forced;
+            // The user's placement of this node (Node::stage) wins over everything else.
+            if (user.stage != Stage::Either) node.stage = user.stage;
             checkPlaceholders(user, node.glsl);
         } else {
             out.diagnostics.push_back({Code::NodeUnknownType,
@@ -246,6 +259,14 @@ struct CompileBuilder {
         }
         if (want == Space::Generic || want == builtin->space) {
             in.space = builtin->space;
+            return;
+        }
+        // The same value given in the wanted space ("worldViewDirection" wanted in tangent
+        // space is "tangentViewDirection"): the compiler rotates it per vertex, where a
+        // Transform would rotate per fragment (thesis §5.4, §8.1).
+        if (const BuiltinValue* same = builtinInSpace(*builtin, want)) {
+            in.binding = "$" + same->name;
+            in.space = want;
             return;
         }
         SpaceConversion conversion = spaceConversion(builtin->space, want, VectorKind::Direction);

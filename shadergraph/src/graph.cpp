@@ -65,6 +65,7 @@ struct InvariantChecker {
             if (slot.connection) checkSource(where, slot.connection->source, node.children, &node);
         }
         if (!node.isGroup() && !node.children.empty()) fail(where + ": children of a non-group");
+        if (node.isGroup() && node.stage != Stage::Either) fail(where + ": a group with a stage");
         if (node.isGroup()) checkScope(node.children, &node);
     }
 

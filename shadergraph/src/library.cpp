@@ -10,7 +10,6 @@ namespace loom::sg {
 namespace {
 
 // [SECTION] Names
-constexpr std::string_view kStageNames[] = {"either", "vertex", "fragment"};
 constexpr std::string_view kVectorKindNames[] = {"direction", "point", "normal"};
 
 std::string lower(std::string_view text) {
@@ -162,17 +161,6 @@ struct DefinitionChecker {
 };
 
 }  // namespace
-
-std::string_view stageName(Stage stage) {
-    return kStageNames[static_cast<int>(stage)];
-}
-
-std::optional<Stage> stageFromName(std::string_view name) {
-    for (int i = 0; i < 3; ++i) {
-        if (kStageNames[i] == name) return static_cast<Stage>(i);
-    }
-    return std::nullopt;
-}
 
 std::string_view vectorKindName(VectorKind kind) {
     return kVectorKindNames[static_cast<int>(kind)];

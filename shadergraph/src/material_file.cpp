@@ -66,6 +66,8 @@ Json nodeJson(const Node& node, const Layout& layout) {
         for (const auto& [name, value] : node.settings) settings[name] = valueToJson(value);
         json["settings"] = settings;
     }
+    // Only an override is written, so files from before overrides keep their bytes.
+    if (node.stage != Stage::Either) json["stage"] = std::string(stageName(node.stage));
     Json inputs = Json::object(), outputs = Json::object();
     for (const auto& slot : node.inputs) {
         Json entry = slotJson(slot, node.isGroup());
@@ -379,9 +381,10 @@ struct Reader {
         }
         node.id = id;
         ids.insert(id);
-        unknownFields(json,
-                      {"id", "type", "name", "settings", "inputs", "outputs", "nodes", "editor"},
-                      id, "the node");
+        unknownFields(
+            json,
+            {"id", "type", "name", "settings", "stage", "inputs", "outputs", "nodes", "editor"}, id,
+            "the node");
         if (json.contains("name")) {
             if (json["name"].is_string() &&
                 json["name"].get_ref<const std::string&>().size() <= 256) {
@@ -390,6 +393,7 @@ struct Reader {
                 error(Code::JsonShape, id, {}, "a name is text of at most 256 bytes");
             }
         }
+        if (json.contains("stage")) readStage(json["stage"], node);
         if (node.isGroup()) {
             readGroup(json, node, scope, depth);
         } else {
@@ -400,6 +404,23 @@ struct Reader {
         }
         readLayout(json, id);
         return node;
+    }
+
+    // A bad stage is not worth dropping the node for: it keeps Either and the compiler decides.
+    void readStage(const Json& json, Node& node) {
+        if (node.isGroup()) {
+            report(Code::NodeBadStage, Severity::Warning, node.id, {},
+                   "a group has no stage of its own; its nodes each have theirs (ignored)");
+            return;
+        }
+        auto stage = json.is_string() ? stageFromName(json.get<std::string>()) : std::nullopt;
+        if (!stage) {
+            error(Code::NodeBadStage, node.id, {},
+                  "\"stage\" is \"vertex\" or \"fragment\", not " + json.dump().substr(0, 64) +
+                      " (the node keeps either: Loom places it)");
+            return;
+        }
+        node.stage = *stage;
     }
 
     void readSlots(const Json& json, Node& node, NodeId scope, Direction direction) {

@@ -409,7 +409,7 @@ EditResult mutateDisconnect(Document& doc, const op::Disconnect& disconnect) {
     return done(op::SetConnection{disconnect.target, std::move(old)});
 }
 
-// [SECTION] Values, settings, names, layout
+// [SECTION] Values, settings, names, stages, layout
 EditResult mutateSetValue(Document& doc, const op::SetValue& set) {
     Node* node = findNode(doc.graph, set.slot.node);
     Slot* slot = node ? node->findSlot(set.slot.slot) : nullptr;
@@ -541,6 +541,21 @@ EditResult mutateRename(Document& doc, const op::Rename& rename) {
     return done(op::Rename{rename.node, std::move(old)});
 }
 
+EditResult mutateSetStage(Document& doc, const op::SetStage& set) {
+    Node* node = findNode(doc.graph, set.node);
+    if (!node) {
+        return refuse(Code::NodeNotFound, set.node, {},
+                      "there is no node " + std::to_string(set.node));
+    }
+    if (node->isGroup()) {
+        return refuse(Code::NodeBadStage, set.node, {},
+                      node->title() + " is a group: set the stage of the nodes inside it");
+    }
+    Stage old = node->stage;
+    node->stage = set.stage;
+    return done(op::SetStage{set.node, old});
+}
+
 bool finitePosition(Vec2 p) {
     return std::isfinite(p.x) && std::isfinite(p.y) && std::fabs(p.x) <= kMaxMagnitude &&
            std::fabs(p.y) <= kMaxMagnitude;
@@ -638,6 +653,8 @@ EditResult detail::mutate(Document& doc, const NodeLibrary& library, const Opera
                 return mutateSetSetting(doc, library, o);
             else if constexpr (std::is_same_v<T, op::Rename>)
                 return mutateRename(doc, o);
+            else if constexpr (std::is_same_v<T, op::SetStage>)
+                return mutateSetStage(doc, o);
             else if constexpr (std::is_same_v<T, op::SetLayout>)
                 return mutateSetLayout(doc, o);
             else if constexpr (std::is_same_v<T, op::Move>)
@@ -708,6 +725,9 @@ std::string describe(const Operation& operation) {
                 return "Set " + o.setting + " of " + std::to_string(o.node);
             else if constexpr (std::is_same_v<T, op::Rename>)
                 return "Rename " + std::to_string(o.node);
+            else if constexpr (std::is_same_v<T, op::SetStage>)
+                return "Set stage of " + std::to_string(o.node) + " to " +
+                       std::string(stageName(o.stage));
             else if constexpr (std::is_same_v<T, op::SetLayout>)
                 return "Change view of " + std::to_string(o.node);
             else if constexpr (std::is_same_v<T, op::Move>)

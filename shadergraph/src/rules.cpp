@@ -1,5 +1,5 @@
 // The rules of the model as explicit tables (STYLE.md habit 5): type names, type
-// compatibility, components, spaces. Nothing here is arithmetic on enum values.
+// compatibility, components, spaces, stage names. Nothing here is arithmetic on enum values.
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -90,6 +90,9 @@ constexpr std::array<std::string_view, 5> kSpaceRules = {
     "sTTT=",  // view
 };
 
+// Stage names, as material files and node declarations spell them.
+constexpr std::array<std::string_view, 3> kStageNames = {"either", "vertex", "fragment"};
+
 bool finite(double x) {
     return std::isfinite(x) && std::fabs(x) <= kMaxMagnitude;
 }
@@ -140,6 +143,17 @@ std::string_view spaceName(Space space) {
 std::optional<Space> spaceFromName(std::string_view name) {
     for (size_t i = 0; i < kSpaceNames.size(); ++i) {
         if (kSpaceNames[i] == name) return static_cast<Space>(i);
+    }
+    return std::nullopt;
+}
+
+std::string_view stageName(Stage stage) {
+    return kStageNames[static_cast<size_t>(stage)];
+}
+
+std::optional<Stage> stageFromName(std::string_view name) {
+    for (size_t i = 0; i < kStageNames.size(); ++i) {
+        if (kStageNames[i] == name) return static_cast<Stage>(i);
     }
     return std::nullopt;
 }

@@ -594,13 +594,16 @@ TEST(MaterialImporter, ASectionWithAnImporterBecomesTheMaterialsEffect) {
         if (!section.contains("color")) {
             problems.push_back(makeDiagnostic(DiagnosticCode::MaterialBadValue, Severity::Error,
                                               path, "", 0, 0, "no color"));
-            return std::optional<std::string>();
+            return std::optional<ImportedEffect>();
         }
-        return std::optional<std::string>(
+        ImportedEffect imported;
+        imported.properties = {{"_Tint", {0, 0, 1, 1}}};
+        imported.text = std::string(
             "Shader \"Generated\" { Properties { _Tint (\"Tint\", Color) = (1, 1, 1, 1) }\n"
             "SubShader { Pass {\nGLSLPROGRAM\n#ifdef VERTEX\nvoid main() { gl_Position = "
             "vec4(0.0); }\n#endif\n#ifdef FRAGMENT\nout vec4 c;\nvoid main() { c = vec4(" +
             section["color"].get<std::string>() + "); }\n#endif\nENDGLSL\n} } }\n");
+        return std::optional<ImportedEffect>(imported);
     });
     fs::path dir = testDir();
     std::ofstream(dir / "generated.mat")
@@ -614,6 +617,10 @@ TEST(MaterialImporter, ASectionWithAnImporterBecomesTheMaterialsEffect) {
     EXPECT_EQ(std::get<glm::vec4>(material->values.at("_Tint")), glm::vec4(1, 0, 0, 1));
     EXPECT_FALSE(hasErrors(assets.problems()));
     EXPECT_EQ(calls, 1);
+    // The importer's values are defaults: the file's own "properties" win over them.
+    std::ofstream(dir / "defaults.mat") << R"({"testgraph": {"color": "1.0"}})";
+    auto defaults = assets.material((dir / "defaults.mat").string());
+    EXPECT_EQ(std::get<glm::vec4>(defaults->values.at("_Tint")), glm::vec4(0, 0, 1, 1));
 
     std::ofstream(dir / "broken.mat") << R"({"testgraph": {}})";
     AssetCache other;

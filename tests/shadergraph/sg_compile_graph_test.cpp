@@ -59,22 +59,15 @@ TEST(CompileGraph, BuiltInDefaultsAreConvertedToTheNodesSpace) {
     CompileGraph compiled = buildCompileGraph(e.doc.graph, e.lib);
     const CompileNode* blinn = compiled.find(e.blinn);
     ASSERT_NE(blinn, nullptr);
+    // The light and view directions exist in tangent space as built-ins: rotated per vertex
+    // and normalised per fragment (thesis §8.1), so no Transform node is needed.
+    EXPECT_EQ(inputOf(*blinn, "Light Direction").binding, "$tangentLightDirection");
+    EXPECT_EQ(inputOf(*blinn, "View Direction").binding, "$tangentViewDirection");
     for (const char* name : {"Light Direction", "View Direction"}) {
-        const CompileInput& in = inputOf(*blinn, name);
-        ASSERT_GE(in.source, 0) << name;
-        // world -> tangent with an interpolated basis is not exactly unit: normalised after.
-        const CompileNode& normalize = compiled.nodes[in.source];
-        EXPECT_EQ(normalize.origin, NodeOrigin::Normalize) << name;
-        const CompileNode& transform = compiled.nodes[normalize.inputs[0].source];
-        EXPECT_EQ(transform.origin, NodeOrigin::Transform) << name;
-        EXPECT_EQ(transform.inputs[0].binding, std::string(name) == "View Direction"
-                                                   ? "$worldViewDirection"
-                                                   : "$lightDirection");
-        EXPECT_EQ(transform.inputs[0].space, Space::World);
-        EXPECT_EQ(transform.outputs[0].space, Space::Tangent);
-        EXPECT_NE(transform.glsl.find("transpose($tangentToWorld)"), std::string::npos);
-        EXPECT_EQ(in.space, Space::Tangent);
+        EXPECT_EQ(inputOf(*blinn, name).source, -1) << name;
+        EXPECT_EQ(inputOf(*blinn, name).space, Space::Tangent) << name;
     }
+    for (const auto& node : compiled.nodes) EXPECT_NE(node.origin, NodeOrigin::Transform);
     EXPECT_EQ(inputOf(*blinn, "Attenuation").binding, "$lightAttenuation");
 }
 

@@ -414,6 +414,21 @@ TEST(SavedGroups, ASavedGroupInstantiatesInAnotherGraph) {
     EXPECT_TRUE(invariantViolations(doc).empty());
 }
 
+TEST(SavedGroups, ASavedGroupKeepsItsNodesStages) {
+    NodeId group;
+    Document source = glossyGraph(group);
+    NodeId blinn = findNode(source.graph, group)->children.back().id;
+    ASSERT_EQ(findNode(source.graph, blinn)->type, "Blinn-Phong");
+    ASSERT_TRUE(apply(source, test::library(), op::SetStage{blinn, Stage::Vertex}).applied);
+    NodeLibrary library = NodeLibrary::builtIn();
+    Diagnostics problems = library.addFromJson(
+        saveGroupDefinition(source, group, "Glossy", "Groups", "x"), "glossy.json");
+    ASSERT_FALSE(hasErrors(problems)) << describeProblems(problems);
+    const Node& copy = library.find("Glossy")->groupTemplate->children.back();
+    EXPECT_EQ(copy.type, "Blinn-Phong");
+    EXPECT_EQ(copy.stage, Stage::Vertex);  // per-vertex lighting, in every copy of the group
+}
+
 // [SECTION] The reference page
 TEST(Docs, NodeReferenceMatchesTheDeclarations) {
     expectFile(kSource / "docs/nodes.md", nodeReferenceMarkdown(fullLibrary()));

@@ -186,6 +186,42 @@ TEST(MaterialFile, TheDocumentedExampleIsWhatLoomWrites) {
     EXPECT_EQ(properties[0].name, "_TintColor");
 }
 
+// A stage override is saved right after the settings, and only when there is one.
+TEST(MaterialFile, AStageOverrideSavesAndLoadsToTheSameBytes) {
+    Editor e;
+    NodeId custom = e.add("Custom GLSL"), sin = e.add("Sin");
+    ASSERT_TRUE(e.apply(op::SetStage{custom, Stage::Fragment}).applied);
+    ASSERT_TRUE(e.apply(op::SetStage{sin, Stage::Vertex}).applied);
+    MaterialAsset asset;
+    asset.document = e.doc;
+    std::string text = saveMaterial(asset);
+    EXPECT_NE(text.find("\"stage\": \"fragment\""), std::string::npos) << text;
+    EXPECT_LT(text.find("\"settings\""), text.find("\"stage\""));
+    EXPECT_LT(text.find("\"stage\""), text.find("\"inputs\""));
+    Diagnostics problems;
+    MaterialAsset loaded = parseMaterial(text, test::library(), {}, problems);
+    EXPECT_TRUE(problems.empty()) << describeProblems(problems);
+    EXPECT_EQ(loaded.document, asset.document);
+    EXPECT_EQ(findNode(loaded.document.graph, sin)->stage, Stage::Vertex);
+    EXPECT_EQ(saveMaterial(loaded), text);
+    ASSERT_TRUE(e.apply(op::SetStage{sin, Stage::Either}).applied);
+    ASSERT_TRUE(e.apply(op::SetStage{custom, Stage::Either}).applied);
+    asset.document = e.doc;
+    EXPECT_EQ(saveMaterial(asset).find("\"stage\""), std::string::npos);
+}
+
+TEST(MaterialFile, AnUnknownStageIsADiagnosticAndTheNodeKeepsEither) {
+    std::string text = R"({"graph": {"version": 1, "nodes": [
+        {"id": 1, "type": "Multiply", "stage": "sideways"}]}})";
+    Diagnostics problems;
+    MaterialAsset asset = parseMaterial(text, test::library(), {}, problems);
+    ASSERT_EQ(problems.size(), 1u) << describeProblems(problems);
+    EXPECT_EQ(problems[0].code, Code::NodeBadStage);
+    EXPECT_EQ(problems[0].node, 1);
+    ASSERT_EQ(asset.document.graph.nodes.size(), 1u);
+    EXPECT_EQ(asset.document.graph.nodes[0].stage, Stage::Either);
+}
+
 TEST(MaterialFile, SavingIsAtomic) {
     fs::path dir =
         fs::temp_directory_path() /

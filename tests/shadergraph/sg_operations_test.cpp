@@ -123,6 +123,40 @@ TEST(Operations, EditorOnlyEditsAndTheirInverses) {
     roundTrip(e, op::Rename{e.multiply, "Tint"});
 }
 
+// Any node can be forced to a stage (per-vertex or per-pixel lighting), and given back.
+TEST(Operations, SetStageAndItsInverse) {
+    Sample e;
+    roundTrip(e, op::SetStage{e.multiply, Stage::Vertex});
+    EXPECT_EQ(e.node(e.multiply).stage, Stage::Vertex);
+    roundTrip(e, op::SetStage{e.multiply, Stage::Fragment});
+    roundTrip(e, op::SetStage{e.multiply, Stage::Either});
+    EXPECT_EQ(e.node(e.multiply).stage, Stage::Either);
+}
+
+TEST(Operations, SetStageRefusesMissingNodesAndGroups) {
+    Sample e;
+    NodeId group = e.apply(op::Group{{e.color, e.multiply}, "G"}).created.at(0);
+    refused(e, op::SetStage{999, Stage::Vertex}, Code::NodeNotFound);
+    refused(e, op::SetStage{group, Stage::Fragment}, Code::NodeBadStage);
+    ASSERT_TRUE(e.apply(op::SetStage{e.multiply, Stage::Fragment}).applied);  // inside a group
+}
+
+// Grouping moves nodes whole, so an override survives a group and ungroup, and a copy of a
+// node (undoing its removal) has it too.
+TEST(Operations, StagesSurviveGroupingAndRemoval) {
+    Sample e;
+    ASSERT_TRUE(e.apply(op::SetStage{e.color, Stage::Vertex}).applied);
+    NodeId group = e.apply(op::Group{{e.color, e.multiply}, "G"}).created.at(0);
+    EXPECT_EQ(e.node(e.color).stage, Stage::Vertex);
+    EXPECT_EQ(e.node(group).stage, Stage::Either);
+    ASSERT_TRUE(e.apply(op::Ungroup{group}).applied);
+    EXPECT_EQ(e.node(e.color).stage, Stage::Vertex);
+    EditResult removed = e.apply(op::RemoveNodes{{e.color}});
+    ASSERT_TRUE(removed.applied);
+    ASSERT_TRUE(e.apply(removed.inverse).applied);
+    EXPECT_EQ(e.node(e.color).stage, Stage::Vertex);
+}
+
 TEST(Operations, GroupUngroupPublishAndTheirInverses) {
     Sample e;
     roundTrip(e, op::Publish{{e.color, "Color"}, "Tint Color", {}});
@@ -208,6 +242,7 @@ TEST(Operations, GroupsNestAtMost32Deep) {
 TEST(Operations, DescribeNamesTheEdit) {
     EXPECT_EQ(describe(op::Connect{{3, "Out"}, {5, "A"}}), "Connect 3.Out -> 5.A");
     EXPECT_EQ(describe(op::SetValue{{2, "Value"}, 0.5}), "Set 2.Value to 0.5");
+    EXPECT_EQ(describe(op::SetStage{4, Stage::Vertex}), "Set stage of 4 to vertex");
 }
 
 }  // namespace

@@ -139,13 +139,14 @@ struct Generator {
             return op::Publish{slot, "P" + std::to_string(r.below(3)), range};
         }
         if (kind < 92 && !scope.published.empty()) return op::Unpublish{r.pick(scope.published)};
-        if (kind < 95) {
+        if (kind < 94) {
             return op::SetLayout{r.pick(scope.nodes),
                                  {{double(r.below(500)), double(r.below(500))},
                                   WindowMode(r.below(3)),
                                   r.chance(50)}};
         }
-        if (kind < 97) return op::Rename{r.pick(scope.nodes), "N" + std::to_string(r.below(10))};
+        if (kind < 96) return op::Rename{r.pick(scope.nodes), "N" + std::to_string(r.below(10))};
+        if (kind < 98) return op::SetStage{r.pick(scope.nodes), Stage(r.below(3))};  // groups too
         return op::Batch{{next(doc), next(doc)}};
     }
 

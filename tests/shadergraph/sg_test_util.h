@@ -25,7 +25,9 @@ inline std::string describeProblems(const Diagnostics& problems) {
 // A text picture of a document, for failure messages.
 inline void dumpNode(const Node& node, int depth, std::string& out) {
     out += std::string(depth * 2, ' ') + std::to_string(node.id) + " " + node.type + " '" +
-           node.name + "'\n";
+           node.name + "'" +
+           (node.stage == Stage::Either ? "" : " stage " + std::string(stageName(node.stage))) +
+           "\n";
     for (const auto* list : {&node.inputs, &node.outputs}) {
         for (const auto& slot : *list) {
             out += std::string(depth * 2 + 4, ' ') + slot.name + " " +

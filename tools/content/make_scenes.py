@@ -5,7 +5,8 @@
     python3 tools/content/make_scenes.py lights shadows   # writes only the scenes named
 
 The functions below are a small library for building scenes: geometry (plane, uv_sphere,
-box, cube), a GltfBuilder that adds meshes, materials, nodes, lights and cameras, and `write`,
+box, cube, torus, cylinder; transformed, merged and tiled_box to shape, join and texture
+them), a GltfBuilder that adds meshes, materials, nodes, lights and cameras, and `write`,
 which stores the .gltf with its buffer in a .bin beside it. Later scenes reuse them.
 
 The scenes and what they are for:
@@ -15,6 +16,14 @@ The scenes and what they are for:
   above a 12x12 floor, lit at once by a white point light "Point", a blue spot "Spot" and an
   orange directional "Sun", each throwing its own shadow of the sphere in another direction;
   camera "Main" (16:9) from above and in front shows all three.
+- entrance.gltf: the thesis's entrance scene (fig. 8.7-8.9) and the demo scene: a parallax
+  stone floor, the brushed steel facade "Steel Wall" with a doorway and two glass doors, a
+  lobby behind, pillars, a silver sphere on a pedestal; a white point light by the door, an
+  orange sun from the left, a blue spot on the right of the wall. Its materials are graph
+  materials (stone-floor, brushed-steel, glass-door, silver).
+- ship.gltf: a space ship (fig. 8.2-8.3) with materials/ship.mat, a sun and a point light.
+- magnify.gltf: vertex magnification (fig. 8.6): a sphere, a torus and a cylinder with
+  materials/magnify.mat behind the same three with materials/glossy-graph.mat (fig. 8.1).
 - shadow-<setup>-<light>.gltf, setup in {resting, wall, sphere}, light in {directional, spot,
   point}: test scenes for `loom shadowcheck`, which renders each light alone and compares the
   GPU's shadow mask with Embree's pixel by pixel at 512x512. One shadow-casting light (2048
@@ -108,6 +117,120 @@ def box(width, height, depth):
 def cube(size):
     """An axis-aligned cube around the origin with flat faces (4 vertices each)."""
     return box(size, size, size)
+
+
+def torus(major_radius, minor_radius, segments, sides):
+    """A ring around the Y axis: `segments` around the ring, `sides` around its tube; u runs
+    around the ring, v around the tube."""
+    geometry = {"positions": [], "normals": [], "uvs": [], "indices": []}
+    for seg in range(segments + 1):
+        phi = 2.0 * math.pi * seg / segments
+        ring = [math.cos(phi), 0.0, -math.sin(phi)]
+        for side in range(sides + 1):
+            theta = 2.0 * math.pi * side / sides
+            n = [ring[0] * math.cos(theta), math.sin(theta), ring[2] * math.cos(theta)]
+            geometry["positions"] += [ring[i] * major_radius + n[i] * minor_radius
+                                      for i in range(3)]
+            geometry["normals"] += n
+            geometry["uvs"] += [seg / segments, side / sides]
+    for seg in range(segments):
+        for side in range(sides):
+            a = seg * (sides + 1) + side
+            b, c, d = a + 1, a + sides + 1, a + sides + 2
+            geometry["indices"] += [a, c, b, b, c, d]
+    return geometry
+
+
+def cylinder(radius, height, segments):
+    """A capped cylinder around the Y axis, centred on the origin: a smooth side (u around, v
+    down) and flat caps (planar UVs)."""
+    geometry = {"positions": [], "normals": [], "uvs": [], "indices": []}
+    for seg in range(segments + 1):
+        phi = 2.0 * math.pi * seg / segments
+        n = [math.cos(phi), 0.0, -math.sin(phi)]
+        for y, v in ((height / 2.0, 0.0), (-height / 2.0, 1.0)):
+            geometry["positions"] += [n[0] * radius, y, n[2] * radius]
+            geometry["normals"] += n
+            geometry["uvs"] += [seg / segments, v]
+    for seg in range(segments):
+        a = seg * 2
+        geometry["indices"] += [a, a + 1, a + 2, a + 2, a + 1, a + 3]
+    for sign in (1.0, -1.0):
+        center = len(geometry["positions"]) // 3
+        geometry["positions"] += [0.0, sign * height / 2.0, 0.0]
+        geometry["normals"] += [0.0, sign, 0.0]
+        geometry["uvs"] += [0.5, 0.5]
+        for seg in range(segments + 1):
+            phi = 2.0 * math.pi * seg / segments
+            c, s = math.cos(phi), -math.sin(phi)
+            geometry["positions"] += [c * radius, sign * height / 2.0, s * radius]
+            geometry["normals"] += [0.0, sign, 0.0]
+            geometry["uvs"] += [0.5 + 0.5 * c, 0.5 + 0.5 * s * sign]
+        for seg in range(segments):
+            a, b = center + 1 + seg, center + 2 + seg
+            geometry["indices"] += [center, a, b] if sign > 0 else [center, b, a]
+    return geometry
+
+
+def transformed(geometry, linear=((1, 0, 0), (0, 1, 0), (0, 0, 1)), translation=(0, 0, 0),
+                uv_scale=(1.0, 1.0)):
+    """`geometry` moved by p' = linear * p + translation (rows of the 3x3 `linear`), normals
+    by its inverse transpose, and UVs scaled. A mirroring `linear` flips the winding back."""
+    m = linear
+    cof = [[m[(r + 1) % 3][(c + 1) % 3] * m[(r + 2) % 3][(c + 2) % 3] -
+            m[(r + 1) % 3][(c + 2) % 3] * m[(r + 2) % 3][(c + 1) % 3] for c in range(3)]
+           for r in range(3)]  # the cofactor matrix: the inverse transpose times det
+    det = sum(m[0][c] * cof[0][c] for c in range(3))
+    out = {"positions": [], "normals": [], "uvs": [], "indices": list(geometry["indices"])}
+    p, n = geometry["positions"], geometry["normals"]
+    for i in range(0, len(p), 3):
+        out["positions"] += [sum(m[r][c] * p[i + c] for c in range(3)) + translation[r]
+                             for r in range(3)]
+        t = [sum(cof[r][c] * n[i + c] for c in range(3)) * (1.0 if det > 0 else -1.0)
+             for r in range(3)]
+        length = math.sqrt(sum(c * c for c in t))
+        out["normals"] += [c / length for c in t]
+    uv = geometry["uvs"]
+    for i in range(0, len(uv), 2):
+        out["uvs"] += [uv[i] * uv_scale[0], uv[i + 1] * uv_scale[1]]
+    if det < 0:
+        idx = out["indices"]
+        for i in range(0, len(idx), 3):
+            idx[i + 1], idx[i + 2] = idx[i + 2], idx[i + 1]
+    return out
+
+
+def merged(*geometries):
+    """One geometry holding all of `geometries` (one mesh, one draw)."""
+    out = {"positions": [], "normals": [], "uvs": [], "indices": []}
+    for g in geometries:
+        base = len(out["positions"]) // 3
+        for key in ("positions", "normals", "uvs"):
+            out[key] += g[key]
+        out["indices"] += [i + base for i in g["indices"]]
+    return out
+
+
+def tiled_box(size, center, uvs_per_unit):
+    """box(*size) moved to `center`, with UVs measured in the node's space: `uvs_per_unit`
+    texture repeats per unit along each face's right and up directions, so that boxes side by
+    side (the pieces of a wall) continue each other's texture, and the texels stay square."""
+    g = box(*size)
+    p = [g["positions"][i:i + 3] for i in range(0, len(g["positions"]), 3)]
+    g["positions"] = [p[v][i] + center[i] for v in range(len(p)) for i in range(3)]
+    uvs = []
+    for face in range(6):
+        p0, p1, p3 = (g["positions"][(face * 4 + k) * 3:(face * 4 + k) * 3 + 3] for k in (0, 1, 3))
+        right = [p1[i] - p0[i] for i in range(3)]
+        up = [p0[i] - p3[i] for i in range(3)]
+        right = [c / math.sqrt(sum(x * x for x in right)) for c in right]
+        up = [c / math.sqrt(sum(x * x for x in up)) for c in up]
+        for k in range(4):
+            q = g["positions"][(face * 4 + k) * 3:(face * 4 + k) * 3 + 3]
+            uvs += [round(sum(q[i] * right[i] for i in range(3)) * uvs_per_unit, 6),
+                    round(-sum(q[i] * up[i] for i in range(3)) * uvs_per_unit, 6)]
+    g["uvs"] = uvs
+    return g
 
 
 # [SECTION] Rotations: glTF quaternions [x, y, z, w].
@@ -303,15 +426,16 @@ def offset(point, direction, distance):
 SHADOW_EXTRAS = {"castShadows": True, "shadowResolution": 2048}
 
 
-def add_light_at(b, kind, position, target, color=(1.0, 1.0, 1.0), intensity=None):
+def add_light_at(b, kind, position, target, color=(1.0, 1.0, 1.0), intensity=None, cone=None):
     """Adds light `kind` ("directional", "spot" or "point") at `position`, shining at `target`,
     named "Sun", "Spot" or "Point" (light and node), casting 2048 shadows; the intensities,
-    ranges and cones of the shadow test scenes unless told otherwise."""
+    ranges and cones (inner, outer radians) of the shadow test scenes unless told otherwise."""
     name = {"directional": "Sun", "spot": "Spot", "point": "Point"}[kind]
     default_intensity = {"directional": 3.0, "spot": 40.0, "point": 25.0}[kind]
     light = b.add_light(name, kind, color, default_intensity if intensity is None else intensity,
                         range={"directional": None, "spot": 15.0, "point": 12.0}[kind],
-                        cone=(0.45, 0.6) if kind == "spot" else None, extras=dict(SHADOW_EXTRAS))
+                        cone=(cone or (0.45, 0.6)) if kind == "spot" else None,
+                        extras=dict(SHADOW_EXTRAS))
     rotation = None if kind == "point" else look_down_from(position, target)
     return b.add_node(name, translation=[round(c, 4) for c in position], rotation=rotation,
                       light=light)
@@ -422,7 +546,144 @@ def effects_scene():
     return b
 
 
-SCENE_BUILDERS = {"lights": lights_scene, "shadows": shadows_scene, "effects": effects_scene}
+def loom_material(b, name, file):
+    """A glTF material that uses content/materials/`file` (the glTF's own factors are what
+    a viewer without Loom shows)."""
+    return b.add_material(name, (0.8, 0.8, 0.8, 1.0), extras={"material": "../materials/" + file})
+
+
+def entrance_scene():
+    """The thesis's entrance scene (fig. 8.7-8.9), the demo scene: a parallax stone floor, the
+    brushed steel facade "Steel Wall" with a doorway, two glass doors in it ("Glass Door
+    Left"/"Glass Door Right", thin boxes that cast no shadows) and a small lobby behind, two
+    pillars flanking the door, and a silver sphere on a pedestal in front (fig. 8.4). Lights:
+    the white point light "Point" by the door, the orange directional "Sun" from the left and
+    the blue spot "Spot" on the right part of the wall, all casting shadows. The camera
+    "Main" (16:9) looks at the entrance from the front, so the point light and the spot leave
+    anisotropic highlights on the steel (above the door, and right of it)."""
+    b = GltfBuilder()
+    stone = loom_material(b, "Stone Floor", "stone-floor.mat")
+    steel = loom_material(b, "Brushed Steel", "brushed-steel.mat")
+    glass = b.add_material("Glass Door", (0.8, 0.9, 1.0, 0.3),
+                           extras={"material": "../materials/glass-door.mat"})
+    b.doc["materials"][glass]["alphaMode"] = "BLEND"
+    silver = loom_material(b, "Silver", "silver.mat")
+    concrete = b.add_material("Concrete", (0.5, 0.49, 0.46, 1.0), roughness=0.85)
+    lobby = b.add_material("Lobby", (0.62, 0.55, 0.45, 1.0), roughness=0.9)
+
+    # The floor runs on through the doorway into the lobby: 12 x 12, a stone texture every 3.
+    b.add_node("Floor", translation=[0.0, 0.0, -0.5],
+               mesh=b.add_mesh("Floor", transformed(plane(12.0, 6), uv_scale=(4.0, 4.0)), stone))
+    # The facade: 12 wide, 5.5 high, 0.3 thick, its front at z = -1.85, with a 2.4 x 2.7
+    # doorway in the middle; a steel texture every 2 units, continuous across the pieces.
+    wall_z, half_door, door_height, top = -2.0, 1.2, 2.7, 5.5
+    pieces = [((6.0 - half_door, top, 0.3), (-(6.0 + half_door) / 2.0, top / 2.0, 0.0)),
+              ((6.0 - half_door, top, 0.3), ((6.0 + half_door) / 2.0, top / 2.0, 0.0)),
+              ((2.0 * half_door, top - door_height, 0.3), (0.0, (top + door_height) / 2.0, 0.0))]
+    b.add_node("Steel Wall", translation=[0.0, 0.0, wall_z],
+               mesh=b.add_mesh("Steel Wall", merged(*(tiled_box(size, center, 0.5)
+                                                      for size, center in pieces)), steel))
+    # Glass doors in the middle of the wall's thickness, a finger's gap between them.
+    for name, x in (("Glass Door Left", -0.6), ("Glass Door Right", 0.6)):
+        b.add_node(name, translation=[x, door_height / 2.0, wall_z],
+                   extras={"castShadows": False},
+                   mesh=b.add_mesh(name, box(2.0 * half_door / 2.0 - 0.02, door_height - 0.02,
+                                             0.04), glass))
+    # The lobby behind the doorway: a back wall, two side walls and a ceiling.
+    lobby_parts = [((5.0, 3.2, 0.2), (0.0, 1.6, -5.0)), ((0.2, 3.2, 3.0), (-2.5, 1.6, -3.5)),
+                   ((0.2, 3.2, 3.0), (2.5, 1.6, -3.5)), ((5.2, 0.2, 3.2), (0.0, 3.3, -3.5))]
+    b.add_node("Lobby", mesh=b.add_mesh("Lobby", merged(*(tiled_box(size, center, 0.5)
+                                                         for size, center in lobby_parts)), lobby))
+    for name, x in (("Pillar Left", -1.75), ("Pillar Right", 1.75)):
+        b.add_node(name, translation=[x, top / 2.0, -1.6],
+                   mesh=b.add_mesh(name, tiled_box((0.5, top, 0.5), (0, 0, 0), 0.5), concrete))
+    # The silver sphere on its pedestal, front left.
+    b.add_node("Pedestal", translation=[-2.9, 0.45, 0.4],
+               mesh=b.add_mesh("Pedestal", tiled_box((0.7, 0.9, 0.7), (0, 0, 0), 0.5), concrete))
+    b.add_node("Silver Sphere", translation=[-2.9, 1.4, 0.4],
+               mesh=b.add_mesh("Silver Sphere", uv_sphere(0.5, 40, 20), silver))
+
+    add_light_at(b, "point", [0.0, 3.0, -0.2], [0.0, 0.0, -0.2], intensity=10.0)
+    add_light_at(b, "spot", [4.6, 3.9, 1.6], [3.6, 1.4, -1.85], color=(0.35, 0.5, 1.0),
+                 intensity=40.0, cone=(0.25, 0.4))
+    sun = offset([0.0, 0.0, 0.0], from_direction(math.radians(55), math.radians(35)), 8.0)
+    add_light_at(b, "directional", sun, [0.0, 0.0, 0.0], color=(1.0, 0.55, 0.2), intensity=1.6)
+    add_main_camera(b, [0.0, 1.8, 7.6], [0.0, 1.55, -2.0], aspect_ratio=round(16.0 / 9.0, 6))
+    b.set_ambient((0.03, 0.03, 0.035))
+    return b
+
+
+def ship_scene():
+    """A space ship (fig. 8.2-8.3) with content/materials/ship.mat (the hull plating with the
+    player-color mask): a stretched-sphere hull whose texture runs once around it (the two
+    stripes ring the hull), swept wings, a tail fin and two engine pods, one mesh. One
+    directional light and one point light; the camera "Main" (16:9) sees it from the front
+    right and above."""
+    b = GltfBuilder()
+    ship = loom_material(b, "Ship", "ship.mat")
+    floor = b.add_material("Floor", (0.3, 0.3, 0.32, 1.0), roughness=0.9)
+    # The sphere's poles on the Z axis (the nose at -Z, the engines at +Z), so u runs around
+    # the hull and v along it.
+    along_z = ((0.75, 0, 0), (0, 0, -0.45), (0, 2.2, 0))
+    hull = transformed(uv_sphere(1.0, 40, 20), along_z)
+    cockpit = transformed(uv_sphere(1.0, 24, 12), ((0.32, 0, 0), (0, 0, -0.26), (0, 0.7, 0)),
+                          translation=(0.0, 0.3, -0.7), uv_scale=(0.5, 0.5))
+    sweep = math.radians(25)
+    parts = [hull, cockpit]
+    for side in (-1.0, 1.0):
+        c, s = math.cos(sweep), -math.sin(sweep) * side
+        wing = ((c, 0, s), (0, 1, 0), (-s, 0, c))  # turned about Y, tips swept back
+        parts.append(transformed(tiled_box((2.0, 0.07, 0.8), (0, 0, 0), 0.5), wing,
+                                 translation=(side * 1.55, -0.08, 0.55)))
+        parts.append(transformed(cylinder(0.17, 0.9, 16), ((1, 0, 0), (0, 0, -1), (0, 1, 0)),
+                                 translation=(side * 0.55, -0.12, 1.9), uv_scale=(1.0, 0.5)))
+    parts.append(transformed(tiled_box((0.07, 0.75, 0.8), (0, 0, 0), 0.5),
+                             ((1, 0, 0), (0, 1, 0), (0, 0.5, 1)),  # leaning back
+                             translation=(0.0, 0.6, 1.65)))
+    b.add_node("Ship", translation=[0.0, 1.0, 0.0], rotation=quat_axis_angle((0, 1, 0), -1.45),
+               mesh=b.add_mesh("Ship", merged(*parts), ship))
+    b.add_node("Floor", mesh=b.add_mesh("Floor", plane(24.0, 4), floor))
+    sun = offset([0.0, 0.0, 0.0], from_direction(math.radians(-35), math.radians(50)), 8.0)
+    add_light_at(b, "directional", sun, [0.0, 0.0, 0.0], color=(1.0, 0.96, 0.9), intensity=2.0)
+    add_light_at(b, "point", [-2.5, 2.6, 1.5], [0.0, 1.0, 0.0], color=(0.8, 0.85, 1.0),
+                 intensity=20.0)
+    add_main_camera(b, [3.4, 3.0, 5.2], [0.0, 0.9, 0.0], aspect_ratio=round(16.0 / 9.0, 6))
+    b.set_ambient((0.04, 0.04, 0.05))
+    return b
+
+
+def magnify_scene():
+    """Vertex magnification (fig. 8.6): a sphere, a torus and a cylinder with
+    content/materials/magnify.mat (drawn 1.5 times their size by the vertex stage) behind the
+    same three with the textured Blinn-Phong graph content/materials/glossy-graph.mat (fig.
+    8.1). The magnified row stands where its enlarged shapes rest on the floor. A point light
+    and a directional light; the camera "Main" (16:9) from the front, above."""
+    b = GltfBuilder()
+    magnify = loom_material(b, "Magnify", "magnify.mat")
+    glossy = loom_material(b, "Glossy Graph", "glossy-graph.mat")
+    floor = b.add_material("Floor", (0.5, 0.5, 0.5, 1.0), roughness=0.9)
+    b.add_node("Floor", mesh=b.add_mesh("Floor", plane(12.0, 4), floor))
+    shapes = [("Sphere", uv_sphere(0.5, 32, 16), 0.5),
+              ("Torus", torus(0.38, 0.14, 32, 16), 0.14),
+              ("Cylinder", cylinder(0.4, 0.9, 32), 0.45)]
+    for row, material, z, grow in (("Magnified", magnify, -1.5, 1.5), ("Glossy", glossy, 0.9, 1.0)):
+        for (shape, geometry, rest), x in zip(shapes, (-2.2, 0.0, 2.2)):
+            # The torus stands up (about X), so its hole faces the camera.
+            rotation = quat_axis_angle((1, 0, 0), math.pi / 2) if shape == "Torus" else None
+            height = 0.52 if shape == "Torus" else rest
+            b.add_node("%s %s" % (row, shape), translation=[x, height * grow, z],
+                       rotation=rotation, mesh=b.add_mesh("%s %s" % (row, shape), geometry,
+                                                          material))
+    add_light_at(b, "point", [-2.0, 3.2, 2.5], [0.0, 0.5, 0.0], intensity=35.0)
+    sun = offset([0.0, 0.0, 0.0], from_direction(math.radians(-40), math.radians(50)), 8.0)
+    add_light_at(b, "directional", sun, [0.0, 0.0, 0.0], color=(1.0, 0.92, 0.82), intensity=1.2)
+    add_main_camera(b, [0.0, 3.2, 6.8], [0.0, 0.7, -0.3], aspect_ratio=round(16.0 / 9.0, 6))
+    b.set_ambient((0.04, 0.04, 0.05))
+    return b
+
+
+SCENE_BUILDERS = {"lights": lights_scene, "shadows": shadows_scene, "effects": effects_scene,
+                  "entrance": entrance_scene, "ship": ship_scene, "magnify": magnify_scene}
 for _setup in SHADOW_SETUPS:
     for _kind in ("directional", "spot", "point"):
         SCENE_BUILDERS["shadow-%s-%s" % (_setup, _kind)] = (

@@ -25,10 +25,20 @@
 
 namespace loom {
 
-// Makes effect-file text from a section of a material document, for materials that name no
+// What an importer makes of a section of a material document: effect-file text, property
+// values the effect file cannot hold (texture paths; the `.mat` "properties" format, applied
+// before the material's own), and how to explain problems found in the text later (GLSL
+// errors) in terms of the source.
+struct ImportedEffect {
+    std::string text;
+    nlohmann::json properties = nlohmann::json::object();
+    std::function<void(Diagnostic&)> explain;
+};
+
+// Makes an effect from a section of a material document, for materials that name no
 // "shader": the shader graph plugin registers one for "graph" (the engine never knows what
-// a graph is). Returns the text, or nullopt with problems appended.
-using EffectImporter = std::function<std::optional<std::string>(
+// a graph is). Returns the effect, or nullopt with problems appended.
+using EffectImporter = std::function<std::optional<ImportedEffect>(
     const nlohmann::json& section, const std::string& materialPath,
     std::vector<Diagnostic>& problems)>;
 void registerEffectImporter(const std::string& section, EffectImporter importer);
@@ -52,7 +62,8 @@ public:
     // An effect made in memory (by an EffectImporter), under a key such as
     // "materials/silver.mat#graph". Calling it again with new text updates the same asset:
     // its revision grows when the text parses, and the last good effect stays otherwise.
-    std::shared_ptr<EffectAsset> generatedEffect(const std::string& key, const std::string& text);
+    std::shared_ptr<EffectAsset> generatedEffect(const std::string& key, const std::string& text,
+                                                 std::function<void(Diagnostic&)> explain = {});
 
     // Reloads changed files when at least `interval` has passed since the last check.
     // Returns the paths reloaded (successfully or not).

@@ -53,6 +53,7 @@ namespace loom {
     X(MaterialUnknownProperty, "material.unknown_property")                              \
     X(MaterialBadValue, "material.bad_value")                                            \
     X(MaterialUnknownKeyword, "material.unknown_keyword")                                \
+    X(MaterialImport, "material.import") /* an importer's problem (a graph node's) */    \
     /* textures */                                                                       \
     X(TextureNotFound, "texture.not_found")                                              \
     X(TextureBadImage, "texture.bad_image")                                              \

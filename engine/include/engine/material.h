@@ -8,6 +8,7 @@
 //     m->setKeyword("SHADOW", false);   // this material draws its NOSHADOW variant
 #include <glm/vec4.hpp>
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -27,6 +28,9 @@ struct EffectAsset {
     std::optional<Effect> effect;
     std::vector<Diagnostic> problems;
     uint64_t revision = 0;
+    // Generated effects (graph materials): rewrites a problem found in the generated text so it
+    // says which part of the source it comes from (the graph node). Empty for effect files.
+    std::function<void(Diagnostic&)> explain;
 };
 
 using MaterialValue = std::variant<float, glm::vec4, std::shared_ptr<Texture>>;

@@ -33,6 +33,7 @@ inline constexpr NodeId kNoNode = 0;
     X(NodeDuplicateId, "node.duplicate_id")                                                  \
     X(NodeBadId, "node.bad_id")                                                              \
     X(NodeNotFound, "node.not_found") /* an operation names a missing node */                \
+    X(NodeBadStage, "node.bad_stage") /* not a stage name, or a stage for a group */         \
     X(SlotNotFound, "slot.not_found")                                                        \
     X(SlotDuplicateName, "slot.duplicate_name")                                              \
     X(SlotInUse, "slot.in_use") /* a setting would remove a connected slot */                \
@@ -68,6 +69,10 @@ inline constexpr NodeId kNoNode = 0;
     /* the compile graph */                                                                  \
     X(NoOutput, "graph.no_output")                                                           \
     X(SeveralOutputs, "graph.several_outputs")                                               \
+    /* the compiler */                                                                       \
+    X(StageConflict, "compile.stage") /* vertex-only work reads a fragment-only value */     \
+    X(Interpolators, "compile.interpolators") /* more values cross the stages than fit */    \
+    X(GlslError, "compile.glsl")      /* glslang's message for a node's generated code */    \
     /* the node library */                                                                   \
     X(LibraryBadDefinition, "library.bad_definition")                                        \
     X(LibraryDuplicateType, "library.duplicate_type")                                        \

@@ -35,10 +35,6 @@
 
 namespace loom::sg {
 
-enum class Stage { Either, Vertex, Fragment };
-std::string_view stageName(Stage stage);
-std::optional<Stage> stageFromName(std::string_view name);
-
 // How a Transform converts a vec3: positions translate, directions rotate, normals use the
 // inverse transpose.
 enum class VectorKind { Direction, Point, Normal };

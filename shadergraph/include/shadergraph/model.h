@@ -52,6 +52,12 @@ std::string_view glslTypeName(SlotType type);  // color -> "vec3", texture2D -> 
 std::string_view spaceName(Space space);
 std::optional<Space> spaceFromName(std::string_view name);
 
+// Where a node's work runs. Either lets the compiler decide; a node definition, a port or a
+// user's override (Node::stage) can force one. Names: "either", "vertex", "fragment".
+enum class Stage { Either, Vertex, Fragment };
+std::string_view stageName(Stage stage);
+std::optional<Stage> stageFromName(std::string_view name);
+
 // [SECTION] The rules, each an explicit table (src/rules.cpp)
 // Type compatibility for a connection between two concrete types: equal types connect; a
 // float connects into any vector or color (broadcast); anything else is refused, with the
@@ -139,6 +145,9 @@ struct Node {
     std::vector<Slot> outputs;
     std::map<std::string, Value> settings;  // e.g. {"Mask": "xyz"}
     std::vector<Node> children;             // group nodes only, sorted by id
+    // The user's placement override: Either lets the compiler decide. Groups have none (each
+    // of their nodes has its own).
+    Stage stage = Stage::Either;
 
     bool isGroup() const { return type == kGroupType; }
     const Slot* findSlot(std::string_view slotName) const;
@@ -212,7 +221,8 @@ void insertSorted(std::vector<Node>& siblings, Node node);
 
 // [SECTION] Model invariants (for tests and assertions): ids unique and below nextId,
 // siblings sorted, slot names unique, connections point at existing slots of the right
-// direction in the right scope, layout entries exactly for the nodes. Empty when all hold.
+// direction in the right scope, layout entries exactly for the nodes, no stage on a group.
+// Empty when all hold.
 std::vector<std::string> invariantViolations(const Document& document);
 
 // ---------------------------------------------------------------------------------------

@@ -80,6 +80,14 @@ struct Rename {
     std::string name;
 };
 
+// Forces a node's work into one stage (a lighting node in the vertex stage is per-vertex
+// lighting), or with Either gives the choice back to the compiler. Refused for a group: its
+// nodes each have their own.
+struct SetStage {
+    NodeId node = kNoNode;
+    Stage stage = Stage::Either;
+};
+
 // Editor-only data: position, window mode, whether an inserted transform is shown.
 struct SetLayout {
     NodeId node = kNoNode;
@@ -138,10 +146,11 @@ struct Batch {
 
 }  // namespace op
 
-using OperationVariant = std::variant<op::AddNode, op::RemoveNodes, op::Connect, op::Disconnect,
-                                      op::SetConnection, op::SetValue, op::SetSetting, op::Rename,
-                                      op::SetLayout, op::Move, op::Group, op::Ungroup, op::Publish,
-                                      op::Unpublish, op::ReplaceNode, op::RestoreScope, op::Batch>;
+using OperationVariant =
+    std::variant<op::AddNode, op::RemoveNodes, op::Connect, op::Disconnect, op::SetConnection,
+                 op::SetValue, op::SetSetting, op::Rename, op::SetStage, op::SetLayout, op::Move,
+                 op::Group, op::Ungroup, op::Publish, op::Unpublish, op::ReplaceNode,
+                 op::RestoreScope, op::Batch>;
 
 struct Operation {
     OperationVariant op;

@@ -1,0 +1,50 @@
+#pragma once
+// Graph materials in the engine: the shader graph plugin's importer for the "graph" section
+// of a `.mat` file (engine/include/engine/assets.h), and the same steps for tools (`loom
+// compile`) and tests. The engine never calls this code by name: registerGraphMaterials()
+// hands it the importer, like any other plugin.
+//
+//     loom::plugin::registerGraphMaterials();
+//     auto material = assets.material("content/materials/silver.mat");  // compiled from its graph
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <engine/diagnostics.h>
+#include <shadergraph/compiler.h>
+#include <shadergraph/material_file.h>
+
+namespace loom::plugin {
+
+// Registers the "graph" importer with the engine. Idempotent.
+void registerGraphMaterials();
+
+// The node library for graphs under `folder`: the built-in nodes plus the data-file nodes of
+// the nearest "nodes" folder above it (content/nodes for content/materials). Cached.
+const sg::NodeLibrary& libraryFor(const std::filesystem::path& folder, sg::Diagnostics* problems = nullptr);
+
+// The folder graph materials under `folder` may read from (textures may not leave it): the
+// one that holds the nearest "nodes" folder, else `folder` itself.
+std::filesystem::path projectRootFor(const std::filesystem::path& folder);
+
+struct GraphMaterial {
+    sg::MaterialAsset asset;
+    sg::CompiledEffect effect;
+};
+
+// Loads a graph material and compiles its graph; the problems of both, all at once.
+GraphMaterial compileMaterialFile(const std::filesystem::path& file, sg::Diagnostics& problems,
+                                  sg::CompilerOptions options = {});
+
+// The effect name a material's graph compiles to ("Graph/silver").
+std::string effectNameFor(const std::filesystem::path& file);
+
+// A graph problem as the engine reports it, located at the material file.
+Diagnostic toEngineDiagnostic(const sg::Diagnostic& problem, const std::string& file);
+
+// A problem found in the generated text (a GLSL error) said in terms of the node whose code
+// it is: "node 7 'Custom GLSL': ...". Leaves problems elsewhere as they are.
+sg::Diagnostic nodeDiagnostic(const Diagnostic& problem, const sg::CompiledEffect& effect,
+                              const sg::Graph& graph);
+
+}  // namespace loom::plugin

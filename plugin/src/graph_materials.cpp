@@ -1,0 +1,140 @@
+// Graph materials: the "graph" importer and the helpers tools share with it.
+#include "plugin/graph_materials.h"
+
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include <engine/assets.h>
+
+namespace loom::plugin {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::mutex gLibraryMutex;
+
+// The nearest folder at or above `folder` that holds a "nodes" folder.
+std::optional<fs::path> projectWithNodes(const fs::path& folder) {
+    std::error_code ec;
+    fs::path at = fs::absolute(folder, ec).lexically_normal();
+    for (int depth = 0; depth < 64 && !at.empty(); ++depth) {
+        if (fs::is_directory(at / "nodes", ec)) return at;
+        if (at == at.parent_path()) break;
+        at = at.parent_path();
+    }
+    return std::nullopt;
+}
+
+std::string title(const sg::Graph& graph, sg::NodeId id) {
+    const sg::Node* node = sg::findNode(graph, id);
+    return node ? node->title() : std::string("?");
+}
+
+Severity engineSeverity(sg::Severity severity) {
+    switch (severity) {
+        case sg::Severity::Error:
+            return Severity::Error;
+        case sg::Severity::Warning:
+            return Severity::Warning;
+        case sg::Severity::Note:
+            return Severity::Note;
+    }
+    return Severity::Error;
+}
+
+// Compiles the "graph" section of a material document for the engine.
+std::optional<ImportedEffect> importGraph(const nlohmann::json& section, const std::string& path,
+                                          std::vector<Diagnostic>& problems) {
+    fs::path folder = fs::path(path).parent_path();
+    sg::Diagnostics graphProblems;
+    const sg::NodeLibrary& library = libraryFor(folder, &graphProblems);
+    sg::LoadOptions load;
+    load.file = path;
+    load.projectRoot = projectRootFor(folder);
+    nlohmann::ordered_json graph = nlohmann::ordered_json::parse(section.dump());
+    auto document = std::make_shared<sg::Document>(sg::graphFromJson(graph, library, load, graphProblems));
+    sg::CompilerOptions options;
+    options.name = effectNameFor(path);
+    auto effect = std::make_shared<sg::CompiledEffect>(sg::compileGraph(document->graph, library, options));
+    for (const auto& p : graphProblems) problems.push_back(toEngineDiagnostic(p, path));
+    for (const auto& p : effect->diagnostics) problems.push_back(toEngineDiagnostic(p, path));
+    if (!effect->ok()) return std::nullopt;
+    ImportedEffect imported;
+    imported.text = effect->text;
+    imported.properties = effect->textures;
+    imported.explain = [effect, document](Diagnostic& d) {
+        sg::Diagnostic node = nodeDiagnostic(d, *effect, document->graph);
+        if (node.node != sg::kNoNode) d.message = node.message;
+    };
+    return imported;
+}
+
+}  // namespace
+
+void registerGraphMaterials() {
+    registerEffectImporter("graph", importGraph);
+}
+
+fs::path projectRootFor(const fs::path& folder) {
+    if (auto project = projectWithNodes(folder)) return *project;
+    std::error_code ec;
+    return fs::absolute(folder, ec).lexically_normal();
+}
+
+const sg::NodeLibrary& libraryFor(const fs::path& folder, sg::Diagnostics* problems) {
+    static std::map<fs::path, std::pair<std::unique_ptr<sg::NodeLibrary>, sg::Diagnostics>> cache;
+    std::optional<fs::path> project = projectWithNodes(folder);
+    fs::path key = project ? *project : fs::path();
+    std::lock_guard<std::mutex> lock(gLibraryMutex);
+    auto& entry = cache[key];
+    if (!entry.first) {
+        entry.first = std::make_unique<sg::NodeLibrary>(sg::NodeLibrary::builtIn());
+        if (project) entry.second = entry.first->loadDirectory(*project / "nodes");
+    }
+    if (problems) problems->insert(problems->end(), entry.second.begin(), entry.second.end());
+    return *entry.first;
+}
+
+std::string effectNameFor(const fs::path& file) {
+    return file.stem().string();
+}
+
+GraphMaterial compileMaterialFile(const fs::path& file, sg::Diagnostics& problems,
+                                  sg::CompilerOptions options) {
+    GraphMaterial material;
+    const sg::NodeLibrary& library = libraryFor(file.parent_path(), &problems);
+    sg::LoadOptions load;
+    load.file = file;
+    load.projectRoot = projectRootFor(file.parent_path());
+    material.asset = sg::loadMaterial(file, library, load, problems);
+    if (options.name == "Graph") options.name = effectNameFor(file);
+    material.effect = sg::compileGraph(material.asset.document.graph, library, options);
+    problems.insert(problems.end(), material.effect.diagnostics.begin(),
+                    material.effect.diagnostics.end());
+    return material;
+}
+
+Diagnostic toEngineDiagnostic(const sg::Diagnostic& problem, const std::string& file) {
+    std::string message = problem.format();
+    // "error: node 12 ...: message [code]" -> the engine adds its own severity.
+    if (auto colon = message.find(": "); colon != std::string::npos && colon < 8) {
+        message = message.substr(colon + 2);
+    }
+    return makeDiagnostic(DiagnosticCode::MaterialImport, engineSeverity(problem.severity), file,
+                          "", 0, 0, message);
+}
+
+sg::Diagnostic nodeDiagnostic(const Diagnostic& problem, const sg::CompiledEffect& effect,
+                              const sg::Graph& graph) {
+    sg::Diagnostic d{sg::Code::GlslError, sg::Severity::Error, sg::kNoNode, {}, problem.message};
+    if (problem.severity == Severity::Warning) d.severity = sg::Severity::Warning;
+    bool generated = problem.where.file.find('#') != std::string::npos;
+    if (!generated || problem.where.line <= 0) return d;
+    d.node = effect.sourceMap.nodeAt(problem.where.line);
+    if (d.node == sg::kNoNode) return d;
+    d.message = "node " + std::to_string(d.node) + " '" + title(graph, d.node) + "': " + problem.message;
+    return d;
+}
+
+}  // namespace loom::plugin
