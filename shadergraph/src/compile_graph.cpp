@@ -200,6 +200,13 @@ struct CompileBuilder {
         CompileInput in;
         in.name = slot.name;
         in.type = concrete(slot.type);
+        // A generic input with nothing connected is a float, unless the node reads more
+        // components of it (a Swizzle with mask "xyz" needs a vec3).
+        static const SlotType kBySize[] = {SlotType::Float, SlotType::Float, SlotType::Vec2,
+                                           SlotType::Vec3, SlotType::Vec4};
+        if (slot.type == SlotType::Generic && slot.minComponents > 1 && slot.minComponents <= 4) {
+            in.type = kBySize[slot.minComponents];
+        }
         in.space = slot.space;
         in.normalized = slot.normalized;
         if (wire.source && compiled[wire.sourceNode] >= 0) {

@@ -235,6 +235,7 @@ struct Op {
     Stage forced = Stage::Either;
     bool light = false;             // reads the light being drawn
     // Placement.
+    bool canVertex = true;        // nothing it reads (at any depth) exists only per fragment
     Stage stage = Stage::Either;  // Vertex: per vertex, interpolated; Either: uniform
     bool inVertex = false, inFragment = false, interpolated = false;
 };
@@ -249,7 +250,7 @@ public:
     PassBuilder(const CompileGraph& graph, const std::vector<std::set<std::string>>& used,
                 Mode mode, Properties& properties, Diagnostics& diagnostics)
         : mGraph(graph), mUsed(used), mMode(mode), mProperties(properties),
-          mDiagnostics(diagnostics), mNodeOps(graph.nodes.size(), -1) {}
+          mDiagnostics(diagnostics) {}
 
     std::vector<Op> ops;
 
@@ -258,7 +259,7 @@ public:
                       std::set<std::string>& uniforms) {
         std::string glslType(glslTypeName(in.type));
         if (in.source >= 0) {
-            int op = nodeOp(in.source);
+            int op = nodeOp(in.source, in.sourceSlot);
             deps.push_back(op);
             std::string variable = variableOf(in.source, in.sourceSlot);
             return in.broadcast ? glslType + "(" + variable + ")" : variable;
@@ -293,9 +294,15 @@ public:
         return literalFor(in.value, in.type);
     }
 
-    int nodeOp(int index) {
-        if (mNodeOps[static_cast<size_t>(index)] >= 0) return mNodeOps[static_cast<size_t>(index)];
+    // The op computing `output` of compile node `index`. A node whose outputs are independent
+    // expressions (Light, Split, Time) gets one op per output, so each is placed on its own:
+    // the Light node's direction can go per vertex while its attenuation stays per fragment.
+    int nodeOp(int index, const std::string& output) {
         const CompileNode& node = mGraph.nodes[static_cast<size_t>(index)];
+        bool expressions = node.definition && node.definition->glsl.empty() && !node.definition->emit &&
+                           node.origin == NodeOrigin::User;
+        std::pair<int, std::string> key{index, expressions ? output : std::string()};
+        if (auto it = mNodeOps.find(key); it != mNodeOps.end()) return it->second;
         Op op;
         op.node = index;
         op.id = node.id;
@@ -308,12 +315,11 @@ public:
         if (node.origin == NodeOrigin::Normalize) op.linear = false;
         bool base = mMode != Mode::Light;
         op.light = node.definition && node.definition->light && !base;
-        const std::set<std::string>& used = mUsed[static_cast<size_t>(index)];
+        std::set<std::string> used = mUsed[static_cast<size_t>(index)];
+        if (expressions) used = {output};
 
         std::vector<PortDefinition> inPorts, outPorts;
         if (node.definition) node.definition->portsFor(node.settings, inPorts, outPorts);
-        bool expressions = node.definition && node.definition->glsl.empty() && !node.definition->emit &&
-                           node.origin == NodeOrigin::User;
         std::string snippet = node.glsl;
         if (node.origin == NodeOrigin::User && node.definition && base && !node.definition->baseGlsl.empty()) {
             snippet = node.definition->glslFor(node.settings, true);
@@ -378,7 +384,7 @@ public:
         }
         int at = static_cast<int>(ops.size());
         ops.push_back(std::move(op));
-        mNodeOps[static_cast<size_t>(index)] = at;
+        mNodeOps[key] = at;
         return at;
     }
 
@@ -449,7 +455,7 @@ private:
     Mode mMode;
     Properties& mProperties;
     Diagnostics& mDiagnostics;
-    std::vector<int> mNodeOps;
+    std::map<std::pair<int, std::string>, int> mNodeOps;
     std::map<std::string, int> mBuiltinOps;
 };
 
@@ -510,12 +516,21 @@ void place(std::vector<Op>& ops, Placement placement, Diagnostics& diagnostics) 
     for (Op& op : ops) {
         bool fragmentInput = false;
         int varying = 0;
+        op.canVertex = !op.fragmentOnly;
         for (int dep : op.deps) {
             const Op& d = ops[static_cast<size_t>(dep)];
             if (d.stage == Stage::Fragment) fragmentInput = true;
             if (d.stage == Stage::Vertex) ++varying;
+            op.canVertex = op.canVertex && d.canVertex;
         }
         if (op.attributes) {
+            op.stage = Stage::Vertex;
+        } else if (op.forced == Stage::Vertex && op.canVertex) {
+            // What it reads is computed per vertex for it (schedule()), even where that is not
+            // exact: the thesis's per-vertex lighting, on request.
+            op.stage = Stage::Vertex;
+        } else if (placement == Placement::Thesis && op.canVertex && op.forced != Stage::Fragment &&
+                   (varying > 0 || fragmentInput) && PassBuilder::interpolable(op)) {
             op.stage = Stage::Vertex;
         } else if (op.fragmentOnly || fragmentInput) {
             op.stage = Stage::Fragment;
@@ -730,7 +745,7 @@ private:
         Properties properties = mProperties;
         PassBuilder probe(mCompiled, used, Mode::Light, properties, scratch);
         if (preview()) {
-            probe.nodeOp(mCompiled.root);
+            probe.nodeOp(mCompiled.root, mPreviewOutput);
         } else {
             std::vector<int> deps;
             std::set<std::string> uniforms;
@@ -758,7 +773,7 @@ private:
         PassBuilder pass(mCompiled, used, mode, mProperties, mResult.diagnostics);
         std::vector<int> fragmentRoots, vertexRoots;
         if (preview()) {
-            int op = pass.nodeOp(mCompiled.root);
+            int op = pass.nodeOp(mCompiled.root, mPreviewOutput);
             fragmentRoots.push_back(op);
             b.outputs.color = previewColor(pass.variableOf(mCompiled.root, mPreviewOutput));
         } else {
