@@ -5,12 +5,12 @@ loom_test(material_test SOURCES engine/material_test.cpp DEPS engine)
 loom_test(keywords_test SOURCES engine/keywords_test.cpp DEPS engine)
 loom_test(variants_test SOURCES engine/variants_test.cpp DEPS engine)
 loom_test(render_test SOURCES engine/render_test.cpp DEPS engine)
-loom_test(check_test SOURCES engine/check_test.cpp DEPS engine)
-loom_test(golden_test SOURCES engine/golden_test.cpp DEPS engine)
+loom_test(check_test SOURCES engine/check_test.cpp DEPS shadergraph_plugin)
+loom_test(golden_test SOURCES engine/golden_test.cpp DEPS shadergraph_plugin)
 loom_test(behaviour_test SOURCES engine/behaviour_test.cpp DEPS engine)
 loom_test(shadow_reference_test SOURCES engine/shadow_reference_test.cpp DEPS engine)
 loom_test(shadow_test SOURCES engine/shadow_test.cpp DEPS engine)
-loom_test(editor_test SOURCES engine/editor_test.cpp DEPS engine)
+loom_test(editor_test SOURCES engine/editor_test.cpp DEPS shadergraph_plugin)
 
 # The `loom` command as a user runs it: exit status and what it prints.
 function(loom_cli_test name status regex)
@@ -55,5 +55,15 @@ loom_cli_test(shadowcheck_zero_bias_exits_1 1 "Sun +directional .*FAILED"
                 --normal-offset 0 --depth-bias 0 --slope-factor 0 --slope-units 0)
 loom_cli_test(shadowcheck_unknown_light_exits_1 1 "no shadow-casting light named 'Moon'"
     shadowcheck content/scenes/shadows.gltf --light Moon)
+loom_cli_test(compile_graph_prints_effect 0 "Shader \"Graph/custom_ok\" \\{"
+    compile ${CORPUS}/compile/custom_ok.mat)
+loom_cli_test(compile_broken_graph_exits_1 1 "error: node [0-9]+.*\\[graph\\.cycle\\]"
+    compile ${CORPUS}/graphs/cycle.mat)
+loom_cli_test(check_graph_glsl_error_names_node 1
+    "custom_typo\\.mat#graph:[0-9]+:[0-9]+: error: node 1 'Custom GLSL': 'brightnes' : undeclared identifier"
+    check ${CORPUS}/compile/custom_typo.mat)
+loom_cli_test(variants_graph_material 0 "custom_ok\\.mat: 7 variants"
+    variants ${CORPUS}/compile/custom_ok.mat)
 add_subdirectory(shadergraph)
 target_include_directories(shadow_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+loom_test(graph_materials_test SOURCES plugin/graph_materials_test.cpp DEPS shadergraph_plugin)

@@ -162,12 +162,17 @@ uint8_t normalByte(float c) {
 
 // Tangent space as glTF and the engine (mesh.cpp) define it: +X along +U (right), +Y up the
 // image (image rows run down, along +V), +Z out. `depth` is the height of 1.0 in texels.
-Image normalMap(const Field& height, float depth) {
+// With Alpha::Height the alpha holds the height itself (for parallax: thesis fig. 8.4's
+// "Normal Map (RGB) Height (A)"); otherwise it is opaque.
+enum class Alpha { Opaque, Height };
+
+Image normalMap(const Field& height, float depth, Alpha alpha = Alpha::Opaque) {
     return paint(height.width, height.height, [&](int x, int y) {
         float dhdx = (height.at(x + 1, y) - height.at(x - 1, y)) * 0.5f * depth;
         float dhdRow = (height.at(x, y + 1) - height.at(x, y - 1)) * 0.5f * depth;
         glm::vec3 n = glm::normalize(glm::vec3(-dhdx, dhdRow, 1.0f));
-        return Rgba{normalByte(n.x), normalByte(n.y), normalByte(n.z), 255};
+        uint8_t a = alpha == Alpha::Height ? toByte(height.at(x, y)) : uint8_t(255);
+        return Rgba{normalByte(n.x), normalByte(n.y), normalByte(n.z), a};
     });
 }
 
@@ -536,10 +541,12 @@ Field tiledField(const std::function<float(glm::vec2)>& value) {
 std::vector<TextureFile> textureFiles() {
     return {
         {"brick-color.png", [] { return tiled(brickColor); }},
-        {"brick-normal.png", [] { return normalMap(tiledField(brickHeight), 6.0f); }},
+        {"brick-normal.png",
+         [] { return normalMap(tiledField(brickHeight), 6.0f, Alpha::Height); }},
         {"brick-height.png", [] { return grayImage(tiledField(brickHeight)); }},
         {"stone-color.png", [] { return tiled(stoneColor); }},
-        {"stone-normal.png", [] { return normalMap(tiledField(stoneHeight), 8.0f); }},
+        {"stone-normal.png",
+         [] { return normalMap(tiledField(stoneHeight), 8.0f, Alpha::Height); }},
         {"stone-height.png", [] { return grayImage(tiledField(stoneHeight)); }},
         {"brushed-metal.png", [] { return tiled(metalColor); }},
         {"brushed-metal-normal.png", [] { return normalMap(tiledField(metalHeight), 0.3f); }},

@@ -125,10 +125,10 @@ int compare(const VariantReport& a, const VariantReport& b, bool json) {
                             {"fragment", {row.fragmentInstructions, other.fragmentInstructions}},
                             {"vertex_ratio", rv}, {"fragment_ratio", rf}});
         else
-            std::printf("%-8s %6d/%-6d %6d/%-6d %7.2f %7.2f  %s\n", row.pass.c_str(),
+            std::printf("%-8s %6d/%-6d %6d/%-6d %7.2f %7.2f  %s%s\n", row.pass.c_str(),
                         row.vertexInstructions, other.vertexInstructions,
                         row.fragmentInstructions, other.fragmentInstructions, rv, rf,
-                        joined(row.keywords).c_str());
+                        joined(row.keywords).c_str(), row.ok && other.ok ? "" : "  (FAILED)");
     }
     if (json) {
         nlohmann::json out = toJson(a);

@@ -64,6 +64,9 @@ void mapMessages(const std::string& log, const Pass& pass, DiagnosticCode errorC
         if (!std::regex_search(line, m, message)) continue;
         std::string text = m[4];
         if (text.find("compilation terminated") != std::string::npos) continue;
+        // glslang stops at its first error inside an #ifdef and then also reports the
+        // #endif it never reached: noise after a real error, not a problem of its own.
+        if (text.find("missing #endif") != std::string::npos && !out.empty()) continue;
         int file = std::stoi(m[2]), number = std::stoi(m[3]);
         bool warning = m[1] == "WARNING";
         Diagnostic d;

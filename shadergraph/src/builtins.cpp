@@ -36,6 +36,17 @@ BuiltinValue light(BuiltinValue v, std::string baseGlsl, Stage stage = Stage::Ei
     return v;
 }
 
+// Reads unit vectors without needing them unit (see BuiltinValue::unitInputs).
+BuiltinValue basis(BuiltinValue v) {
+    v.unitInputs = false;
+    return v;
+}
+
+BuiltinValue guarded(BuiltinValue v, std::string keyword) {
+    v.guard = std::move(keyword);
+    return v;
+}
+
 std::vector<BuiltinValue> makeBuiltins() {
     return {
         // [SECTION] Geometry (vertex attributes, and what follows from them)
@@ -63,14 +74,14 @@ std::vector<BuiltinValue> makeBuiltins() {
               "cross($worldNormal, $worldTangent) * $tangentSign", "surface bitangent"),
         value("viewBitangent", T::Vec3, S::View, true,
               "normalize(mat3(loom_MatrixV) * $worldBitangent)", "surface bitangent"),
-        // Matrices do not cross between the stages: a fragment stage builds them from the
-        // interpolated basis vectors.
-        value("tangentToObject", T::Mat3, S::Generic, false,
-              "mat3($objectTangent, $objectBitangent, $objectNormal)",
-              "tangent-space basis in object space", false),
-        value("tangentToWorld", T::Mat3, S::Generic, false,
-              "mat3($worldTangent, $worldBitangent, $worldNormal)",
-              "tangent-space basis in world space", false),
+        // A basis built per vertex crosses as a mat3: interpolating its columns is exactly
+        // interpolating the three vectors.
+        basis(value("tangentToObject", T::Mat3, S::Generic, false,
+                    "mat3($objectTangent, $objectBitangent, $objectNormal)",
+                    "tangent-space basis in object space")),
+        basis(value("tangentToWorld", T::Mat3, S::Generic, false,
+                    "mat3($worldTangent, $worldBitangent, $worldNormal)",
+                    "tangent-space basis in world space")),
         value("uv0", T::Vec2, S::Generic, false, "loom_UV0", "first texture coordinates"),
         value("uv1", T::Vec2, S::Generic, false, "loom_UV1", "second texture coordinates"),
         // [SECTION] Camera
@@ -119,10 +130,11 @@ std::vector<BuiltinValue> makeBuiltins() {
                     "loom_attenuation($worldPosition)",
                     "how much of the light reaches the surface (distance and spot cone)", false),
               "0.0", Stage::Fragment, kLightTypes),
-        light(value("lightShadow", T::Float, S::Generic, false,
-                    "loom_shadow($worldPosition, $worldNormal)",
-                    "1 where the light is not shadowed, 0 in shadow", false),
-              "1.0", Stage::Fragment, kShadow),
+        guarded(basis(light(value("lightShadow", T::Float, S::Generic, false,
+                                  "loom_shadow($worldPosition, $worldNormal)",
+                                  "1 where the light is not shadowed, 0 in shadow", false),
+                            "1.0", Stage::Fragment, kShadow)),
+                "SHADOW"),
     };
 }
 

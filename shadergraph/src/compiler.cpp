@@ -127,9 +127,15 @@ bool readsAttributes(const std::string& glsl) {
     return false;
 }
 
+// Vectors, and matrices (a mat3 crosses as three vec3 columns, each interpolating linearly).
 bool interpolates(SlotType type) {
     int n = componentCount(type);
-    return n >= 1 && n <= 4 && type != SlotType::Int;
+    return (n >= 1 && n <= 4 && type != SlotType::Int) || type == SlotType::Mat3 ||
+           type == SlotType::Mat4;
+}
+
+bool isMatrix(SlotType type) {
+    return type == SlotType::Mat3 || type == SlotType::Mat4;
 }
 
 std::string_view swizzleFor(int offset, int count) {
@@ -230,6 +236,7 @@ struct Op {
     std::set<std::string> uniforms;
     std::vector<std::string> keywords;
     bool linear = false;
+    bool additive = false;          // linear in all inputs together
     bool attributes = false;        // reads vertex attributes: the vertex stage computes it
     bool fragmentOnly = false;      // samples textures, or reads a fragment-only value
     Stage forced = Stage::Either;
@@ -238,10 +245,13 @@ struct Op {
     bool canVertex = true;        // nothing it reads (at any depth) exists only per fragment
     Stage stage = Stage::Either;  // Vertex: per vertex, interpolated; Either: uniform
     bool inVertex = false, inFragment = false, interpolated = false;
+    bool renormalize = false;  // interpolated unit vector that a fragment reader wants unit
+    // Keyword guards: the op is emitted only `#if defined(guard)` in that stage ("" always).
+    std::string vertexGuard, fragmentGuard;
 };
 
 struct PassOutputs {
-    std::string color, alpha, emission, position;  // GLSL expressions; empty: none
+    std::string color, alpha, emission;  // GLSL expressions; empty: none
     int colorOp = -1;
 };
 
@@ -313,6 +323,7 @@ public:
         op.linear = node.origin == NodeOrigin::Transform ||
                     (node.definition && node.definition->linear);
         if (node.origin == NodeOrigin::Normalize) op.linear = false;
+        op.additive = op.linear && node.definition && node.definition->additive;
         bool base = mMode != Mode::Light;
         op.light = node.definition && node.definition->light && !base;
         std::set<std::string> used = mUsed[static_cast<size_t>(index)];
@@ -388,10 +399,42 @@ public:
         return at;
     }
 
+    // After moveVertices(), the surface is where Vertex Position put it: the world position,
+    // and every built-in computed from it (light and view directions, attenuation, the shadow
+    // lookup), are the moved ones. What Vertex Position itself reads stays the mesh's.
+    int moveVertices(int positionOp, const std::string& position) {
+        Op op;
+        op.variables.push_back({"movedWorldPosition", SlotType::Vec3, false});
+        op.code.push_back("vec3 movedWorldPosition = loom_objectToWorld(" + position + ");");
+        op.linear = true;
+        if (positionOp >= 0) op.deps.push_back(positionOp);
+        op.attributes = positionOp < 0;  // a constant position: still one per vertex
+        mMoved = static_cast<int>(ops.size());
+        ops.push_back(std::move(op));
+        return mMoved;
+    }
+
+    bool readsWorldPosition(const std::string& name) const {
+        if (name == "worldPosition") return true;
+        const BuiltinValue* builtin = findBuiltin(name);
+        if (!builtin) return false;
+        for (const auto& ref : builtinReferences(builtin->glsl + " " + builtin->baseGlsl)) {
+            if (readsWorldPosition(ref)) return true;
+        }
+        return false;
+    }
+
     int builtinOp(const std::string& name) {
-        if (auto it = mBuiltinOps.find(name); it != mBuiltinOps.end()) return it->second;
+        bool moved = mMoved >= 0 && readsWorldPosition(name);
+        if (moved && name == "worldPosition") return mMoved;
+        std::string key = moved ? "moved:" + name : name;
+        if (auto it = mBuiltinOps.find(key); it != mBuiltinOps.end()) return it->second;
         const BuiltinValue* builtin = findBuiltin(name);
         if (!builtin) return -1;
+        std::string variable = moved ? "moved" + std::string(1, static_cast<char>(std::toupper(
+                                                              static_cast<unsigned char>(name[0])))) +
+                                           name.substr(1)
+                                     : name;
         Op op;
         op.builtin = builtin;
         bool base = mMode != Mode::Light;
@@ -407,12 +450,17 @@ public:
             op.deps.push_back(dep);
             return ops[static_cast<size_t>(dep)].variables[0].name;
         });
-        op.variables.push_back({name, builtin->type, builtin->normalized});
-        op.code.push_back(std::string(glslTypeName(builtin->type)) + " " + name + " = " +
-                          expression + ";");
+        op.variables.push_back({variable, builtin->type, builtin->normalized});
+        std::string declaration = std::string(glslTypeName(builtin->type)) + " " + variable + " = ";
+        if (!builtin->guard.empty() && !(builtin->light && base)) {
+            op.code = {"#if defined(" + builtin->guard + ")", declaration + expression + ";", "#else",
+                       declaration + builtin->baseGlsl + ";", "#endif"};
+        } else {
+            op.code.push_back(declaration + expression + ";");
+        }
         int at = static_cast<int>(ops.size());
         ops.push_back(std::move(op));
-        mBuiltinOps[name] = at;
+        mBuiltinOps[key] = at;
         return at;
     }
 
@@ -457,6 +505,7 @@ private:
     Diagnostics& mDiagnostics;
     std::map<std::pair<int, std::string>, int> mNodeOps;
     std::map<std::string, int> mBuiltinOps;
+    int mMoved = -1;  // the moved world position's op, after moveVertices()
 };
 
 // [SECTION] Which outputs of which nodes a pass reads
@@ -544,8 +593,8 @@ void place(std::vector<Op>& ops, Placement placement, Diagnostics& diagnostics) 
                                        "in the fragment stage"});
             }
         } else if (!PassBuilder::interpolable(op)) {
-            // A matrix never crosses: computed per vertex for vertex readers, and again from
-            // the interpolated vectors for fragment readers (schedule()).
+            // A value that cannot cross (an int): computed per vertex for vertex readers, and
+            // again from what it reads for fragment readers (schedule()).
             op.stage = op.forced == Stage::Fragment ? Stage::Fragment
                        : varying                    ? Stage::Vertex
                                                     : Stage::Either;
@@ -558,32 +607,47 @@ void place(std::vector<Op>& ops, Placement placement, Diagnostics& diagnostics) 
         } else if (op.builtin) {
             op.stage = op.linear ? Stage::Vertex : Stage::Fragment;
         } else {
-            op.stage = op.linear && varying == 1 ? Stage::Vertex : Stage::Fragment;
+            op.stage = op.linear && (varying == 1 || op.additive) ? Stage::Vertex : Stage::Fragment;
         }
     }
 }
 
 // [SECTION] Interpolator packing (thesis fig. 5.5): first fit, largest first, so values
-// share a vec4 where they fit; a value never spans two slots.
+// share a vec4 where they fit; a value never spans two slots. Matrices cross as they are
+// (loom_m0, one slot per column) after the packed vectors (loom_v0 ...).
 struct Interpolant {
     std::string variable;
     SlotType type;
     bool normalized;
     int slot = 0, offset = 0;
     NodeId node;
+    std::string guard;  // written and read only with this keyword ("" always)
 };
 
+// Returns the vec4 slots the vectors use; matrices get `slot` = their index among matrices.
 int pack(std::vector<Interpolant>& values) {
-    std::vector<size_t> order(values.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::vector<size_t> order;
+    int matrices = 0;
+    for (size_t i = 0; i < values.size(); ++i) {
+        if (isMatrix(values[i].type)) {
+            values[i].slot = matrices++;
+        } else {
+            order.push_back(i);
+        }
+    }
+    // Values under a keyword get slots of their own, after the others: a slot is declared
+    // under one keyword or none.
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        if (values[a].guard != values[b].guard) return values[a].guard < values[b].guard;
         return componentCount(values[a].type) > componentCount(values[b].type);
     });
     std::vector<int> fill;
+    std::vector<std::string> guards;
     for (size_t i : order) {
         int n = componentCount(values[i].type);
         size_t slot = 0;
-        while (slot < fill.size() && fill[slot] + n > 4) ++slot;
+        while (slot < fill.size() && (fill[slot] + n > 4 || guards[slot] != values[i].guard)) ++slot;
+        if (slot == fill.size()) guards.push_back(values[i].guard);
         if (slot == fill.size()) fill.push_back(0);
         values[i].slot = static_cast<int>(slot);
         values[i].offset = fill[slot];
@@ -651,7 +715,8 @@ struct BuiltPass {
     std::string worldPosition;  // the variable gl_Position is made from, when not displaced
     std::set<std::string> uniforms;
     std::vector<Interpolant> interpolants;
-    int slots = 0;
+    int slots = 0;        // all the vec4 slots, matrices' columns included
+    int vectorSlots = 0;  // loom_v0 ...
 };
 
 const char* passName(Mode mode) {
@@ -777,7 +842,14 @@ private:
             fragmentRoots.push_back(op);
             b.outputs.color = previewColor(pass.variableOf(mCompiled.root, mPreviewOutput));
         } else {
+            // Vertex Position first: what the rest reads of the surface is where it moved to.
+            std::vector<const CompileInput*> order;
             for (const CompileInput& in : root().inputs) {
+                if (in.name == "Vertex Position") order.insert(order.begin(), &in);
+                else order.push_back(&in);
+            }
+            for (const CompileInput* input : order) {
+                const CompileInput& in = *input;
                 if (std::find(inputs.begin(), inputs.end(), in.name) == inputs.end()) continue;
                 bool connected = in.source >= 0 || in.published;
                 if (in.name == "Vertex Position" && !connected) continue;
@@ -789,10 +861,13 @@ private:
                 if (in.name == "Color") b.outputs.color = expression;
                 if (in.name == "Alpha") b.outputs.alpha = expression;
                 if (in.name == "Emission") b.outputs.emission = expression;
-                if (in.name == "Vertex Position") b.outputs.position = expression;
+                if (in.name == "Vertex Position") {
+                    vertexRoots.push_back(pass.moveVertices(deps.empty() ? -1 : deps.front(), expression));
+                    b.worldPosition = "movedWorldPosition";
+                }
             }
         }
-        if (b.outputs.position.empty()) {
+        if (b.worldPosition.empty()) {
             int op = pass.builtinOp("worldPosition");
             vertexRoots.push_back(op);
             b.worldPosition = "worldPosition";
@@ -854,13 +929,27 @@ private:
         if (b.mode != Mode::ShadowCaster) {
             for (int op : fragmentRoots) needFragment(op);
         }
+        assignGuards(ops, fragmentRoots, vertexRoots);
+        for (const Op& reader : ops) {
+            if (!reader.inFragment) continue;
+            bool wantsUnit = !reader.builtin || reader.builtin->unitInputs;
+            for (int dep : reader.deps) {
+                Op& d = ops[static_cast<size_t>(dep)];
+                if (d.interpolated && wantsUnit) d.renormalize = true;
+            }
+        }
         for (const Op& op : ops) {
             if (!op.interpolated) continue;
             for (const auto& v : op.variables) {
-                b.interpolants.push_back({v.name, v.type, v.normalized, 0, 0, op.id});
+                b.interpolants.push_back(
+                    {v.name, v.type, v.normalized && op.renormalize, 0, 0, op.id, op.fragmentGuard});
             }
         }
-        int slots = pack(b.interpolants);
+        b.vectorSlots = pack(b.interpolants);
+        int slots = b.vectorSlots;
+        for (const auto& i : b.interpolants) {
+            if (isMatrix(i.type)) slots += i.type == SlotType::Mat3 ? 3 : 4;
+        }
         if (slots > mOptions.maxInterpolators) {
             std::set<NodeId> nodes;
             for (const auto& i : b.interpolants) nodes.insert(i.node);
@@ -875,22 +964,65 @@ private:
         return slots;
     }
 
-    // The keyword lines of a pass, and whether the vertex stage reads any of them.
-    static std::pair<std::vector<std::string>, bool> keywordLines(const std::vector<Op>& ops) {
-        std::vector<std::string> lines;
-        bool vertex = false;
-        for (const Op& op : ops) {
-            if (!op.inVertex && !op.inFragment) continue;
-            for (const auto& k : op.keywords) {
-                if (std::find(lines.begin(), lines.end(), k) == lines.end()) lines.push_back(k);
-                vertex = vertex || op.inVertex;
+    // Which keyword each op is emitted under, per stage: "" when any reader needs it always,
+    // a keyword K when it is read only by code that runs with K (a guarded built-in's inputs,
+    // and what only they read). Readers come after what they read, so one backward sweep.
+    static void assignGuards(std::vector<Op>& ops, const std::vector<int>& fragmentRoots,
+                             const std::vector<int>& vertexRoots) {
+        const std::string kUnreached = "\x01";
+        std::vector<std::string> fragment(ops.size(), kUnreached), vertex(ops.size(), kUnreached);
+        auto meet = [&](std::string& into, const std::string& guard) {
+            into = into == kUnreached || into == guard ? guard : std::string();
+        };
+        for (int r : fragmentRoots) meet(fragment[static_cast<size_t>(r)], "");
+        for (int r : vertexRoots) meet(vertex[static_cast<size_t>(r)], "");
+        for (int i = static_cast<int>(ops.size()) - 1; i >= 0; --i) {
+            Op& op = ops[static_cast<size_t>(i)];
+            std::string own = op.builtin && (op.light || !op.builtin->light) ? op.builtin->guard : "";
+            auto passOn = [&](const std::string& g) { return g.empty() ? own : g; };
+            std::string& f = fragment[static_cast<size_t>(i)];
+            std::string& v = vertex[static_cast<size_t>(i)];
+            // An interpolated value is written in the vertex stage when it is read.
+            if (op.interpolated && f != kUnreached) meet(v, f);
+            if (op.inFragment && f != kUnreached) {
+                for (int dep : op.deps) meet(fragment[static_cast<size_t>(dep)], passOn(f));
+            }
+            if (op.inVertex && v != kUnreached) {
+                for (int dep : op.deps) meet(vertex[static_cast<size_t>(dep)], passOn(v));
             }
         }
+        for (size_t i = 0; i < ops.size(); ++i) {
+            ops[i].fragmentGuard = fragment[i] == kUnreached ? "" : fragment[i];
+            ops[i].vertexGuard = vertex[i] == kUnreached ? "" : vertex[i];
+        }
+    }
+
+    // The keyword lines of a pass, each with whether the vertex stage reads it (then it is
+    // `multi_compile`, else `multi_compile_fragment`: one vertex program for all).
+    static std::vector<std::pair<std::string, bool>> keywordLines(const BuiltPass& b) {
+        std::vector<std::pair<std::string, bool>> lines;
+        std::set<std::string> vertexKeywords;
+        for (const Op& op : b.ops) {
+            if (!op.inVertex && !op.inFragment) continue;
+            for (const auto& k : op.keywords) {
+                auto it = std::find_if(lines.begin(), lines.end(), [&](const auto& l) { return l.first == k; });
+                if (it == lines.end()) it = lines.insert(lines.end(), {k, false});
+                it->second = it->second || op.inVertex;
+            }
+            if (op.inVertex && !op.vertexGuard.empty()) vertexKeywords.insert(op.vertexGuard);
+        }
+        for (const auto& i : b.interpolants) {
+            if (!i.guard.empty()) vertexKeywords.insert(i.guard);
+        }
+        for (auto& [line, vertex] : lines) {
+            std::stringstream words(line);
+            for (std::string word; words >> word;) vertex = vertex || vertexKeywords.count(word) > 0;
+        }
         // Light types first, as effect files conventionally order them.
-        std::stable_sort(lines.begin(), lines.end(), [](const std::string& a, const std::string& b) {
-            return (a.rfind("POINT", 0) == 0) > (b.rfind("POINT", 0) == 0);
+        std::stable_sort(lines.begin(), lines.end(), [](const auto& x, const auto& y) {
+            return (x.first.rfind("POINT", 0) == 0) > (y.first.rfind("POINT", 0) == 0);
         });
-        return {lines, vertex};
+        return lines;
     }
 
     // [SECTION] Text
@@ -952,9 +1084,8 @@ private:
             w.line(in + "ZWrite Off");
         }
         w.line(in + "GLSLPROGRAM");
-        auto [keywords, vertexKeywords] = keywordLines(b.ops);
-        for (const auto& k : keywords) {
-            w.line(in + (vertexKeywords ? "#pragma multi_compile " : "#pragma multi_compile_fragment ") + k);
+        for (const auto& [line, vertex] : keywordLines(b)) {
+            w.line(in + (vertex ? "#pragma multi_compile " : "#pragma multi_compile_fragment ") + line);
         }
         w.line(in + "#include \"Loom.glsl\"");
         std::set<std::string> uniforms = b.uniforms;
@@ -977,17 +1108,55 @@ private:
         }
     }
 
+    // Consecutive ops under the same keyword share one #if.
+    static void writeGuard(Writer& w, std::string& open, const std::string& guard) {
+        if (open == guard) return;
+        if (!open.empty()) w.line(std::string(kIndent) + "#endif");
+        if (!guard.empty()) w.line(std::string(kIndent) + "#if defined(" + guard + ")");
+        open = guard;
+    }
+
     void writeOps(Writer& w, const std::vector<Op>& ops, bool vertex) {
+        std::string open;
         for (const Op& op : ops) {
             if (!(vertex ? op.inVertex : op.inFragment)) continue;
-            for (const auto& line : op.code) w.line(std::string(kIndent) + "    " + line, op.id);
+            writeGuard(w, open, vertex ? op.vertexGuard : op.fragmentGuard);
+            for (const auto& line : op.code) {
+                bool directive = !line.empty() && line[0] == '#';
+                w.line(std::string(kIndent) + (directive ? "" : "    ") + line, op.id);
+            }
         }
+        writeGuard(w, open, "");
     }
 
     std::vector<int> slotFill(const BuiltPass& b) const {
-        std::vector<int> fill(static_cast<size_t>(b.slots), 0);
-        for (const auto& i : b.interpolants) fill[static_cast<size_t>(i.slot)] += componentCount(i.type);
+        std::vector<int> fill(static_cast<size_t>(b.vectorSlots), 0);
+        for (const auto& i : b.interpolants) {
+            if (!isMatrix(i.type)) fill[static_cast<size_t>(i.slot)] += componentCount(i.type);
+        }
         return fill;
+    }
+
+    // `out` (vertex) or `in` (fragment) declarations of the slots, guarded where they are.
+    void writeDeclarations(Writer& w, const BuiltPass& b, const char* direction) {
+        std::vector<int> fill = slotFill(b);
+        std::vector<std::string> guards(fill.size());
+        for (const auto& i : b.interpolants) {
+            if (!isMatrix(i.type)) guards[static_cast<size_t>(i.slot)] = i.guard;
+        }
+        std::string open;
+        for (size_t s = 0; s < fill.size(); ++s) {
+            writeGuard(w, open, guards[s]);
+            w.line(std::string(kIndent) + direction + " " + std::string(vectorType(fill[s])) + " loom_v" +
+                   std::to_string(s) + ";");
+        }
+        for (const auto& i : b.interpolants) {
+            if (!isMatrix(i.type)) continue;
+            writeGuard(w, open, i.guard);
+            w.line(std::string(kIndent) + direction + " " + std::string(glslTypeName(i.type)) + " loom_m" +
+                   std::to_string(i.slot) + ";");
+        }
+        writeGuard(w, open, "");
     }
 
     void writeVertex(Writer& w, const BuiltPass& b) {
@@ -995,15 +1164,19 @@ private:
         w.line(in + "#ifdef VERTEX");
         writeFunctions(w, b.ops, true);
         std::vector<int> fill = slotFill(b);
-        for (size_t s = 0; s < fill.size(); ++s) {
-            w.line(in + "out " + std::string(vectorType(fill[s])) + " loom_v" + std::to_string(s) + ";");
-        }
+        writeDeclarations(w, b, "out");
         w.line(in + "void main() {");
         writeOps(w, b.ops, true);
+        std::string open;
+        for (const auto& i : b.interpolants) {
+            if (!isMatrix(i.type)) continue;
+            writeGuard(w, open, i.guard);
+            w.line(in + "    loom_m" + std::to_string(i.slot) + " = " + i.variable + ";", i.node);
+        }
         for (size_t s = 0; s < fill.size(); ++s) {
             std::vector<const Interpolant*> parts;
             for (const auto& i : b.interpolants) {
-                if (i.slot == static_cast<int>(s)) parts.push_back(&i);
+                if (!isMatrix(i.type) && i.slot == static_cast<int>(s)) parts.push_back(&i);
             }
             std::sort(parts.begin(), parts.end(),
                       [](const Interpolant* a, const Interpolant* c) { return a->offset < c->offset; });
@@ -1012,13 +1185,11 @@ private:
                 for (size_t p = 0; p < parts.size(); ++p) value += (p ? ", " : "") + parts[p]->variable;
                 value += ")";
             }
+            writeGuard(w, open, parts[0]->guard);
             w.line(in + "    loom_v" + std::to_string(s) + " = " + value + ";", parts[0]->node);
         }
-        if (!b.outputs.position.empty()) {
-            w.line(in + "    gl_Position = loom_worldToClip(loom_objectToWorld(" + b.outputs.position + "));");
-        } else {
-            w.line(in + "    gl_Position = loom_worldToClip(" + b.worldPosition + ");");
-        }
+        writeGuard(w, open, "");
+        w.line(in + "    gl_Position = loom_worldToClip(" + b.worldPosition + ");");
         w.line(in + "}");
         w.line(in + "#endif");
     }
@@ -1028,12 +1199,18 @@ private:
         w.line(in + "#ifdef FRAGMENT");
         writeFunctions(w, b.ops, false);
         std::vector<int> fill = slotFill(b);
-        for (size_t s = 0; s < fill.size(); ++s) {
-            w.line(in + "in " + std::string(vectorType(fill[s])) + " loom_v" + std::to_string(s) + ";");
-        }
+        writeDeclarations(w, b, "in");
         if (b.mode != Mode::ShadowCaster) w.line(in + "out vec4 fragColor;");
         w.line(in + "void main() {");
+        std::string open;
         for (const auto& i : b.interpolants) {
+            writeGuard(w, open, i.guard);
+            if (isMatrix(i.type)) {
+                w.line(in + "    " + std::string(glslTypeName(i.type)) + " " + i.variable + " = loom_m" +
+                           std::to_string(i.slot) + ";",
+                       i.node);
+                continue;
+            }
             int n = componentCount(i.type);
             std::string read = "loom_v" + std::to_string(i.slot);
             if (n != fill[static_cast<size_t>(i.slot)]) read += "." + std::string(swizzleFor(i.offset, n));
@@ -1041,6 +1218,7 @@ private:
             w.line(in + "    " + std::string(glslTypeName(i.type)) + " " + i.variable + " = " + read + ";",
                    i.node);
         }
+        writeGuard(w, open, "");
         writeOps(w, b.ops, false);
         if (b.mode != Mode::ShadowCaster) {
             std::string color = b.outputs.color;
@@ -1071,7 +1249,7 @@ private:
             CompiledPass pass;
             pass.name = passName(b.mode);
             pass.lightMode = lightModeName(b.mode);
-            pass.keywordLines = keywordLines(b.ops).first;
+            for (const auto& line : keywordLines(b)) pass.keywordLines.push_back(line.first);
             pass.interpolatorSlots = b.slots;
             for (const Op& op : b.ops) {
                 if (!op.inVertex && !op.inFragment) continue;

@@ -59,6 +59,7 @@ NodeDefinition swizzle() {
     d.glsl = "{Out} = {In}.{Mask};";
     d.configure = configureSwizzle;
     d.linear = true;
+    d.additive = true;
     return d;
 }
 
@@ -95,6 +96,7 @@ NodeDefinition combine() {
                  computed("RG", T::Vec2, "vec2({R}, {G})"),
                  computed("Color", T::Color, "vec3({R}, {G}, {B})")};
     d.linear = true;
+    d.additive = true;
     return d;
 }
 

@@ -20,6 +20,7 @@ NodeDefinition constant(std::string type, std::vector<std::string> aliases,
     d.outputs = {output("Out", outType)};
     d.glsl = std::move(glsl);
     d.linear = true;
+    d.additive = true;  // constructors: each component is one input
     return d;
 }
 

@@ -55,7 +55,8 @@ NodeDefinition lighting(std::string type, std::vector<std::string> aliases, std:
     return d;
 }
 
-constexpr const char* kLight = "$lightColor * {Attenuation} * {Shadow} / 3.14159265";
+// The scalar factors first, so the color is scaled once.
+constexpr const char* kLight = "($lightColor * ({Attenuation} * {Shadow} / 3.14159265))";
 
 NodeDefinition lambert() {
     return lighting("Lambert", {"Diffuse", "Diffuse BSDF", "Matte"}, "Diffuse (matte) lighting.",

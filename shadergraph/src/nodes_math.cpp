@@ -1,5 +1,7 @@
 // Math nodes. Most are generic: they take the type of what they are connected to (thesis
 // §5.3.1), and a float input spreads over a vector (broadcast).
+#include <set>
+
 #include "node_declarations.h"
 
 namespace loom::sg {
@@ -149,6 +151,8 @@ std::vector<NodeDefinition> mathNodes() {
     };
     for (auto& node : nodes) {
         if (node.type == "Normalize") node.outputs[0].normalized = true;
+        static const std::set<std::string> kAdditive = {"Add", "Subtract", "Negate", "One Minus"};
+        node.additive = kAdditive.count(node.type) > 0;
         if (node.type == "Reflect" || node.type == "Refract") node.inputs[0].normalized = true;
     }
     return nodes;

@@ -52,7 +52,9 @@ NodeDefinition normalMap() {
     d.glsl =
         "vec4 texel = texture({Texture}, {UV});\n"
         "vec3 n = loom_unpackNormal(texel);\n"
-        "{Normal} = normalize(vec3(n.xy * {Strength}, n.z));\n"
+        // At strength 1 (a constant) the condition folds away and the map's normal is used
+        // as it is: no scaling, no second normalize.
+        "{Normal} = {Strength} == 1.0 ? n : normalize(vec3(n.xy * {Strength}, n.z));\n"
         "{Alpha} = texel.a;";
     return d;
 }

@@ -9,6 +9,11 @@
 #include <set>
 #include <sstream>
 
+#include <plugin/graph_materials.h>
+
+// The content has graph materials: load them as `loom` does.
+static const bool kGraphMaterials = (loom::plugin::registerGraphMaterials(), true);
+
 namespace loom {
 namespace {
 

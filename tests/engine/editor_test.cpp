@@ -6,6 +6,11 @@
 
 #include "render_support.h"
 
+#include <plugin/graph_materials.h>
+
+// The content has graph materials: load them as `loom` does.
+static const bool kGraphMaterials = (loom::plugin::registerGraphMaterials(), true);
+
 namespace loom {
 namespace {
 
@@ -56,7 +61,7 @@ TEST(EditorWindow, OpensTheSceneWithPanelsAndPlugins) {
     // The scene view (left half of the centre, since the plugin takes the right half) shows
     // the lit floor; the hierarchy on the left is UI-dark.
     glm::u8vec4 scene = pixel(*image, 240 + 180, 500);
-    EXPECT_GT(int(scene.r) + scene.g + scene.b, 300);
+    EXPECT_GT(int(scene.r) + scene.g + scene.b, 180);  // the lit stone floor
     glm::u8vec4 hierarchy = pixel(*image, 120, 600);
     EXPECT_LT(int(hierarchy.r) + hierarchy.g + hierarchy.b, 120);
 }

@@ -5,6 +5,8 @@
 
 #include <cstdlib>
 
+#include <plugin/graph_materials.h>
+
 #include "render_support.h"
 
 namespace loom {
@@ -48,6 +50,7 @@ class Golden : public testing::TestWithParam<GoldenCase> {};
 TEST_P(Golden, MatchesTheCommittedImage) {
     const GoldenCase& g = GetParam();
     gpu();
+    plugin::registerGraphMaterials();  // the content's graph materials
     for (const auto& [k, on] : g.globalKeywords) setGlobalKeyword(k, on);
     AssetCache assets;
     std::vector<Diagnostic> problems;
@@ -98,7 +101,11 @@ INSTANTIATE_TEST_SUITE_P(
                     GoldenCase{"lights.gltf", "lights-square.png", 256, 256, {}},
                     GoldenCase{"shadows.gltf", "shadows.png", 320, 180, {}},
                     GoldenCase{"shadows.gltf", "shadows-off.png", 320, 180, {{"SHADOW", false}}},
-                    GoldenCase{"effects.gltf", "effects.png", 320, 180, {}}),
+                    GoldenCase{"effects.gltf", "effects.png", 320, 180, {}},
+                    GoldenCase{"entrance.gltf", "entrance.png", 320, 180, {}},
+                    GoldenCase{"entrance.gltf", "entrance-off.png", 320, 180, {{"SHADOW", false}}},
+                    GoldenCase{"ship.gltf", "ship.png", 320, 180, {}},
+                    GoldenCase{"magnify.gltf", "magnify.png", 320, 180, {}}),
     caseName);
 
 }  // namespace

@@ -49,8 +49,10 @@ std::string stageText(const std::string& effect, const std::string& passName, co
     size_t at = effect.find("Name \"" + passName + "\"");
     if (at == std::string::npos) return "";
     size_t begin = effect.find("#ifdef " + stage, at);
-    size_t end = effect.find("#endif", begin);
-    return begin == std::string::npos ? "" : effect.substr(begin, end - begin);
+    if (begin == std::string::npos) return "";
+    size_t end = effect.find(stage == "VERTEX" ? "#ifdef FRAGMENT" : "ENDGLSL", begin);
+    std::string text = effect.substr(begin, end - begin);
+    return text.substr(0, text.rfind("#endif"));  // the stage's own #endif
 }
 
 int count(const std::string& text, const std::string& what) {
@@ -141,12 +143,16 @@ TEST(Compiler, LambertLightsPerPixelInTheLightPassAndIsAmbientInTheBasePass) {
                 vec3 worldPosition = loom_v1;
                 vec3 lightDirection = loom_lightDirection(worldPosition);
                 float lightAttenuation = loom_attenuation(worldPosition);
+            #if defined(SHADOW)
                 float lightShadow = loom_shadow(worldPosition, worldNormal);
+            #else
+                float lightShadow = 1.0;
+            #endif
                 vec3 lightColor = loom_LightColor;
                 vec3 lambert_1;
                 {
                     float nl = max(dot(worldNormal, lightDirection), 0.0);
-                    lambert_1 = vec3(0.8) * nl * lightColor * lightAttenuation * lightShadow / 3.14159265;
+                    lambert_1 = vec3(0.8) * nl * (lightColor * (lightAttenuation * lightShadow / 3.14159265));
                 }
                 fragColor = vec4(lambert_1, 0.0);
             }
@@ -198,6 +204,24 @@ TEST(Compiler, KeywordLinesOnlyWhereANodeNeedsThem) {
     e.wire(shadow, "Out", output, "Color");
     EXPECT_EQ(pass(compile(e), "LIGHT")->keywordLines,
               (std::vector<std::string>{"POINT SPOT DIRECTIONAL", "SHADOW NOSHADOW"}));
+}
+
+TEST(Compiler, WhatOnlyTheShadowLookupReadsCrossesOnlyWithShadow) {
+    // The shadow lookup reads the surface normal; nothing else here does. Without SHADOW the
+    // normal is neither computed for it nor interpolated, in both stages.
+    Editor e;
+    NodeId light = e.add("Light"), multiply = e.add("Multiply"), output = e.add("Output");
+    e.wire(light, "Color", multiply, "A");
+    e.wire(light, "Shadow", multiply, "B");
+    e.wire(multiply, "Out", output, "Color");
+    CompiledEffect effect = compile(e);
+    std::string vertex = stageText(effect.text, "LIGHT", "VERTEX");
+    EXPECT_EQ(vertex.find("#ifdef VERTEX\n            #if defined(SHADOW)\n            out vec3 loom_v0;"), 0u)
+        << vertex;
+    EXPECT_NE(vertex.find("#if defined(SHADOW)\n                vec3 worldNormal"), std::string::npos) << vertex;
+    EXPECT_NE(effect.text.find("#pragma multi_compile SHADOW NOSHADOW"), std::string::npos) << effect.text;
+    std::string fragment = stageText(effect.text, "LIGHT", "FRAGMENT");
+    EXPECT_NE(fragment.find("#else\n                float lightShadow = 1.0;"), std::string::npos) << fragment;
 }
 
 TEST(Compiler, EmissionIsDrawnOnceInTheBasePass) {
@@ -311,10 +335,15 @@ TEST(Compiler, AVertexPositionMovesTheVerticesAndTheShadowCaster) {
     ASSERT_NE(pass(effect, "SHADOWCASTER"), nullptr);
     for (const char* name : {"BASE", "LIGHT", "SHADOWCASTER"}) {
         std::string vertex = stageText(effect.text, name, "VERTEX");
-        EXPECT_NE(vertex.find("gl_Position = loom_worldToClip(loom_objectToWorld(add_3));"),
-                  std::string::npos)
+        EXPECT_NE(vertex.find("vec3 movedWorldPosition = loom_objectToWorld(add_3);"), std::string::npos)
+            << name << ":\n" << vertex;
+        EXPECT_NE(vertex.find("gl_Position = loom_worldToClip(movedWorldPosition);"), std::string::npos)
             << name << ":\n" << vertex;
     }
+    // The surface is lit where it moved to: the light direction reads the moved position.
+    std::string light = stageText(effect.text, "LIGHT", "FRAGMENT");
+    EXPECT_NE(light.find("loom_lightDirection(movedWorldPosition)"), std::string::npos) << light;
+    EXPECT_NE(light.find("loom_shadow(movedWorldPosition, worldNormal)"), std::string::npos) << light;
 }
 
 TEST(Compiler, AVertexPositionThatReadsATextureIsAnErrorOnTheTexture) {

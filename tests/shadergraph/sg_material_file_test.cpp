@@ -144,6 +144,32 @@ TEST(MaterialFile, EveryValidFileLoadsCleanAndSavesToTheSameBytes) {
     EXPECT_GE(files, 1);
 }
 
+// The graph materials the content ships (content/materials/*.mat with a "graph"; the others
+// name an effect file) load without a problem and are saved exactly as they are on disk.
+TEST(MaterialFile, EveryContentGraphMaterialLoadsCleanAndSavesToTheSameBytes) {
+    int graphs = 0;
+    bool silverHasGlossy = false;
+    for (const auto& entry : fs::directory_iterator(kSource / "content/materials")) {
+        if (entry.path().extension() != ".mat") continue;
+        std::string text = readText(entry.path());
+        if (text.find("\"graph\"") == std::string::npos) continue;
+        LoadOptions options;
+        options.file = entry.path();
+        options.projectRoot = kSource;
+        Diagnostics problems;
+        MaterialAsset asset = loadMaterial(entry.path(), test::library(), options, problems);
+        EXPECT_TRUE(problems.empty()) << entry.path() << "\n" << describeProblems(problems);
+        EXPECT_EQ(saveMaterial(asset), text) << entry.path();
+        if (entry.path().filename() == "silver.mat") {
+            for (const Node& node : asset.document.graph.nodes)
+                silverHasGlossy |= node.isGroup() && node.name == "Glossy";
+        }
+        ++graphs;
+    }
+    EXPECT_GE(graphs, 8);
+    EXPECT_TRUE(silverHasGlossy) << "content/materials/silver.mat needs the group \"Glossy\"";
+}
+
 TEST(MaterialFile, OneNodePerBlockSoAnEditIsASmallDiff) {
     MaterialAsset asset = silverAsset();
     std::string before = saveMaterial(asset);

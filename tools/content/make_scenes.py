@@ -53,8 +53,9 @@ SCENES = ROOT / "content" / "scenes"
 
 # [SECTION] Geometry: dicts of flat lists (positions, normals, uvs) and triangle indices.
 # UVs follow glTF: origin at the top left of the image, v grows downwards.
-def plane(size, subdivisions):
-    """A size x size floor in the XZ plane facing +Y, made of subdivisions^2 quads."""
+def plane(size, subdivisions, repeat=1.0):
+    """A size x size floor in the XZ plane facing +Y, made of subdivisions^2 quads; its UVs
+    run 0..repeat."""
     geometry = {"positions": [], "normals": [], "uvs": [], "indices": []}
     n = subdivisions
     for row in range(n + 1):
@@ -62,7 +63,7 @@ def plane(size, subdivisions):
             u, v = col / n, row / n
             geometry["positions"] += [(u - 0.5) * size, 0.0, (v - 0.5) * size]
             geometry["normals"] += [0.0, 1.0, 0.0]
-            geometry["uvs"] += [u, v]
+            geometry["uvs"] += [u * repeat, v * repeat] if repeat != 1.0 else [u, v]
     for row in range(n):
         for col in range(n):
             a = row * (n + 1) + col
@@ -504,12 +505,15 @@ def shadow_test_scene(setup, kind):
 
 
 def shadows_scene():
-    """The thesis's shadow scene (fig. 8.10-8.11): one floating sphere, three lights, three
-    shadows (Point: toward the camera, Spot: to the left, Sun: back right)."""
+    """The thesis's shadow scene (fig. 8.10-8.11): a Ward sphere (ward-sphere.mat) floating over
+    the parallax stone floor (stone-floor.mat), three lights, three shadows (Point: toward the
+    camera, Spot: to the left, Sun: back right)."""
     b = GltfBuilder()
-    floor = b.add_material("Floor", (0.75, 0.75, 0.75, 1.0), roughness=0.8)
-    ball = b.add_material("Sphere", (0.8, 0.8, 0.82, 1.0), roughness=0.3)
-    b.add_node("Floor", mesh=b.add_mesh("Floor", plane(12.0, 12), floor))
+    floor = b.add_material("Floor", (0.75, 0.75, 0.75, 1.0), roughness=0.8,
+                           extras={"material": "../materials/stone-floor.mat"})
+    ball = b.add_material("Sphere", (0.8, 0.8, 0.82, 1.0), roughness=0.3,
+                          extras={"material": "../materials/ward-sphere.mat"})
+    b.add_node("Floor", mesh=b.add_mesh("Floor", plane(12.0, 12, repeat=4.0), floor))
     b.add_node("Sphere", translation=[0.0, 1.2, 0.0],
                mesh=b.add_mesh("Sphere", uv_sphere(0.7, 48, 24), ball))
     foot = [0.0, 0.0, 0.0]

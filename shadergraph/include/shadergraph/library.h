@@ -92,6 +92,9 @@ struct NodeDefinition {
     // The result is affine in each input while the others stay constant, so a value
     // computed per vertex and interpolated is exact when at most one input varies.
     bool linear = false;
+    // Linear in all its inputs together (sums, swizzles, constructors): exact however many
+    // of them vary. Multiply is linear but not additive.
+    bool additive = false;
     bool light = false;  // reads the light being drawn: Light pass only (baseGlsl elsewhere)
     ConfigureFunction configure;
     EmitFunction emit;
@@ -120,6 +123,14 @@ struct BuiltinValue {
     Stage stage = Stage::Either;  // Fragment: only exists there (Loom.glsl light functions)
     bool linear = true;           // exact when computed per vertex and interpolated
     bool light = false;           // reads the light being drawn
+    // Whether the unit vectors it reads must be unit. False for a basis (mat3 of interpolated
+    // vectors: what it rotates is normalised where that is wanted) and for code that
+    // normalises its inputs itself (loom_shadow): an interpolated unit vector read only by
+    // such values is not normalised again per fragment.
+    bool unitInputs = true;
+    // A keyword without which the value is `baseGlsl` and reads nothing ("SHADOW": no shadow
+    // lookup, so what only the lookup reads is neither computed nor interpolated).
+    std::string guard;
     std::vector<std::string> keywords;
     std::string description;
 };

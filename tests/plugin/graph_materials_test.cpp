@@ -1,0 +1,426 @@
+// Graph materials in the engine: every node's generated GLSL compiles with glslang in each
+// stage it can run in, every content material compiles in every variant, stage placement is
+// visible in the image, a GLSL error lands on its node while the last good shader keeps
+// drawing, and the silver graph is no longer than its hand-written twin.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include <engine/assets.h>
+#include <engine/variants.h>
+#include <plugin/graph_materials.h>
+
+#include "../engine/render_support.h"
+#include "../shadergraph/sg_test_util.h"
+
+namespace loom {
+namespace {
+
+using namespace loom::test;
+namespace fs = std::filesystem;
+
+struct Registered {
+    Registered() { plugin::registerGraphMaterials(); }
+};
+const Registered registered;
+
+// Every problem glslang finds in any variant of any pass of `text`.
+std::vector<Diagnostic> variantProblems(const std::string& text, const std::string& key,
+                                        uint64_t* variantCount = nullptr) {
+    std::vector<Diagnostic> problems;
+    std::optional<Effect> effect = parseEffect(text, key, defaultIncludeResolver(), problems);
+    if (!effect) return problems;
+    VariantCompiler compiler(false);
+    uint64_t count = 0;
+    for (size_t p = 0; p < effect->subShaders.front().passes.size(); ++p) {
+        PassVariants variants(effect->subShaders.front().passes[p]);
+        for (VariantKey k = 0; k < variants.count(); ++k, ++count) {
+            CompiledVariant v = compiler.compile(*effect, p, variants, k);
+            for (const auto* stage : {v.vertex.get(), v.fragment.get()})
+                problems.insert(problems.end(), stage->problems.begin(), stage->problems.end());
+        }
+    }
+    if (variantCount) *variantCount = count;
+    return problems;
+}
+
+std::string describe(const std::vector<Diagnostic>& problems) {
+    std::string out;
+    for (const auto& d : problems) out += d.format() + "\n";
+    return out;
+}
+
+// [SECTION] Every node, every stage
+TEST(GraphNodes, EveryNodeCompilesWithGlslangInEachStageItCanRunIn) {
+    sg::NodeLibrary library = sg::NodeLibrary::builtIn();
+    ASSERT_TRUE(library.loadDirectory(sourcePath("content/nodes")).empty());
+    int compiled = 0;
+    for (const sg::NodeDefinition& definition : library.definitions()) {
+        if (definition.type == "Output") continue;
+        std::vector<sg::Stage> stages = {sg::Stage::Either};
+        if (definition.stage != sg::Stage::Fragment) stages.push_back(sg::Stage::Vertex);
+        stages.push_back(sg::Stage::Fragment);
+        for (sg::Stage stage : stages) {
+            sg::Document document;
+            auto added = sg::apply(document, library, sg::makeAddNode(library, definition.type, sg::kNoNode, {}));
+            ASSERT_TRUE(added.applied) << definition.type;
+            sg::NodeId node = added.created.front();
+            auto output = sg::apply(document, library, sg::makeAddNode(library, "Output", sg::kNoNode, {}));
+            sg::NodeId out = output.created.front();
+            sg::CompilerOptions options;
+            if (definition.groupTemplate) {
+                // A saved group is not a node of its own: preview what it wires to the Output.
+                const sg::Node* group = sg::findNode(document.graph, node);
+                ASSERT_FALSE(group->outputs.empty()) << definition.type;
+                auto wired = sg::apply(document, library, sg::op::Connect{{node, group->outputs[0].name}, {out, "Color"}});
+                ASSERT_TRUE(wired.applied) << definition.type;
+            } else {
+                options.preview = node;
+                if (stage != sg::Stage::Either)
+                    ASSERT_TRUE(sg::apply(document, library, sg::op::SetStage{node, stage}).applied);
+            }
+            sg::CompiledEffect effect = sg::compileGraph(document.graph, library, options);
+            ASSERT_TRUE(effect.ok()) << definition.type << " in stage " << sg::stageName(stage) << ":\n"
+                                     << sg::test::describeProblems(effect.diagnostics);
+            std::vector<Diagnostic> problems = variantProblems(effect.text, definition.type + ".mat#graph");
+            EXPECT_TRUE(problems.empty()) << definition.type << " in stage " << sg::stageName(stage)
+                                          << ":\n" << describe(problems) << effect.text;
+            ++compiled;
+            if (definition.groupTemplate) break;
+        }
+    }
+    EXPECT_GT(compiled, 150);
+}
+
+// [SECTION] Content
+std::vector<fs::path> contentMaterials() {
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(sourcePath("content/materials")))
+        if (entry.path().extension() == ".mat") files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+TEST(GraphContent, EveryContentMaterialCompilesInEveryVariant) {
+    int graphs = 0;
+    for (const fs::path& file : contentMaterials()) {
+        AssetCache assets;
+        std::shared_ptr<Material> material = assets.material(file.string());
+        ASSERT_FALSE(hasErrors(assets.problems())) << file << ":\n" << describe(assets.problems());
+        ASSERT_TRUE(material->effect && material->effect->effect) << file;
+        const Effect& effect = *material->effect->effect;
+        VariantCompiler compiler(false);
+        for (size_t p = 0; p < effect.subShaders.front().passes.size(); ++p) {
+            PassVariants variants(effect.subShaders.front().passes[p]);
+            for (VariantKey k = 0; k < variants.count(); ++k) {
+                CompiledVariant v = compiler.compile(effect, p, variants, k);
+                EXPECT_TRUE(v.ok()) << file << " pass " << p << " variant " << k << ":\n"
+                                    << describe(v.vertex->problems) << describe(v.fragment->problems);
+            }
+        }
+        graphs += material->effect->path.find("#graph") != std::string::npos;
+    }
+    EXPECT_GE(graphs, 1);
+}
+
+// Pass LightMode -> keyword combinations of an effect.
+std::multimap<LightMode, std::vector<std::string>> variantsOf(const Effect& effect) {
+    std::multimap<LightMode, std::vector<std::string>> out;
+    for (const Pass& pass : effect.subShaders.front().passes) {
+        PassVariants variants(pass);
+        for (VariantKey k = 0; k < variants.count(); ++k) out.insert({pass.lightMode, variants.keywords(k)});
+    }
+    return out;
+}
+
+TEST(GraphContent, AGraphWithoutLightHasExactlyOneVariant) {
+    sg::test::Editor e;
+    sg::NodeId texture = e.add("Texture 2D"), output = e.add("Output");
+    e.wire(texture, "Color", output, "Color");
+    sg::CompiledEffect effect = sg::compileGraph(e.doc.graph, e.lib);
+    uint64_t count = 0;
+    EXPECT_TRUE(variantProblems(effect.text, "unlit.mat#graph", &count).empty());
+    EXPECT_EQ(count, 1u);
+}
+
+TEST(GraphContent, TheSilverGraphHasExactlyTheLightTypeTimesShadowVariants) {
+    AssetCache assets;
+    auto material = assets.material(sourcePath("content/materials/silver.mat"));
+    ASSERT_TRUE(material->effect && material->effect->effect) << describe(assets.problems());
+    auto variants = variantsOf(*material->effect->effect);
+    EXPECT_EQ(variants.count(LightMode::Base), 1u);
+    std::set<std::vector<std::string>> light;
+    for (auto [it, end] = variants.equal_range(LightMode::Light); it != end; ++it) light.insert(it->second);
+    std::set<std::vector<std::string>> expected;
+    for (const char* type : {"POINT", "SPOT", "DIRECTIONAL"})
+        for (const char* shadow : {"SHADOW", "NOSHADOW"}) expected.insert({type, shadow});
+    EXPECT_EQ(light, expected);
+    EXPECT_EQ(variants.size(), 7u);
+}
+
+// Thesis table 9.2, as a regression guard: the graph is never longer than the hand-written
+// effect, in any pass and variant, in either stage.
+TEST(GraphContent, TheSilverGraphIsNoLongerThanTheHandWrittenEffect) {
+    AssetCache assets;
+    auto material = assets.material(sourcePath("content/materials/silver.mat"));
+    ASSERT_TRUE(material->effect && material->effect->effect) << describe(assets.problems());
+    std::vector<Diagnostic> problems;
+    auto hand = loadEffectFile(sourcePath("content/shaders/silver-handwritten.shader"), problems);
+    ASSERT_TRUE(hand) << describe(problems);
+    const Effect& graph = *material->effect->effect;
+    VariantCompiler compiler(true);
+    auto counts = [&](const Effect& effect) {
+        std::map<std::pair<LightMode, std::vector<std::string>>, std::pair<int, int>> out;
+        for (size_t p = 0; p < effect.subShaders.front().passes.size(); ++p) {
+            PassVariants variants(effect.subShaders.front().passes[p]);
+            for (VariantKey k = 0; k < variants.count(); ++k) {
+                CompiledVariant v = compiler.compile(effect, p, variants, k);
+                out[{effect.subShaders.front().passes[p].lightMode, variants.keywords(k)}] = {
+                    v.vertex->instructions, v.fragment->instructions};
+            }
+        }
+        return out;
+    };
+    auto graphCounts = counts(graph), handCounts = counts(*hand);
+    int rows = 0;
+    for (const auto& [key, hand2] : handCounts) {
+        auto it = graphCounts.find(key);
+        if (it == graphCounts.end()) continue;
+        ++rows;
+        std::string name = std::to_string(int(key.first));
+        for (const auto& k : key.second) name += " " + k;
+        EXPECT_LE(it->second.first, hand2.first) << "vertex " << name;
+        EXPECT_LE(it->second.second, hand2.second) << "fragment " << name;
+    }
+    EXPECT_EQ(rows, 7);
+}
+
+// [SECTION] Rendering graphs
+// A UV sphere with tangents, `rings` x `segments` quads.
+std::shared_ptr<Mesh> sphereMesh(float radius, int rings, int segments) {
+    auto mesh = std::make_shared<Mesh>();
+    mesh->name = "sphere";
+    const float pi = std::numbers::pi_v<float>;
+    for (int r = 0; r <= rings; ++r)
+        for (int s = 0; s <= segments; ++s) {
+            float theta = pi * r / rings, phi = 2.0f * pi * s / segments;
+            glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+            Vertex v;
+            v.position = radius * n;
+            v.normal = n;
+            v.tangent = glm::vec4(-std::sin(phi), 0.0f, std::cos(phi), 1.0f);
+            v.uv0 = {float(s) / segments, float(r) / rings};
+            mesh->vertices.push_back(v);
+        }
+    for (int r = 0; r < rings; ++r)
+        for (int s = 0; s < segments; ++s) {
+            uint32_t a = r * (segments + 1) + s, b = a + segments + 1;
+            mesh->indices.insert(mesh->indices.end(), {a, a + 1, b, a + 1, b + 1, b});
+        }
+    mesh->computeBounds();
+    return mesh;
+}
+
+// A coarse sphere seen from above, lit by a point light close to it: per-vertex and
+// per-pixel lighting differ clearly on it.
+struct LitSphere {
+    AssetCache assets;
+    Scene scene;
+    NodeId camera;
+    std::shared_ptr<Material> material = std::make_shared<Material>();
+    explicit LitSphere() {
+        gpu();
+        scene.ambient = glm::vec3(0.0f);
+        addMeshNode(scene, "Ball", sphereMesh(1.0f, 8, 12), material);
+        camera = addTopCamera(scene, 1.2f);
+        Light light;
+        light.type = LightType::Point;
+        light.intensity = 1.2f;
+        light.castShadows = false;
+        addLight(scene, light, {0.9f, 1.3f, 0.2f}, {0.0f, -1.0f, 0.0f});
+    }
+    Image render() {
+        Renderer renderer(assets);
+        RenderTarget target(256, 256);
+        renderer.render(scene, sceneCameraView(scene, camera, 1.0f), target);
+        problems = renderer.problems();
+        return target.readPixels();
+    }
+    std::vector<Diagnostic> problems;
+};
+
+// Pixels (of 256 x 256) where the two images differ by more than `tolerance` in a channel.
+int differing(const Image& a, const Image& b, int tolerance) {
+    int n = 0;
+    for (size_t i = 0; i < a.rgba.size(); i += 4)
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c])) > tolerance) {
+                ++n;
+                break;
+            }
+    return n;
+}
+
+const char* kPerPixelLambert = R"(Shader "Test/PerPixel" {
+    SubShader {
+        Pass { Tags { "LightMode" = "Base" }
+            GLSLPROGRAM
+            #include "Loom.glsl"
+            #ifdef VERTEX
+            void main() { gl_Position = loom_worldToClip(loom_objectToWorld(loom_Position)); }
+            #endif
+            #ifdef FRAGMENT
+            out vec4 color;
+            void main() { color = vec4(0.0, 0.0, 0.0, 1.0); }
+            #endif
+            ENDGLSL
+        }
+        Pass { Tags { "LightMode" = "Light" }
+            GLSLPROGRAM
+            #pragma multi_compile POINT SPOT DIRECTIONAL
+            #include "Loom.glsl"
+            #ifdef VERTEX
+            out vec3 worldPos;
+            out vec3 normal;
+            void main() {
+                worldPos = loom_objectToWorld(loom_Position);
+                normal = loom_normalToWorld(loom_Normal);
+                gl_Position = loom_worldToClip(worldPos);
+            }
+            #endif
+            #ifdef FRAGMENT
+            in vec3 worldPos;
+            in vec3 normal;
+            out vec4 color;
+            void main() {
+                float nl = dot(normalize(normal), loom_lightDirection(worldPos));
+                color = vec4(loom_LightColor * loom_attenuation(worldPos) * nl, 0.0);
+            }
+            #endif
+            ENDGLSL
+        }
+    }
+}
+)";
+
+TEST(GraphRender, PerPixelLightingMatchesTheHandWrittenShaderAndForcingVertexChangesIt) {
+    // dot(normal, light direction) x light color x attenuation, as nodes.
+    sg::test::Editor e;
+    sg::NodeId normal = e.add("Normal"), light = e.add("Light"), dot = e.add("Dot"),
+               color = e.add("Multiply"), attenuation = e.add("Multiply"), output = e.add("Output");
+    e.wire(normal, "Normal", dot, "A");
+    e.wire(light, "Direction", dot, "B");
+    e.wire(light, "Color", color, "A");
+    e.wire(dot, "Out", color, "B");
+    e.wire(color, "Out", attenuation, "A");
+    e.wire(light, "Attenuation", attenuation, "B");
+    e.wire(attenuation, "Out", output, "Color");
+
+    LitSphere hand;
+    hand.material->effect = hand.assets.generatedEffect("hand.shader", kPerPixelLambert);
+    Image reference = hand.render();
+    ASSERT_TRUE(hand.problems.empty()) << describe(hand.problems);
+
+    auto renderGraph = [&](const sg::CompiledEffect& effect) {
+        LitSphere graph;
+        EXPECT_TRUE(effect.ok()) << sg::test::describeProblems(effect.diagnostics);
+        graph.material->effect = graph.assets.generatedEffect("graph.mat#graph", effect.text);
+        Image image = graph.render();
+        EXPECT_TRUE(graph.problems.empty()) << describe(graph.problems);
+        if (std::getenv("LOOM_TEST_IMAGES"))
+            writePng(std::string(std::getenv("LOOM_TEST_IMAGES")) + "/placement-" +
+                         std::to_string(effect.passes.size()) + "-" + std::to_string(effect.text.size()) + ".png",
+                     image);
+        return image;
+    };
+    Image perPixel = renderGraph(sg::compileGraph(e.doc.graph, e.lib));
+    int lit = 0;
+    for (size_t i = 0; i < reference.rgba.size(); i += 4) lit += reference.rgba[i] > 20;
+    ASSERT_GT(lit, 5000);  // the sphere is there and lit
+    EXPECT_LE(differing(perPixel, reference, 2), int(reference.rgba.size() / 4 / 1000));
+
+    ASSERT_TRUE(e.apply(sg::op::SetStage{dot, sg::Stage::Vertex}).applied);
+    sg::CompiledEffect forced = sg::compileGraph(e.doc.graph, e.lib);
+    if (std::getenv("LOOM_TEST_IMAGES")) writeFile(std::string(std::getenv("LOOM_TEST_IMAGES")) + "/forced.shader", forced.text);
+    Image perVertex = renderGraph(forced);
+    EXPECT_GT(differing(perVertex, reference, 4), 1000);
+}
+
+TEST(GraphRender, AGlslErrorLandsOnItsNodeAndTheLastGoodShaderKeepsDrawing) {
+    sg::test::Editor e;
+    sg::NodeId custom = e.add("Custom GLSL"), lambert = e.add("Lambert"), output = e.add("Output");
+    e.set(custom, "Inputs", std::string(""));
+    e.set(custom, "Outputs", std::string("Out: color"));
+    e.set(custom, "Code", std::string("{Out} = vec3(1.0, 0.5, 0.25);"));
+    e.wire(custom, "Out", lambert, "Diffuse");
+    e.wire(lambert, "Color", output, "Color");
+    sg::CompiledEffect good = sg::compileGraph(e.doc.graph, e.lib);
+    ASSERT_TRUE(good.ok()) << sg::test::describeProblems(good.diagnostics);
+
+    LitSphere scene;
+    scene.material->effect = scene.assets.generatedEffect("typo.mat#graph", good.text);
+    Renderer renderer(scene.assets);
+    RenderTarget target(256, 256);
+    View view = sceneCameraView(scene.scene, scene.camera, 1.0f);
+    renderer.render(scene.scene, view, target);
+    ASSERT_TRUE(renderer.problems().empty()) << describe(renderer.problems());
+    Image before = target.readPixels();
+
+    // A typo: the graph is fine, the GLSL it makes is not.
+    e.set(custom, "Code", std::string("{Out} = vec3(1.0, 0.5, 0.25) * brightnes;"));
+    sg::CompiledEffect broken = sg::compileGraph(e.doc.graph, e.lib);
+    ASSERT_TRUE(broken.ok());
+    std::vector<Diagnostic> glsl = variantProblems(broken.text, "typo.mat#graph");
+    ASSERT_FALSE(glsl.empty());
+    bool named = false;
+    for (const Diagnostic& d : glsl) {
+        sg::Diagnostic onNode = plugin::nodeDiagnostic(d, broken, e.doc.graph);
+        EXPECT_EQ(onNode.node, custom) << d.format();
+        EXPECT_EQ(onNode.code, sg::Code::GlslError);
+        EXPECT_EQ(onNode.message.rfind("node " + std::to_string(custom) + " 'Custom GLSL': ", 0), 0u)
+            << onNode.message;
+        named = named || onNode.message.find("'brightnes' : undeclared identifier") != std::string::npos;
+    }
+    EXPECT_TRUE(named) << describe(glsl);
+
+    scene.assets.generatedEffect("typo.mat#graph", broken.text);
+    renderer.render(scene.scene, view, target);
+    Image after = target.readPixels();
+    EXPECT_FALSE(renderer.problems().empty());
+    EXPECT_EQ(differing(before, after, 0), 0) << "the last good shader should still draw";
+}
+
+TEST(GraphRender, AGraphMaterialFileRendersWithItsTextures) {
+    // A graph material on disk: the importer compiles it, texture paths reach the material.
+    fs::path dir = scratchDir("graph-material");
+    fs::create_directories(dir / "nodes");
+    Image red{2, 2, std::vector<uint8_t>(16, 0)};
+    for (int i = 0; i < 4; ++i) red.rgba[i * 4] = 255, red.rgba[i * 4 + 3] = 255;
+    fs::create_directories(dir / "textures");
+    writePng((dir / "textures" / "red.png").string(), red);
+    sg::test::Editor e;
+    sg::NodeId texture = e.add("Texture 2D"), output = e.add("Output");
+    ASSERT_TRUE(e.apply(sg::op::SetValue{{texture, "Texture"}, std::string("../textures/red.png")}).applied);
+    e.wire(texture, "Color", output, "Emission");
+    sg::MaterialAsset asset;
+    asset.document = e.doc;
+    fs::create_directories(dir / "materials");
+    writeFile(dir / "materials" / "red.mat", sg::saveMaterial(asset));
+
+    LitSphere scene;
+    scene.material = scene.assets.material((dir / "materials" / "red.mat").string());
+    ASSERT_FALSE(hasErrors(scene.assets.problems())) << describe(scene.assets.problems());
+    scene.scene = Scene();
+    scene.scene.ambient = glm::vec3(0.0f);
+    addMeshNode(scene.scene, "Ball", sphereMesh(1.0f, 8, 12), scene.material);
+    scene.camera = addTopCamera(scene.scene, 1.2f);
+    Image image = scene.render();
+    ASSERT_TRUE(scene.problems.empty()) << describe(scene.problems);
+    glm::u8vec4 center = pixel(image, 128, 128);
+    EXPECT_EQ(center.r, 255);
+    EXPECT_EQ(center.g, 0);
+}
+
+}  // namespace
+}  // namespace loom
