@@ -67,3 +67,4 @@ loom_cli_test(variants_graph_material 0 "custom_ok\\.mat: 7 variants"
 add_subdirectory(shadergraph)
 target_include_directories(shadow_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 loom_test(graph_materials_test SOURCES plugin/graph_materials_test.cpp DEPS shadergraph_plugin)
+loom_test(graph_session_test SOURCES plugin/graph_session_test.cpp DEPS shadergraph_plugin)

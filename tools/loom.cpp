@@ -4,6 +4,7 @@
 
 #include <engine/assets.h>
 #include <plugin/graph_materials.h>
+#include <plugin/graph_plugin.h>
 
 #include "commands.h"
 
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
     using namespace loom::tools;
     // Graph materials load wherever a material does (render, check, variants, play, edit).
     loom::plugin::registerGraphMaterials();
+    loom::plugin::registerGraphEditor();  // the graph editor panel in `loom edit`
     CLI::App app{"loom: a forward-rendering engine with keyword variants and a shader graph.\n"
                  "Exit status: 0 success, 1 a failed check or bad input, 2 bad usage."};
     app.require_subcommand(1);

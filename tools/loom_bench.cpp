@@ -137,9 +137,9 @@ Run addBench(CLI::App& app) {
         ->check(CLI::Range(1, 100));
     variants->add_option("--threads", v->threads, "worker threads (default: all cores)");
     auto f = std::make_shared<FrameBench>();
-    f->scene = contentPath("scenes/shadows.gltf");
+    f->scene = contentPath("scenes/entrance.gltf");
     auto* frame = cmd->add_subcommand(
-        "frame", "Frame time of a scene rendered offscreen (default: content/scenes/shadows.gltf, "
+        "frame", "Frame time of a scene rendered offscreen (default: content/scenes/entrance.gltf, "
                  "three lights with shadows, 1280x720).");
     frame->add_option("scene", f->scene, ".gltf or .glb file")->check(CLI::ExistingFile);
     frame->add_option("--width", f->width)->check(CLI::Range(16, 8192));

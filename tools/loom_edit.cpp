@@ -6,7 +6,7 @@ namespace loom::tools {
 
 Run addEdit(CLI::App& app) {
     auto o = std::make_shared<EditorOptions>();
-    o->scene = contentPath("scenes/shadows.gltf");
+    o->scene = contentPath("scenes/entrance.gltf");
     auto* cmd = app.add_subcommand(
         "edit", "Open the editor on a scene: scene view (right-drag orbits, middle-drag pans, "
                 "wheel zooms, click selects), hierarchy, inspector, problems, Play / Stop.");
@@ -17,6 +17,9 @@ Run addEdit(CLI::App& app) {
     cmd->add_option("--frames", o->frames, "stop after N frames (for scripts)");
     cmd->add_option("--screenshot", o->screenshot, "write the last frame to this PNG");
     cmd->add_flag("--play", o->startPlaying, "start in play mode");
+    cmd->add_option("--select", o->select,
+                    "select the node with this name at start (its graph material opens in the "
+                    "Shader Graph panel)");
     return [o] { return runEditor(*o); };
 }
 

@@ -26,16 +26,6 @@ struct VariantReport {
     std::vector<VariantRow> rows;
 };
 
-const char* lightModeName(LightMode m) {
-    switch (m) {
-        case LightMode::Always: return "Always";
-        case LightMode::Base: return "Base";
-        case LightMode::Light: return "Light";
-        case LightMode::ShadowCaster: return "ShadowCaster";
-    }
-    return "Always";
-}
-
 std::optional<VariantReport> analyse(const std::string& file) {
     std::vector<Diagnostic> problems;
     std::function<void(Diagnostic&)> explain;

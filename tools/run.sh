@@ -3,7 +3,7 @@
 # demo scene. Without a display it renders the demo scene to out/demo.png instead.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-SCENE="${1:-content/scenes/shadows.gltf}"
+SCENE="${1:-content/scenes/entrance.gltf}"
 tools/build.sh
 if [ -n "${DISPLAY:-}" ] && { ! command -v xdpyinfo >/dev/null || xdpyinfo >/dev/null 2>&1; }; then
     exec build/bin/loom edit "$SCENE"

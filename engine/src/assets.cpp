@@ -215,6 +215,11 @@ std::vector<std::string> AssetCache::poll(std::chrono::milliseconds interval) {
     return reloaded;
 }
 
+void AssetCache::wrote(const std::string& path) {
+    auto it = mWatched.find(key(path));
+    if (it != mWatched.end()) it->second.stamp = stampOf(it->first);
+}
+
 std::vector<std::shared_ptr<EffectAsset>> AssetCache::effects() const {
     std::vector<std::shared_ptr<EffectAsset>> all;
     for (const auto& [path, asset] : mEffects) all.push_back(asset);

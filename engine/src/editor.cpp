@@ -327,6 +327,11 @@ int runEditor(const EditorOptions& o) {
     ImGui_ImplGlfw_InitForOpenGL(gpu->window(), true);
     ImGui_ImplOpenGL3_Init("#version 450");
     if (o.startPlaying) setPlaying(s, true);
+    if (!o.select.empty()) {
+        NodeId node = s.scene->find(o.select);
+        if (node == kNoNode) std::cerr << "loom edit: no node named '" << o.select << "'\n";
+        else select(s, node);
+    }
 
     auto last = std::chrono::steady_clock::now();
     for (int frame = 0; !glfwWindowShouldClose(gpu->window()); ++frame) {

@@ -885,4 +885,11 @@ std::optional<Effect> loadEffectFile(const std::string& path, std::vector<Diagno
     return parseEffect(*text, path, defaultIncludeResolver(), problems);
 }
 
+const char* lightModeName(LightMode mode) {
+    // The names are string literals: their data() ends in '\0'.
+    for (const auto& named : effect_detail::kLightModes)
+        if (named.value == mode) return named.name.data();
+    return "Always";
+}
+
 }  // namespace loom

@@ -368,8 +368,7 @@ static void drawPass(FrameContext& f, const DrawItem& item, size_t passIndex,
     drawMesh(impl, *item.renderer->mesh);
     ++(light ? impl.stats.lightPasses : impl.stats.basePasses);
     if (f.record) {
-        static const char* kModeName[] = {"Always", "Base", "Light", "ShadowCaster"};
-        impl.draws.push_back({item.node, kModeName[int(pass.lightMode)],
+        impl.draws.push_back({item.node, lightModeName(pass.lightMode),
                               state.passes[passIndex].keywords(key), effect != item.effect});
     }
 }

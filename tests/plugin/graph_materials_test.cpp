@@ -77,8 +77,9 @@ TEST(GraphNodes, EveryNodeCompilesWithGlslangInEachStageItCanRunIn) {
                 ASSERT_TRUE(wired.applied) << definition.type;
             } else {
                 options.preview = node;
-                if (stage != sg::Stage::Either)
+                if (stage != sg::Stage::Either) {
                     ASSERT_TRUE(sg::apply(document, library, sg::op::SetStage{node, stage}).applied);
+                }
             }
             sg::CompiledEffect effect = sg::compileGraph(document.graph, library, options);
             ASSERT_TRUE(effect.ok()) << definition.type << " in stage " << sg::stageName(stage) << ":\n"

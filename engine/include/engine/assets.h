@@ -69,6 +69,10 @@ public:
     // Returns the paths reloaded (successfully or not).
     std::vector<std::string> poll(std::chrono::milliseconds interval = std::chrono::milliseconds(250));
 
+    // The caller wrote `path` itself and already holds what it wrote (the editor saving a
+    // graph material): the next poll does not reload it.
+    void wrote(const std::string& path);
+
     // Every effect loaded so far (for `loom check`, which compiles their variants).
     std::vector<std::shared_ptr<EffectAsset>> effects() const;
 

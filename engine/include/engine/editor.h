@@ -56,6 +56,7 @@ struct EditorOptions {
     int frames = 0;              // stop after this many frames (0: until closed), for scripts
     std::string screenshot;      // write the last frame here
     bool startPlaying = false;
+    std::string select;          // a node to select at start (its name), as a click would
 };
 
 // Opens the editor window; returns the exit status (0, or 1 when the scene cannot load).

@@ -64,6 +64,7 @@ struct RenderState {
 
 // [SECTION] Passes and programs
 enum class LightMode { Always, Base, Light, ShadowCaster };
+const char* lightModeName(LightMode mode);  // "Always", "Base", "Light", "ShadowCaster"
 
 constexpr uint8_t kVertexStage = 1, kFragmentStage = 2, kBothStages = 3;  // stage bits
 

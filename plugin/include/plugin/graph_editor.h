@@ -1,0 +1,127 @@
+#pragma once
+// The graph editor: a Dear ImGui widget that draws one material's graph and turns mouse and
+// keyboard input into sg operations applied through a GraphSession (DESIGN.md §7, thesis
+// §5.1, §6.1, fig. 5.1). It holds only view state (where each scope is panned and zoomed,
+// the selection, the group being looked into, what is being dragged); the document and its
+// undo history live in the session, and everything the compiler knows — cost, diagnostics,
+// previews, the generated code — comes from the host through a GraphView.
+//
+//     GraphEditor editor;                        // one per open graph
+//     void drawPanel(EditorContext&) override {  // inside an ImGui window
+//         GraphView view{.name = "silver", .cost = GraphView::Cost::Low,
+//                        .diagnostics = lastCompile.diagnostics, .code = lastCompile.text};
+//         editor.draw(session, view);
+//         if (session.revision() != compiled) recompile(session);
+//     }
+//
+// What it does with input (docs/editor.md has the user's list):
+//   left drag from an output slot   a wire; released on an input (or within 15 px of a
+//                                   compatible one) it connects; refused ones say why
+//   left drag from a wired input    picks the wire up: drop it on another input, or on
+//                                   empty space to disconnect
+//   left drag on a title bar        moves the node (all selected nodes): one undo step
+//   left drag on empty space        rectangle selection; Shift / Ctrl add to the selection
+//   title bar button                cycles minimized / normal / maximized (saved in the layout)
+//   double-click a group            enters it; the path at the top left goes back up
+//   right-click, Space, Tab         the add-node search (Enter adds the first match); on a
+//                                   node or slot, its menu (stage, publish, hide, ...)
+//   middle drag, right drag         pan; wheel zooms around the mouse; F frames the
+//                                   selection, Home frames everything
+//   Delete, Ctrl+D, Ctrl+C, Ctrl+V  delete, duplicate, copy, paste (JSON on the clipboard)
+//   Ctrl+G, Ctrl+Shift+G            group, ungroup
+//   Ctrl+A, Escape                  select everything; drop the selection (or a dragged wire)
+//   Ctrl+Z, Ctrl+Shift+Z, Ctrl+Y    undo, redo
+// Shortcuts work while the mouse is over the panel (or it has focus) and no text field is
+// being typed in. D, G and F read io.KeysDown['D'] (GLFW's key codes for letters are their
+// ASCII capitals); A, C, V, Y, Z, Delete, Backspace, Home, Space, Tab, Enter and Escape go
+// through io.KeyMap (ImGui 1.86's input API).
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <imgui.h>
+
+#include "plugin/graph_session.h"
+
+namespace loom::plugin {
+
+// A rendering of a node's subgraph, made by the host (the thesis's maximized-node preview).
+struct NodePreview {
+    ImTextureID texture = nullptr;
+    bool valid = false;  // false: the last good image is stale (or there is none yet)
+    ImVec2 uv0{0.0f, 1.0f}, uv1{1.0f, 0.0f};  // GL textures are upside down for ImGui
+};
+
+// What the host knows about the graph it hands the editor each frame.
+struct GraphView {
+    // How the shader it generates runs (thesis §5.1): Low: fast on all hardware (green);
+    // Medium: on all hardware, maybe slowly (yellow); High: not on all hardware (red).
+    enum class Cost { Unknown, Low, Medium, High };
+
+    std::string name = "Graph";  // the first element of the path at the top left
+    Cost cost = Cost::Unknown;
+    sg::Diagnostics diagnostics;  // drawn on their nodes (and slots); inner ones on the group
+    std::map<sg::NodeId, NodePreview> previews;  // for maximized nodes
+    std::string code;                            // the generated effect file ("Code" window)
+    std::string variants;                        // the variant list ("Variants" window)
+};
+
+// A rectangle on the screen (ImGui's ImRect lives in imgui_internal.h).
+struct ScreenRect {
+    ImVec2 min, max;
+    ImVec2 center() const { return {(min.x + max.x) * 0.5f, (min.y + max.y) * 0.5f}; }
+};
+
+namespace ui {
+struct GraphEditorState;  // src/graph_editor_internal.h
+}
+
+class GraphEditor {
+public:
+    GraphEditor();
+    ~GraphEditor();
+    GraphEditor(const GraphEditor&) = delete;
+    GraphEditor& operator=(const GraphEditor&) = delete;
+
+    // Draws into the current ImGui window (fills the rest of it) and applies the edits the
+    // input asks for through `session`, at the end of the call.
+    void draw(GraphSession& session, const GraphView& view);
+    // Forgets the view state (for another graph): each scope frames its nodes when first drawn.
+    void reset();
+
+    // [SECTION] Navigation and selection
+    sg::NodeId scope() const;                     // the group looked into; kNoNode: the top
+    const std::vector<sg::NodeId>& path() const;  // entered groups, outermost first
+    void enterGroup(sg::NodeId group);            // a group of the current scope
+    void leaveTo(size_t depth);                   // 0: the top level
+    const std::set<sg::NodeId>& selection() const;
+    void select(std::set<sg::NodeId> nodes);
+    bool showTransforms() const;
+    void setShowTransforms(bool show);
+    float zoom() const;
+    // The message the editor shows for a refused edit (empty once it has faded).
+    std::string toast() const;
+    bool addNodePopupOpen() const;
+
+    // [SECTION] Where things were drawn in the last frame (for tests and tools); none when
+    // the node is not in the current scope or not drawn. Inside a group, `node` = the group
+    // itself names its slots as the scope's edges: `output` true for a group input (a source
+    // inside), false for a group output (a target inside).
+    std::optional<ImVec2> slotScreenPosition(sg::NodeId node, const std::string& slot,
+                                             bool output) const;
+    std::optional<ScreenRect> nodeScreenRect(sg::NodeId node) const;
+    std::optional<ImVec2> titleBarScreenPosition(sg::NodeId node) const;  // a place to grab
+    std::optional<ImVec2> modeButtonScreenPosition(sg::NodeId node) const;
+    ImVec2 graphToScreen(sg::Vec2 position) const;
+    sg::Vec2 screenToGraph(ImVec2 position) const;
+    ScreenRect canvasRect() const;
+
+private:
+    std::unique_ptr<ui::GraphEditorState> mState;
+};
+
+}  // namespace loom::plugin

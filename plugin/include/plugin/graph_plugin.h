@@ -1,0 +1,120 @@
+#pragma once
+// The shader graph plugin in the editor (DESIGN.md §7): selecting an object opens its graph
+// material in the graph editor panel; every edit is saved at once (atomically) and compiled
+// off the render thread, and the scene draws the new shader on that object as soon as it is
+// ready. Published values change the material's uniforms without a recompile. A broken edit
+// shows its problems on the nodes and the last good shader keeps drawing.
+//
+//     loom::plugin::registerGraphEditor();   // before loom::runEditor()
+//
+// The pipeline, per edit (GraphCompiler): the graph -> effect text (sg::compileGraph, on a
+// worker) -> every variant validated with glslang and counted (worker) -> handed to the asset
+// cache on the main thread (AssetCache::generatedEffect); the renderer builds the GL programs
+// when it next draws with them.
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <engine/editor.h>
+#include <shadergraph/compiler.h>
+
+#include "plugin/graph_editor.h"
+#include "plugin/graph_session.h"
+
+namespace loom::plugin {
+
+// Registers the graph editor panel with the editor (and the "graph" importer). Idempotent.
+void registerGraphEditor();
+
+// What one compile of a graph gave.
+struct GraphBuild {
+    std::uint64_t revision = 0;
+    sg::CompiledEffect effect;   // the text and the source map
+    sg::Diagnostics problems;    // graph problems and glslang's, on their nodes
+    GraphView::Cost cost = GraphView::Cost::Unknown;
+    std::string variants;        // "pass keywords: vertex / fragment instructions, slots" lines
+    int maxFragmentInstructions = 0, maxInterpolatorSlots = 0;
+    double compileMs = 0.0, glslangMs = 0.0;  // all of it; the glslang part
+    bool ok() const { return !sg::hasErrors(problems); }
+};
+
+// Compiles graphs on a worker thread; the newest request wins (older ones not yet started
+// are dropped).
+class GraphCompiler {
+public:
+    GraphCompiler();
+    ~GraphCompiler();
+    void request(std::uint64_t revision, const sg::Graph& graph, const sg::NodeLibrary& library,
+                 std::string name);
+    // The newest finished build not taken yet.
+    std::optional<GraphBuild> take();
+    bool busy() const;
+
+    // The same work on the calling thread (tests, `loom compile`-like tools).
+    static GraphBuild build(std::uint64_t revision, const sg::Graph& graph,
+                            const sg::NodeLibrary& library, const std::string& name);
+
+private:
+    struct Job {
+        std::uint64_t revision;
+        sg::Graph graph;
+        const sg::NodeLibrary* library;
+        std::string name;
+    };
+    void run();
+    mutable std::mutex mMutex;
+    std::condition_variable mWake;
+    std::optional<Job> mJob;
+    std::optional<GraphBuild> mDone;
+    bool mWorking = false, mStop = false;
+    std::thread mThread;
+};
+
+// The panel. Public so tests and `loom bench edit` can drive it.
+class GraphEditorPlugin : public EditorPlugin {
+public:
+    const char* name() const override { return "Shader Graph"; }
+    bool hasPanel() const override { return true; }
+    void drawPanel(EditorContext& e) override;
+    void drawInspector(EditorContext& e, NodeId node) override;
+    void onSelect(EditorContext& e, NodeId node) override;
+    void onFrame(EditorContext& e, float dt) override;
+
+    // Opens `material`'s graph (a graph material loaded by the asset cache); false if it is
+    // none.
+    bool open(EditorContext& e, const std::shared_ptr<Material>& material);
+    // A new graph material for the selected object, from the template, assigned to it.
+    bool createFor(EditorContext& e, NodeId node);
+
+    GraphSession* session() { return mSession.get(); }
+    GraphEditor& editor() { return mEditor; }
+    // The revision of the graph the scene draws with (its effect handed to the assets).
+    std::uint64_t drawnRevision() const { return mDrawnRevision; }
+    const std::optional<GraphBuild>& lastBuild() const { return mLastBuild; }
+    static GraphEditorPlugin* instance();  // the one the editor made, if any
+
+private:
+    void afterEdit(EditorContext& e);
+    void applyBuild(EditorContext& e, GraphBuild build);
+    void applyTextures(EditorContext& e, const sg::CompiledEffect& effect);
+    void applyPublishedValues(EditorContext& e);
+    void save(EditorContext& e);
+
+    std::unique_ptr<GraphSession> mSession;
+    std::shared_ptr<Material> mMaterial;
+    GraphEditor mEditor;
+    GraphCompiler mCompiler;
+    GraphView mView;
+    std::optional<GraphBuild> mLastBuild;
+    std::uint64_t mSeenRevision = 0, mRequestedRevision = 0, mDrawnRevision = 0;
+    std::chrono::steady_clock::time_point mLastSave{};
+    int mInspectorPresses = 0;
+};
+
+}  // namespace loom::plugin

@@ -1,0 +1,390 @@
+// The shader graph plugin in the editor: the panel, the background compiler, saving.
+#include "plugin/graph_plugin.h"
+
+#include <algorithm>
+#include <cctype>
+#include <sstream>
+
+#include <engine/variants.h>
+#include <imgui.h>
+#include <shadergraph/compile_graph.h>
+
+#include "plugin/graph_materials.h"
+
+namespace loom::plugin {
+namespace fs = std::filesystem;
+
+namespace {
+
+GraphEditorPlugin* gInstance = nullptr;
+
+double millisecondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Green / yellow / red by what the shader costs per pixel and between the stages (thesis §5.1).
+GraphView::Cost costOf(int fragmentInstructions, int interpolatorSlots) {
+    if (fragmentInstructions <= 256 && interpolatorSlots <= 8) return GraphView::Cost::Low;
+    if (fragmentInstructions <= 512 && interpolatorSlots <= 12) return GraphView::Cost::Medium;
+    return GraphView::Cost::High;
+}
+
+std::string joined(const std::vector<std::string>& words) {
+    std::string out;
+    for (const auto& w : words) out += (out.empty() ? "" : " ") + w;
+    return out.empty() ? "-" : out;
+}
+
+sg::Value toValue(const glm::vec4& v, int components) {
+    std::vector<double> numbers = {v.x, v.y, v.z, v.w};
+    numbers.resize(static_cast<size_t>(components));
+    return numbers;
+}
+
+}  // namespace
+
+// [SECTION] The background compiler
+GraphCompiler::GraphCompiler() : mThread([this] { run(); }) {}
+
+GraphCompiler::~GraphCompiler() {
+    {
+        std::lock_guard<std::mutex> lock(mMutex);
+        mStop = true;
+    }
+    mWake.notify_all();
+    mThread.join();
+}
+
+void GraphCompiler::request(std::uint64_t revision, const sg::Graph& graph,
+                            const sg::NodeLibrary& library, std::string name) {
+    {
+        std::lock_guard<std::mutex> lock(mMutex);
+        mJob = Job{revision, graph, &library, std::move(name)};
+    }
+    mWake.notify_one();
+}
+
+std::optional<GraphBuild> GraphCompiler::take() {
+    std::lock_guard<std::mutex> lock(mMutex);
+    std::optional<GraphBuild> done = std::move(mDone);
+    mDone.reset();
+    return done;
+}
+
+bool GraphCompiler::busy() const {
+    std::lock_guard<std::mutex> lock(mMutex);
+    return mWorking || mJob.has_value();
+}
+
+void GraphCompiler::run() {
+    for (;;) {
+        Job job;
+        {
+            std::unique_lock<std::mutex> lock(mMutex);
+            mWake.wait(lock, [&] { return mStop || mJob.has_value(); });
+            if (mStop) return;
+            job = std::move(*mJob);
+            mJob.reset();
+            mWorking = true;
+        }
+        GraphBuild build = GraphCompiler::build(job.revision, job.graph, *job.library, job.name);
+        std::lock_guard<std::mutex> lock(mMutex);
+        if (!mDone || mDone->revision < build.revision) mDone = std::move(build);
+        mWorking = false;
+    }
+}
+
+GraphBuild GraphCompiler::build(std::uint64_t revision, const sg::Graph& graph,
+                                const sg::NodeLibrary& library, const std::string& name) {
+    auto start = std::chrono::steady_clock::now();
+    GraphBuild build;
+    build.revision = revision;
+    sg::CompilerOptions options;
+    options.name = name;
+    build.effect = sg::compileGraph(graph, library, options);
+    build.problems = build.effect.diagnostics;
+    if (build.effect.ok()) {
+        std::vector<Diagnostic> problems;
+        std::string key = name + ".mat#graph";
+        std::optional<Effect> effect = parseEffect(build.effect.text, key, defaultIncludeResolver(), problems);
+        auto glslang = std::chrono::steady_clock::now();
+        if (effect && !effect->subShaders.empty()) {
+            VariantCompiler compiler(true);
+            compiler.compileAll(*effect);
+            std::ostringstream list;
+            const auto& passes = effect->subShaders.front().passes;
+            for (size_t p = 0; p < passes.size(); ++p) {
+                PassVariants variants(passes[p]);
+                for (VariantKey k = 0; k < variants.count(); ++k) {
+                    CompiledVariant v = compiler.compile(*effect, p, variants, k);
+                    for (const auto* stage : {v.vertex.get(), v.fragment.get()})
+                        problems.insert(problems.end(), stage->problems.begin(), stage->problems.end());
+                    build.maxFragmentInstructions = std::max(build.maxFragmentInstructions, v.fragment->instructions);
+                    build.maxInterpolatorSlots = std::max(build.maxInterpolatorSlots, v.vertex->interpolatorSlots);
+                    list << lightModeName(passes[p].lightMode) << "  " << joined(variants.keywords(k)) << ": "
+                         << v.vertex->instructions << " vertex / " << v.fragment->instructions
+                         << " fragment instructions, " << v.vertex->interpolatorSlots << " slots\n";
+                }
+            }
+            build.variants = list.str();
+        }
+        build.glslangMs = millisecondsSince(glslang);
+        std::set<std::string> seen;
+        for (const Diagnostic& d : problems) {
+            if (!seen.insert(d.format()).second) continue;
+            if (d.severity == Severity::Error || d.severity == Severity::Warning)
+                build.problems.push_back(nodeDiagnostic(d, build.effect, graph));
+        }
+        build.cost = costOf(build.maxFragmentInstructions, build.maxInterpolatorSlots);
+    }
+    build.compileMs = millisecondsSince(start);
+    return build;
+}
+
+// [SECTION] The plugin
+GraphEditorPlugin* GraphEditorPlugin::instance() {
+    return gInstance;
+}
+
+void registerGraphEditor() {
+    static bool registered = false;
+    if (registered) return;
+    registered = true;
+    registerGraphMaterials();
+    registerEditorPlugin([] {
+        auto plugin = std::make_unique<GraphEditorPlugin>();
+        gInstance = plugin.get();
+        return plugin;
+    });
+}
+
+bool GraphEditorPlugin::open(EditorContext& e, const std::shared_ptr<Material>& material) {
+    if (!material || material->path.empty() || !material->effect ||
+        material->effect->path.find("#graph") == std::string::npos) {
+        return false;
+    }
+    if (mMaterial == material && mSession) return true;
+    sg::Diagnostics problems;
+    fs::path file = material->path;
+    const sg::NodeLibrary& library = libraryFor(file.parent_path(), &problems);
+    sg::LoadOptions load;
+    load.file = file;
+    load.projectRoot = projectRootFor(file.parent_path());
+    sg::MaterialAsset asset = sg::loadMaterial(file, library, load, problems);
+    if (sg::hasErrors(problems)) {
+        for (const auto& p : problems) e.log.push_back(toEngineDiagnostic(p, file.string()));
+    }
+    mSession = std::make_unique<GraphSession>(library, std::move(asset), file);
+    mMaterial = material;
+    mEditor.reset();
+    mView = GraphView();
+    mView.name = file.stem().string();
+    mSeenRevision = mSession->revision();
+    mDrawnRevision = mRequestedRevision = mSeenRevision;
+    mLastBuild.reset();
+    mCompiler.request(mSeenRevision, mSession->document().graph, library, mView.name);
+    mRequestedRevision = mSeenRevision;
+    return true;
+}
+
+void GraphEditorPlugin::onSelect(EditorContext& e, NodeId node) {
+    if (node == kNoNode || node >= static_cast<NodeId>(e.scene.nodes.size())) return;
+    for (const MeshRenderer& r : e.scene.node(node).renderers) {
+        if (open(e, r.material)) return;
+    }
+}
+
+bool GraphEditorPlugin::createFor(EditorContext& e, NodeId node) {
+    if (node == kNoNode || e.scene.node(node).renderers.empty()) return false;
+    // The template: a published color into Blinn-Phong into the Output.
+    const sg::NodeLibrary& library = libraryFor(fs::path(e.scene.path).parent_path());
+    sg::Document doc;
+    auto add = [&](const char* type, sg::Vec2 at) {
+        return sg::apply(doc, library, sg::makeAddNode(library, type, sg::kNoNode, at)).created.front();
+    };
+    sg::NodeId color = add("Color", {0, 0}), blinn = add("Blinn-Phong", {240, 0}), output = add("Output", {480, 0});
+    sg::apply(doc, library, sg::op::Connect{{color, "Out"}, {blinn, "Diffuse"}});
+    sg::apply(doc, library, sg::op::Connect{{blinn, "Color"}, {output, "Color"}});
+    sg::apply(doc, library, sg::op::SetValue{{color, "Color"}, std::vector<double>{0.8, 0.8, 0.8}});
+    sg::apply(doc, library, sg::op::Publish{{color, "Color"}, "Main Color", std::nullopt});
+    fs::path scene = fs::path(e.scene.path).parent_path();
+    fs::path folder = fs::is_directory(scene.parent_path() / "materials") ? scene.parent_path() / "materials" : scene;
+    std::string base;
+    for (char c : e.scene.node(node).name) {
+        base += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(static_cast<unsigned char>(c))) : '-';
+    }
+    if (base.empty()) base = "graph";
+    fs::path file = folder / (base + ".mat");
+    for (int n = 2; fs::exists(file); ++n) file = folder / (base + "-" + std::to_string(n) + ".mat");
+    sg::MaterialAsset asset;
+    asset.document = doc;
+    sg::Diagnostics problems;
+    if (!sg::saveMaterialFile(file, asset, problems)) {
+        for (const auto& p : problems) e.log.push_back(toEngineDiagnostic(p, file.string()));
+        return false;
+    }
+    std::shared_ptr<Material> material = e.assets.material(file.string());
+    for (MeshRenderer& r : e.scene.node(node).renderers) r.material = material;
+    e.message("new graph material " + file.string() + " for " + e.scene.node(node).name);
+    return open(e, material);
+}
+
+void GraphEditorPlugin::save(EditorContext& e) {
+    sg::Diagnostics problems;
+    if (!sg::saveMaterialFile(mSession->file(), mSession->asset(), problems)) {
+        for (const auto& p : problems) e.log.push_back(toEngineDiagnostic(p, mSession->file().string()));
+        return;
+    }
+    mSession->markSaved();
+    mLastSave = std::chrono::steady_clock::now();
+    e.assets.wrote(mSession->file().string());  // already in memory: no reload of our own write
+}
+
+void GraphEditorPlugin::applyPublishedValues(EditorContext& e) {
+    (void)e;
+    auto properties = sg::materialProperties(mSession->document().graph);
+    for (const sg::SlotRef& slot : mSession->lastValueSlots()) {
+        for (const auto& p : properties) {
+            if (!(p.slot == slot)) continue;
+            std::vector<double> numbers;
+            if (auto* d = std::get_if<double>(&p.value)) numbers = {*d};
+            if (auto* v = std::get_if<std::vector<double>>(&p.value)) numbers = *v;
+            if (numbers.empty()) continue;
+            if (p.kind == sg::PropertyKind::Float || p.kind == sg::PropertyKind::Range) {
+                mMaterial->setFloat(p.name, static_cast<float>(numbers[0]));
+            } else if (p.kind == sg::PropertyKind::Color || p.kind == sg::PropertyKind::Vector) {
+                numbers.resize(4, p.kind == sg::PropertyKind::Color ? 1.0 : 0.0);
+                mMaterial->setVector(p.name, glm::vec4(numbers[0], numbers[1], numbers[2], numbers[3]));
+            }
+        }
+    }
+}
+
+void GraphEditorPlugin::applyTextures(EditorContext& e, const sg::CompiledEffect& effect) {
+    fs::path folder = mSession->file().parent_path();
+    for (const auto& [name, value] : effect.textures.items()) {
+        if (value.is_string()) {
+            mMaterial->setTexture(name, e.assets.texture((folder / value.get<std::string>()).lexically_normal().string(),
+                                                         ColorSpace::Srgb));
+        } else if (value.contains("cube")) {
+            mMaterial->setTexture(name, e.assets.cubeTexture(
+                                            {(folder / value["cube"].get<std::string>()).lexically_normal().string()}));
+        } else if (value.contains("path")) {
+            mMaterial->setTexture(name, e.assets.texture((folder / value["path"].get<std::string>()).lexically_normal().string(),
+                                                         value.value("linear", false) ? ColorSpace::Linear : ColorSpace::Srgb));
+        }
+    }
+}
+
+void GraphEditorPlugin::applyBuild(EditorContext& e, GraphBuild build) {
+    mView.cost = build.cost;
+    mView.diagnostics = build.problems;
+    mView.code = build.effect.text;
+    mView.variants = build.variants;
+    if (build.ok() && mMaterial && mMaterial->effect) {
+        // The object draws the new shader from the next frame; a build with errors never
+        // reaches the assets, so the last good one keeps drawing.
+        std::shared_ptr<sg::CompiledEffect> effect = std::make_shared<sg::CompiledEffect>(build.effect);
+        std::shared_ptr<sg::Graph> graph = std::make_shared<sg::Graph>(mSession->document().graph);
+        e.assets.generatedEffect(mMaterial->effect->path, build.effect.text, [effect, graph](Diagnostic& d) {
+            sg::Diagnostic node = nodeDiagnostic(d, *effect, *graph);
+            if (node.node != sg::kNoNode) d.message = node.message;
+        });
+        applyTextures(e, build.effect);
+        mDrawnRevision = build.revision;
+    }
+    mLastBuild = std::move(build);
+}
+
+void GraphEditorPlugin::afterEdit(EditorContext& e) {
+    GraphSession::Change change = mSession->lastChange();
+    // Every change is saved at once; while a value is dragged, at most every 100 ms (and the
+    // last one when it stops: onFrame()).
+    if (std::chrono::steady_clock::now() - mLastSave >= std::chrono::milliseconds(100)) save(e);
+    if (change == GraphSession::Change::PublishedValue) {
+        applyPublishedValues(e);  // no recompile: the uniforms change
+    }
+    if (change == GraphSession::Change::Structure || change == GraphSession::Change::PublishedValue) {
+        // A published value also changes the effect's default: compiled in the background,
+        // but the object already shows the new value.
+        mCompiler.request(mSession->revision(), mSession->document().graph, mSession->library(), mView.name);
+        mRequestedRevision = mSession->revision();
+    }
+}
+
+void GraphEditorPlugin::onFrame(EditorContext& e, float) {
+    if (!mSession) return;
+    if (mSession->revision() != mSeenRevision) {
+        mSeenRevision = mSession->revision();
+        afterEdit(e);
+    } else if (mSession->modified() &&
+               std::chrono::steady_clock::now() - mLastSave >= std::chrono::milliseconds(100)) {
+        save(e);
+    }
+    if (std::optional<GraphBuild> build = mCompiler.take()) applyBuild(e, std::move(*build));
+}
+
+void GraphEditorPlugin::drawPanel(EditorContext& e) {
+    if (!mSession) {
+        ImGui::TextWrapped("Select an object with a graph material to edit its shader graph.");
+        if (e.selection != kNoNode && e.selection < static_cast<NodeId>(e.scene.nodes.size()) &&
+            !e.scene.node(e.selection).renderers.empty() && ImGui::Button("New graph material")) {
+            createFor(e, e.selection);
+        }
+        return;
+    }
+    if (ImGui::SmallButton("New graph material") && e.selection != kNoNode) createFor(e, e.selection);
+    ImGui::SameLine();
+    bool compiling = mCompiler.busy() || mRequestedRevision != mDrawnRevision;
+    ImGui::TextDisabled("%s", compiling ? "compiling..." : (mLastBuild ? "up to date" : ""));
+    if (mLastBuild) {
+        ImGui::SameLine();
+        ImGui::TextDisabled("(%.0f ms, %d fragment instructions)", mLastBuild->compileMs,
+                            mLastBuild->maxFragmentInstructions);
+    }
+    mEditor.draw(*mSession, mView);
+}
+
+void GraphEditorPlugin::drawInspector(EditorContext& e, NodeId node) {
+    (void)e;
+    if (!mSession || node == kNoNode) return;
+    bool ours = false;
+    for (const MeshRenderer& r : e.scene.node(node).renderers) ours = ours || r.material == mMaterial;
+    if (!ours) return;
+    if (!ImGui::CollapsingHeader("Graph material", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    ImGui::TextDisabled("%s", mSession->file().filename().string().c_str());
+    for (const auto& p : sg::materialProperties(mSession->document().graph)) {
+        std::vector<double> numbers;
+        if (auto* d = std::get_if<double>(&p.value)) numbers = {*d};
+        if (auto* v = std::get_if<std::vector<double>>(&p.value)) numbers = *v;
+        std::string label = p.displayName + "##" + p.name;
+        // One undo step per drag: the key names the property and the press that began it.
+        auto key = [&] {
+            if (ImGui::IsItemActivated()) ++mInspectorPresses;
+            return "inspector:" + p.name + ":" + std::to_string(mInspectorPresses);
+        };
+        if (p.kind == sg::PropertyKind::Float || p.kind == sg::PropertyKind::Range) {
+            float value = numbers.empty() ? 0.0f : static_cast<float>(numbers[0]);
+            bool changed = p.range ? ImGui::SliderFloat(label.c_str(), &value, float(p.range->min), float(p.range->max))
+                                   : ImGui::DragFloat(label.c_str(), &value, 0.01f);
+            std::string k = key();
+            if (changed) mSession->apply(sg::op::SetValue{p.slot, double(value)}, k);
+        } else if (p.kind == sg::PropertyKind::Color && numbers.size() >= 3) {
+            float rgb[3] = {float(numbers[0]), float(numbers[1]), float(numbers[2])};
+            bool changed = ImGui::ColorEdit3(label.c_str(), rgb);
+            std::string k = key();
+            if (changed) mSession->apply(sg::op::SetValue{p.slot, toValue({rgb[0], rgb[1], rgb[2], 1.0f}, 3)}, k);
+        } else if (p.kind == sg::PropertyKind::Vector && !numbers.empty()) {
+            float v[4] = {0, 0, 0, 0};
+            for (size_t i = 0; i < std::min<size_t>(4, numbers.size()); ++i) v[i] = float(numbers[i]);
+            int n = static_cast<int>(std::min<size_t>(4, numbers.size()));
+            bool changed = ImGui::DragScalarN(label.c_str(), ImGuiDataType_Float, v, n, 0.01f);
+            std::string k = key();
+            if (changed) mSession->apply(sg::op::SetValue{p.slot, toValue({v[0], v[1], v[2], v[3]}, n)}, k);
+        } else if (auto* path = std::get_if<std::string>(&p.value)) {
+            ImGui::Text("%s: %s", p.displayName.c_str(), path->c_str());
+        }
+    }
+}
+
+}  // namespace loom::plugin
