@@ -2,7 +2,11 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
+
+#include "engine/renderer.h"
 
 namespace loom {
 
@@ -35,9 +39,46 @@ struct Rotate : Behaviour {
     }
 };
 
+// Switches a global keyword (SHADOW by default) every `period` seconds: game code that
+// play-tests the lighting with and without it. Play mode puts the keyword back at Stop.
+struct ToggleKeyword : Behaviour {
+    std::string keyword;
+    float period;
+    float elapsed = 0.0f;
+    explicit ToggleKeyword(const nlohmann::json& p)
+        : keyword(p.value("keyword", std::string("SHADOW"))),
+          period(std::max(floatParam(p, "period", 1.0f), 0.01f)) {}
+    void update(Scene&, NodeId, float dt) override {
+        elapsed += dt;
+        while (elapsed >= period) {
+            elapsed -= period;
+            auto it = globalKeywords().find(keyword);
+            bool on = it == globalKeywords().end() || it->second;  // unset: the engine's default, on
+            setGlobalKeyword(keyword, !on);
+        }
+    }
+};
+
+// Varies a light's intensity like a flame: a sum of two sines, `amount` of the intensity.
+struct Flicker : Behaviour {
+    float amount, speed, time = 0.0f, base = -1.0f;
+    explicit Flicker(const nlohmann::json& p)
+        : amount(floatParam(p, "amount", 0.3f)), speed(floatParam(p, "speed", 8.0f)) {}
+    void update(Scene& scene, NodeId self, float dt) override {
+        auto& light = scene.node(self).light;
+        if (!light) return;
+        if (base < 0.0f) base = light->intensity;
+        time += dt;
+        float wave = 0.6f * std::sin(time * speed) + 0.4f * std::sin(time * speed * 2.7f + 1.3f);
+        light->intensity = base * (1.0f + amount * wave);
+    }
+};
+
 std::map<std::string, BehaviourFactory>& registry() {
     static std::map<std::string, BehaviourFactory> types = {
         {"Rotate", [](const nlohmann::json& p) { return std::make_unique<Rotate>(p); }},
+        {"ToggleKeyword", [](const nlohmann::json& p) { return std::make_unique<ToggleKeyword>(p); }},
+        {"Flicker", [](const nlohmann::json& p) { return std::make_unique<Flicker>(p); }},
     };
     return types;
 }
@@ -85,6 +126,7 @@ void BehaviourRunner::update(float dt) {
 void PlayMode::play(std::vector<Diagnostic>& problems) {
     if (mRunner) return;
     mBefore = mScene.nodes;
+    mKeywordsBefore = globalKeywords();
     mRunner = std::make_unique<BehaviourRunner>(mScene, problems);
 }
 
@@ -92,6 +134,10 @@ void PlayMode::stop() {
     if (!mRunner) return;
     mRunner.reset();
     mScene.nodes = mBefore;
+    // Game code may have switched global keywords: they go back too.
+    KeywordSwitches now = globalKeywords();
+    for (const auto& [keyword, on] : now) clearGlobalKeyword(keyword);
+    for (const auto& [keyword, on] : mKeywordsBefore) setGlobalKeyword(keyword, on);
 }
 
 void PlayMode::update(float dt) {

@@ -247,6 +247,10 @@ void drawSceneView(EditorState& s) {
     ImVec2 origin = ImGui::GetCursorScreenPos();
     s.viewOrigin = {origin.x, origin.y};
     s.viewSize = {float(w), float(h)};
+    s.context->view = view;
+    s.context->viewOrigin = s.viewOrigin;
+    s.context->viewSize = s.viewSize;
+    s.context->sceneView = &s.sceneTarget;
     ImGui::Image(reinterpret_cast<ImTextureID>(uintptr_t(s.sceneTarget.displayTexture())),
                  ImVec2(float(w), float(h)), ImVec2(0, 1), ImVec2(1, 0));
     handleSceneInput(s);
@@ -301,6 +305,20 @@ void drawLayout(EditorState& s, int width, int height) {
 }  // namespace
 
 // [SECTION] Main loop
+// A script's input replaces what GLFW reported this frame.
+static void applyInput(const EditorInput& input) {
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = ImVec2(input.mouse.x, input.mouse.y);
+    for (int b = 0; b < 3; ++b) io.MouseDown[b] = input.buttons[b];
+    io.MouseWheel += input.wheel;
+    io.KeyCtrl = input.ctrl;
+    io.KeyShift = input.shift;
+    for (bool& down : io.KeysDown) down = false;
+    for (int key : input.keys)
+        if (key >= 0 && key < int(IM_ARRAYSIZE(io.KeysDown))) io.KeysDown[key] = true;
+    if (!input.text.empty()) io.AddInputCharactersUTF8(input.text.c_str());
+}
+
 int runEditor(const EditorOptions& o) {
     std::string error;
     auto gpu = GpuContext::createWindow(o.width, o.height, "Loom editor - " + o.scene, error);
@@ -333,6 +351,7 @@ int runEditor(const EditorOptions& o) {
         else select(s, node);
     }
 
+    EditorInput input;
     auto last = std::chrono::steady_clock::now();
     for (int frame = 0; !glfwWindowShouldClose(gpu->window()); ++frame) {
         glfwPollEvents();
@@ -346,6 +365,13 @@ int runEditor(const EditorOptions& o) {
         gpu->framebufferSize(w, h);
         ImGui_ImplOpenGL3_NewFrame();
         ImGui_ImplGlfw_NewFrame();
+        bool scriptDone = false;
+        if (o.script) {
+            input.wheel = 0.0f;
+            input.text.clear();
+            scriptDone = !o.script(*s.context, input, frame);
+            applyInput(input);
+        }
         ImGui::NewFrame();
         drawLayout(s, w, h);
         ImGui::Render();
@@ -355,7 +381,7 @@ int runEditor(const EditorOptions& o) {
         glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
         glClear(GL_COLOR_BUFFER_BIT);
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-        bool lastFrame = o.frames > 0 && frame + 1 >= o.frames;
+        bool lastFrame = (o.frames > 0 && frame + 1 >= o.frames) || scriptDone;
         if (lastFrame && !o.screenshot.empty()) {
             RenderTarget window;
             window.resize(w, h);

@@ -146,6 +146,10 @@ GraphEditorPlugin* GraphEditorPlugin::instance() {
     return gInstance;
 }
 
+GraphEditorPlugin::~GraphEditorPlugin() {
+    if (gInstance == this) gInstance = nullptr;
+}
+
 void registerGraphEditor() {
     static bool registered = false;
     if (registered) return;

@@ -612,6 +612,9 @@ def entrance_scene():
                  intensity=40.0, cone=(0.25, 0.4))
     sun = offset([0.0, 0.0, 0.0], from_direction(math.radians(55), math.radians(35)), 8.0)
     add_light_at(b, "directional", sun, [0.0, 0.0, 0.0], color=(1.0, 0.55, 0.2), intensity=1.6)
+    # Game code for play-testing the lighting: switches SHADOW on and off every second.
+    b.add_node("Shadow Switch", extras={"behaviours": [
+        {"type": "ToggleKeyword", "keyword": "SHADOW", "period": 1.0}]})
     add_main_camera(b, [0.0, 1.8, 7.6], [0.0, 1.55, -2.0], aspect_ratio=round(16.0 / 9.0, 6))
     b.set_ambient((0.03, 0.03, 0.035))
     return b

@@ -45,7 +45,8 @@ private:
 };
 
 // Play mode (the editor's Play / Stop): runs the scene's behaviours; stop() puts every node
-// back as it was at play() — transforms, lights, renderers. Materials are shared assets, so
+// back as it was at play() — transforms, lights, renderers — and the global keywords game
+// code switched. Materials are shared assets, so
 // edits made to them while playing stay (as in Unity).
 class PlayMode {
 public:
@@ -59,6 +60,7 @@ public:
 private:
     Scene& mScene;
     std::vector<Node> mBefore;
+    KeywordSwitches mKeywordsBefore;  // global keywords, put back at stop()
     std::unique_ptr<BehaviourRunner> mRunner;
 };
 

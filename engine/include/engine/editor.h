@@ -30,7 +30,25 @@ struct EditorContext {
     bool playing = false;
     std::vector<Diagnostic> log;  // problems and messages shown in the Problems panel
     void message(const std::string& text);
+    // The scene view as last drawn: its camera, where it sits in the window (pixels from the
+    // top left) and the image the renderer drew (for scripts that check what it shows).
+    View view;
+    glm::vec2 viewOrigin{0.0f}, viewSize{0.0f};
+    RenderTarget* sceneView = nullptr;
 };
+
+// Scripted input through the editor's own input layer (tests, benchmarks): what the script
+// sets is the mouse, buttons and keys the whole UI sees this frame, as if a user did it.
+struct EditorInput {
+    glm::vec2 mouse{-1.0e6f};     // window pixels
+    bool buttons[3] = {};         // left, right, middle held down
+    float wheel = 0.0f;           // this frame only
+    bool ctrl = false, shift = false;
+    std::vector<int> keys;        // GLFW key codes held down ('Z', GLFW_KEY_DELETE, ...)
+    std::string text;             // typed this frame
+};
+// Called once per frame before the UI is built; returning false closes the editor.
+using EditorScript = std::function<bool(EditorContext&, EditorInput&, int frame)>;
 
 class EditorPlugin {
 public:
@@ -57,6 +75,7 @@ struct EditorOptions {
     std::string screenshot;      // write the last frame here
     bool startPlaying = false;
     std::string select;          // a node to select at start (its name), as a click would
+    EditorScript script;         // scripted input (no real input is read while it runs)
 };
 
 // Opens the editor window; returns the exit status (0, or 1 when the scene cannot load).

@@ -79,6 +79,7 @@ private:
 // The panel. Public so tests and `loom bench edit` can drive it.
 class GraphEditorPlugin : public EditorPlugin {
 public:
+    ~GraphEditorPlugin() override;
     const char* name() const override { return "Shader Graph"; }
     bool hasPanel() const override { return true; }
     void drawPanel(EditorContext& e) override;

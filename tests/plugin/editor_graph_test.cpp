@@ -1,0 +1,324 @@
+// The editor driven as a user drives it, in its real window under Xvfb, through the editor's
+// own input layer (EditorOptions::script): open the entrance scene, click the steel wall, add
+// a Multiply between a color and the BRDF in the graph panel and wire it, and see the wall
+// change in the scene view; undo and see it change back; Play lets the scene's game code
+// switch SHADOW, which changes the floor; Stop puts everything back.
+#include <gtest/gtest.h>
+
+#include <GLFW/glfw3.h>
+
+#include <deque>
+#include <functional>
+
+#include <engine/editor.h>
+#include <plugin/graph_plugin.h>
+
+#include "../engine/render_support.h"
+
+namespace loom {
+namespace {
+
+using namespace loom::test;
+namespace fs = std::filesystem;
+
+// A copy of content/ to edit: the test saves graph materials as the editor always does.
+fs::path contentCopy() {
+    fs::path dir = scratchDir("editor-content");
+    fs::copy(sourcePath("content"), dir / "content", fs::copy_options::recursive);
+    return dir / "content";
+}
+
+// The mean colour (0..255 per channel) of a square of the scene view around window pixel `at`.
+glm::vec3 meanColor(EditorContext& e, glm::vec2 at, int half) {
+    Image image = e.sceneView->readPixels();
+    glm::vec2 local = at - e.viewOrigin;
+    glm::vec3 sum(0.0f);
+    int n = 0;
+    for (int y = int(local.y) - half; y <= int(local.y) + half; ++y)
+        for (int x = int(local.x) - half; x <= int(local.x) + half; ++x) {
+            if (x < 0 || y < 0 || x >= image.width || y >= image.height) continue;
+            glm::u8vec4 p = pixel(image, x, y);
+            sum += glm::vec3(p.r, p.g, p.b);
+            ++n;
+        }
+    return n ? sum / float(n) : sum;
+}
+
+// The mean absolute difference per channel of the lower third of two scene-view images.
+float floorDifference(const Image& a, const Image& b) {
+    double sum = 0.0;
+    size_t n = 0;
+    for (int y = a.height * 2 / 3; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) {
+            glm::u8vec4 p = pixel(a, x, y), q = pixel(b, x, y);
+            sum += std::abs(p.r - q.r) + std::abs(p.g - q.g) + std::abs(p.b - q.b);
+            n += 3;
+        }
+    return n ? float(sum / n) : 0.0f;
+}
+
+// Where a world point shows in the window.
+glm::vec2 toWindow(const EditorContext& e, glm::vec3 world) {
+    glm::vec4 clip = e.view.projection * e.view.view * glm::vec4(world, 1.0f);
+    glm::vec2 ndc = glm::vec2(clip) / clip.w;
+    return e.viewOrigin + glm::vec2((ndc.x + 1.0f) * 0.5f, (1.0f - ndc.y) * 0.5f) * e.viewSize;
+}
+
+glm::vec2 toGlm(ImVec2 v) {
+    return {v.x, v.y};
+}
+
+// Steps run one after the other; a step returns true when it is done.
+struct Script {
+    using Step = std::function<bool(EditorContext&, EditorInput&)>;
+    std::deque<Step> steps;
+    int frames = 0, limit = 600;  // llvmpipe draws this scene at a few frames per second
+    bool run(EditorContext& e, EditorInput& in) {
+        ++frames;
+        if (frames > limit) {
+            auto* plugin = plugin::GraphEditorPlugin::instance();
+            ADD_FAILURE() << "the script did not finish; " << steps.size() << " steps left; selection "
+                          << e.selection << ", session " << (plugin && plugin->session())
+                          << ", drawn " << (plugin ? plugin->drawnRevision() : 0) << " of "
+                          << (plugin && plugin->session() ? plugin->session()->revision() : 0);
+            return false;
+        }
+        while (!steps.empty() && steps.front()(e, in)) steps.pop_front();
+        return !steps.empty();
+    }
+    void then(Step step) { steps.push_back(std::move(step)); }
+    void wait(int n) {
+        auto left = std::make_shared<int>(n);
+        then([left](EditorContext&, EditorInput&) { return (*left)-- <= 0; });
+    }
+    void move(std::function<glm::vec2()> where) {
+        then([where](EditorContext&, EditorInput& in) {
+            in.mouse = where();
+            return true;
+        });
+        wait(1);
+    }
+    void click(std::function<glm::vec2()> where, int button = 0) {
+        move(where);
+        then([button](EditorContext&, EditorInput& in) {
+            in.buttons[button] = true;
+            return true;
+        });
+        wait(1);
+        then([button](EditorContext&, EditorInput& in) {
+            in.buttons[button] = false;
+            return true;
+        });
+        wait(1);
+    }
+    void drag(std::function<glm::vec2()> from, std::function<glm::vec2()> to) {
+        move(from);
+        then([](EditorContext&, EditorInput& in) {
+            in.buttons[0] = true;
+            return true;
+        });
+        wait(1);
+        auto target = std::make_shared<glm::vec2>();
+        auto start = std::make_shared<glm::vec2>();
+        then([from, to, target, start](EditorContext&, EditorInput&) {
+            *start = from();
+            *target = to();
+            return true;
+        });
+        for (int i = 1; i <= 4; ++i) {
+            then([i, target, start](EditorContext&, EditorInput& in) {
+                in.mouse = *start + (*target - *start) * (float(i) / 4.0f);
+                return true;
+            });
+            wait(1);
+        }
+        then([](EditorContext&, EditorInput& in) {
+            in.buttons[0] = false;
+            return true;
+        });
+        wait(1);
+    }
+    void keys(std::vector<int> held, bool ctrl, bool shift = false) {
+        then([held, ctrl, shift](EditorContext&, EditorInput& in) {
+            in.keys = held;
+            in.ctrl = ctrl;
+            in.shift = shift;
+            return true;
+        });
+        wait(1);
+        then([](EditorContext&, EditorInput& in) {
+            in.keys.clear();
+            in.ctrl = in.shift = false;
+            return true;
+        });
+        wait(1);
+    }
+    // Until the scene view draws the graph the session holds now (and one more frame).
+    void waitForShader() {
+        then([](EditorContext&, EditorInput&) {
+            auto* plugin = plugin::GraphEditorPlugin::instance();
+            return plugin && plugin->session() && plugin->lastBuild() &&
+                   plugin->lastBuild()->revision == plugin->session()->revision() &&
+                   plugin->drawnRevision() == plugin->session()->revision();
+        });
+        wait(2);
+    }
+};
+
+TEST(EditorGraph, EditTheSteelWallsGraphUndoAndPlayTest) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path content = contentCopy();
+    Script s;
+    glm::vec2 wallAt{0.0f};
+    glm::vec3 before{0.0f}, edited{0.0f}, undone{0.0f};
+    sg::NodeId multiply = sg::kNoNode, source = sg::kNoNode, brdf = sg::kNoNode;
+    Image stopped, toggled, restored;
+    std::string keywordBefore = "unset", keywordAfter;
+    bool switched = false;
+    std::string savedWhileEdited;
+
+    s.wait(3);
+    // Where to click the steel wall: a place in the scene view where the wall is in front
+    // (the doorway and the pillars are not) and the light does not saturate it.
+    s.then([&](EditorContext& e, EditorInput&) {
+        NodeId wall = e.scene.find("Steel Wall");
+        EXPECT_NE(wall, kNoNode);
+        Image image = e.sceneView->readPixels();
+        glm::mat4 inverse = glm::inverse(e.view.projection * e.view.view);
+        float best = -1.0f;
+        for (int y = 8; y < image.height - 8; y += 12)
+            for (int x = 8; x < image.width - 8; x += 12) {
+                glm::vec2 ndc(2.0f * (x + 0.5f) / image.width - 1.0f, 1.0f - 2.0f * (y + 0.5f) / image.height);
+                glm::vec4 a = inverse * glm::vec4(ndc, -1.0f, 1.0f), b = inverse * glm::vec4(ndc, 1.0f, 1.0f);
+                glm::vec3 from = glm::vec3(a) / a.w, to = glm::vec3(b) / b.w;
+                if (pickNode(e.scene, from, glm::normalize(to - from)) != wall) continue;
+                glm::u8vec4 p = pixel(image, x, y);
+                float brightness = std::max({p.r, p.g, p.b});
+                if (brightness < 200.0f && brightness > best) {  // lit, not saturated
+                    best = brightness;
+                    wallAt = e.viewOrigin + glm::vec2(x + 0.5f, y + 0.5f);
+                }
+            }
+        EXPECT_GT(best, 20.0f) << "no lit part of the wall in view";
+        return true;
+    });
+    s.click([&] { return wallAt; });
+    s.waitForShader();
+    s.then([&](EditorContext& e, EditorInput&) {
+        EXPECT_EQ(e.selection, e.scene.find("Steel Wall"));
+        before = meanColor(e, wallAt, 3);
+        // The color that feeds the BRDF: what drives the Ward node's Diffuse.
+        auto* session = plugin::GraphEditorPlugin::instance()->session();
+        for (const auto& node : session->document().graph.nodes) {
+            if (node.type != "Ward") continue;
+            brdf = node.id;
+            if (const sg::Slot* diffuse = node.findSlot("Diffuse"); diffuse && diffuse->connection)
+                source = diffuse->connection->source.node;
+        }
+        EXPECT_NE(source, sg::kNoNode);
+        return true;
+    });
+    // Add a Multiply: right-click the canvas, type, Enter.
+    s.click([] {
+        auto& editor = plugin::GraphEditorPlugin::instance()->editor();
+        plugin::ScreenRect canvas = editor.canvasRect();
+        return glm::vec2(canvas.min.x + 30.0f, canvas.max.y - 30.0f);
+    }, 1);
+    s.wait(2);
+    s.then([](EditorContext&, EditorInput& in) {
+        in.text = "Multiply";
+        return true;
+    });
+    s.wait(2);
+    s.keys({GLFW_KEY_ENTER}, false);
+    s.wait(2);
+    s.then([&](EditorContext&, EditorInput&) {
+        for (const auto& node : plugin::GraphEditorPlugin::instance()->session()->document().graph.nodes)
+            if (node.type == "Multiply") multiply = std::max(multiply, node.id);
+        EXPECT_GT(multiply, source) << "no new Multiply node";
+        return true;
+    });
+    auto slot = [&](const sg::NodeId& node, const char* name, bool output) {
+        return [&node, name, output] {
+            auto at = plugin::GraphEditorPlugin::instance()->editor().slotScreenPosition(node, name, output);
+            return at ? toGlm(*at) : glm::vec2(-1.0f);
+        };
+    };
+    s.drag(slot(source, "Out", true), slot(multiply, "A", false));
+    s.drag(slot(source, "Out", true), slot(multiply, "B", false));
+    s.drag(slot(multiply, "Out", true), slot(brdf, "Diffuse", false));
+    s.waitForShader();
+    s.then([&](EditorContext& e, EditorInput&) {
+        edited = meanColor(e, wallAt, 3);
+        std::ifstream in(content / "materials" / "brushed-steel.mat", std::ios::binary);
+        savedWhileEdited = std::string(std::istreambuf_iterator<char>(in), {});
+        return true;
+    });
+    // Undo the three wires and the node.
+    for (int i = 0; i < 4; ++i) s.keys({'Z'}, true);
+    s.waitForShader();
+    s.then([&](EditorContext& e, EditorInput&) {
+        undone = meanColor(e, wallAt, 3);
+        stopped = e.sceneView->readPixels();
+        auto it = globalKeywords().find("SHADOW");
+        keywordBefore = it == globalKeywords().end() ? "unset" : (it->second ? "on" : "off");
+        return true;
+    });
+    // Play: the scene's "Shadow Switch" toggles SHADOW every second.
+    s.click([] { return glm::vec2(24.0f, 16.0f); });
+    s.then([&](EditorContext& e, EditorInput&) {
+        EXPECT_TRUE(e.playing);
+        auto it = globalKeywords().find("SHADOW");
+        if (it == globalKeywords().end() || it->second) return false;  // until it switches off
+        switched = true;
+        return true;
+    });
+    s.wait(2);
+    s.then([&](EditorContext& e, EditorInput&) {
+        toggled = e.sceneView->readPixels();
+        return true;
+    });
+    s.click([] { return glm::vec2(24.0f, 16.0f); });  // Stop
+    s.wait(2);
+    s.then([&](EditorContext& e, EditorInput&) {
+        EXPECT_FALSE(e.playing);
+        restored = e.sceneView->readPixels();
+        auto it = globalKeywords().find("SHADOW");
+        keywordAfter = it == globalKeywords().end() ? "unset" : (it->second ? "on" : "off");
+        return true;
+    });
+
+    EditorOptions o;
+    o.scene = (content / "scenes" / "entrance.gltf").string();
+    o.width = 1280;
+    o.height = 720;
+    o.script = [&](EditorContext& e, EditorInput& in, int) { return s.run(e, in); };
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.steps.empty());
+
+    auto differs = [](glm::vec3 a, glm::vec3 b) { return glm::length(a - b); };
+    std::cerr << "wall at (" << wallAt.x << ", " << wallAt.y << "): before " << before.x << " " << before.y << " "
+              << before.z << ", edited " << edited.x << " " << edited.y << " " << edited.z << ", undone "
+              << undone.x << " " << undone.y << " " << undone.z << "; floor with SHADOW off differs by "
+              << floorDifference(stopped, toggled) << ", after Stop by " << floorDifference(stopped, restored)
+              << "; " << s.frames << " frames\n";
+    EXPECT_GT(differs(before, edited), 6.0f) << "the wall did not change: " << before.x << " " << edited.x;
+    EXPECT_LT(differs(before, undone), 1.5f) << "undo did not bring the wall back";
+    EXPECT_TRUE(switched);
+    EXPECT_GT(floorDifference(stopped, toggled), 0.5f) << "SHADOW off did not change the floor";
+    EXPECT_LT(floorDifference(stopped, restored), 0.05f) << "Stop did not restore the scene";
+    EXPECT_EQ(keywordAfter, keywordBefore);
+    // Every edit was saved, and so was every undo: the file is as it was.
+    auto read = [](const fs::path& file) {
+        std::ifstream in(file, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    EXPECT_EQ(read(content / "materials" / "brushed-steel.mat"),
+              read(sourcePath("content/materials/brushed-steel.mat")));
+    EXPECT_GT(savedWhileEdited.size(), 0u);
+    EXPECT_NE(savedWhileEdited, read(sourcePath("content/materials/brushed-steel.mat")));
+}
+
+}  // namespace
+}  // namespace loom
