@@ -1,0 +1,94 @@
+// Killing the editor at any moment leaves the graph material it is saving either as it was or
+// as it became, never broken: the editor is started on a scene, edits the floor's graph every
+// frame (so it saves all the time), and is killed with SIGKILL at a random moment, many times.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <random>
+#include <thread>
+
+#include <engine/editor.h>
+#include <plugin/graph_plugin.h>
+
+#include "../engine/render_support.h"
+
+namespace loom {
+namespace {
+
+using namespace loom::test;
+namespace fs = std::filesystem;
+
+// The child: the editor on `scene` with its floor selected, moving a node of the floor's
+// graph every frame; every move is saved (at most every 100 ms, as the editor does).
+[[noreturn]] void editForever(const fs::path& scene) {
+    plugin::registerGraphEditor();
+    EditorOptions o;
+    o.scene = scene.string();
+    o.width = 640;
+    o.height = 360;
+    o.select = "Floor";
+    o.script = [](EditorContext&, EditorInput&, int frame) {
+        auto* plugin = plugin::GraphEditorPlugin::instance();
+        if (!plugin || !plugin->session()) return true;
+        const auto& nodes = plugin->session()->document().graph.nodes;
+        if (nodes.empty()) return true;
+        const sg::Node& node = nodes[size_t(frame) % nodes.size()];
+        plugin->session()->apply(sg::op::Move{node.id, {double(frame % 97) * 3.0, double(frame % 89) * 5.0}});
+        // A long name every other frame: the file grows to ~20 kB and shrinks again, so a kill
+        // has a write to land in.
+        if (frame % 2 == 0) {
+            plugin->session()->apply(sg::op::Rename{node.id, frame % 4 == 0 ? std::string(20000, 'x') : ""});
+        }
+        return true;
+    };
+    _exit(runEditor(o));
+}
+
+TEST(EditorKill, AMaterialSavedWhileTheEditorIsKilledAlwaysLoads) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    fs::path dir = scratchDir("editor-kill");
+    fs::copy(sourcePath("content"), dir / "content", fs::copy_options::recursive);
+    fs::path scene = dir / "content" / "scenes" / "shadows.gltf";
+    fs::path material = dir / "content" / "materials" / "stone-floor.mat";
+    std::string original = [&] {
+        std::ifstream in(material, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    }();
+    sg::NodeLibrary library = sg::NodeLibrary::builtIn();
+    library.loadDirectory(dir / "content" / "nodes");
+
+    std::mt19937 random(12345);
+    std::uniform_int_distribution<int> delayMs(1500, 4000);
+    const int kRounds = 12;
+    int changed = 0;
+    for (int round = 0; round < kRounds; ++round) {
+        pid_t child = fork();
+        ASSERT_GE(child, 0);
+        if (child == 0) editForever(scene);
+        std::this_thread::sleep_for(std::chrono::milliseconds(delayMs(random)));
+        ASSERT_EQ(kill(child, SIGKILL), 0);
+        int status = 0;
+        waitpid(child, &status, 0);
+        EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "round " << round;
+
+        std::ifstream in(material, std::ios::binary);
+        std::string text((std::istreambuf_iterator<char>(in)), {});
+        sg::Diagnostics problems;
+        sg::LoadOptions load;
+        load.file = material;
+        load.projectRoot = dir / "content";
+        sg::MaterialAsset asset = sg::parseMaterial(text, library, load, problems);
+        EXPECT_FALSE(sg::hasErrors(problems)) << "round " << round << ":\n" << text.substr(0, 400);
+        EXPECT_FALSE(asset.document.graph.nodes.empty()) << "round " << round;
+        changed += text != original;
+        original = text;
+    }
+    // The editor really was saving when it was killed (the file changed between kills).
+    EXPECT_GE(changed, kRounds / 2);
+}
+
+}  // namespace
+}  // namespace loom
