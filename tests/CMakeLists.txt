@@ -64,6 +64,8 @@ loom_cli_test(check_graph_glsl_error_names_node 1
     check ${CORPUS}/compile/custom_typo.mat)
 loom_cli_test(variants_graph_material 0 "custom_ok\\.mat: 7 variants"
     variants ${CORPUS}/compile/custom_ok.mat)
+loom_cli_test(bench_edit_json 0 "\"constant\":.*\"glslang_ms_p50\":[0-9.]+.*\"p50_ms\":[0-9.]+"
+    bench edit --samples 2 --json)
 add_subdirectory(shadergraph)
 target_include_directories(shadow_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 loom_test(graph_materials_test SOURCES plugin/graph_materials_test.cpp DEPS shadergraph_plugin)

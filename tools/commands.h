@@ -24,6 +24,13 @@ Run addTextures(CLI::App& app);
 Run addEdit(CLI::App& app);
 Run addCompile(CLI::App& app);
 
+struct EditBench {
+    std::string scene, node = "Steel Wall";
+    int width = 1280, height = 720, samples = 10;
+    bool json = false;
+};
+int benchEdit(const EditBench& options);
+
 // The content folder of the source tree (for default scene and effect paths).
 std::string contentPath(const std::string& relative);
 // An effect file, or the effect of a material (a graph material's generated effect, with

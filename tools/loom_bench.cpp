@@ -147,9 +147,23 @@ Run addBench(CLI::App& app) {
     frame->add_option("--frames", f->frames, "timed frames (median reported)")
         ->check(CLI::Range(1, 10000));
     frame->add_flag("--json", f->json, "one JSON object on standard output");
-    return [variants, v, frame, f] {
+    auto ed = std::make_shared<EditBench>();
+    ed->scene = contentPath("scenes/entrance.gltf");
+    auto* editCmd = cmd->add_subcommand(
+        "edit", "In the running editor (a window: use Xvfb without a display), the time from a "
+                "graph edit (alternately a connection change and a published constant) to the "
+                "first frame drawn with the edited shader.");
+    editCmd->add_option("scene", ed->scene, ".gltf or .glb file (default: the entrance scene)")
+        ->check(CLI::ExistingFile);
+    editCmd->add_option("--node", ed->node, "the node whose graph material is edited");
+    editCmd->add_option("--samples", ed->samples, "edits of each kind")->check(CLI::Range(1, 1000));
+    editCmd->add_option("--width", ed->width)->check(CLI::Range(320, 8192));
+    editCmd->add_option("--height", ed->height)->check(CLI::Range(240, 8192));
+    editCmd->add_flag("--json", ed->json, "one JSON object on standard output");
+    return [variants, v, frame, f, editCmd, ed] {
         if (variants->parsed()) return benchVariants(*v);
         if (frame->parsed()) return benchFrame(*f);
+        if (editCmd->parsed()) return benchEdit(*ed);
         return 2;
     };
 }

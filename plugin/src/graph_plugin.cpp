@@ -296,6 +296,7 @@ void GraphEditorPlugin::applyBuild(EditorContext& e, GraphBuild build) {
         });
         applyTextures(e, build.effect);
         mDrawnRevision = build.revision;
+        mDrawnSince = std::chrono::steady_clock::now();
     }
     mLastBuild = std::move(build);
 }

@@ -57,13 +57,6 @@ float floorDifference(const Image& a, const Image& b) {
     return n ? float(sum / n) : 0.0f;
 }
 
-// Where a world point shows in the window.
-glm::vec2 toWindow(const EditorContext& e, glm::vec3 world) {
-    glm::vec4 clip = e.view.projection * e.view.view * glm::vec4(world, 1.0f);
-    glm::vec2 ndc = glm::vec2(clip) / clip.w;
-    return e.viewOrigin + glm::vec2((ndc.x + 1.0f) * 0.5f, (1.0f - ndc.y) * 0.5f) * e.viewSize;
-}
-
 glm::vec2 toGlm(ImVec2 v) {
     return {v.x, v.y};
 }

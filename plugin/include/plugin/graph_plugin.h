@@ -98,6 +98,8 @@ public:
     // The revision of the graph the scene draws with (its effect handed to the assets).
     std::uint64_t drawnRevision() const { return mDrawnRevision; }
     const std::optional<GraphBuild>& lastBuild() const { return mLastBuild; }
+    // When the newest good build was handed to the asset cache (for `loom bench edit`).
+    std::chrono::steady_clock::time_point drawnSince() const { return mDrawnSince; }
     static GraphEditorPlugin* instance();  // the one the editor made, if any
 
 private:
@@ -114,7 +116,7 @@ private:
     GraphView mView;
     std::optional<GraphBuild> mLastBuild;
     std::uint64_t mSeenRevision = 0, mRequestedRevision = 0, mDrawnRevision = 0;
-    std::chrono::steady_clock::time_point mLastSave{};
+    std::chrono::steady_clock::time_point mLastSave{}, mDrawnSince{};
     int mInspectorPresses = 0;
 };
 
