@@ -162,4 +162,28 @@ NodeId Scene::firstCamera() const {
     return kNoNode;
 }
 
+std::shared_ptr<Mesh> makeSphere(float radius, int rings, int segments) {
+    auto mesh = std::make_shared<Mesh>();
+    mesh->name = "sphere";
+    const float pi = 3.14159265358979f;
+    for (int r = 0; r <= rings; ++r)
+        for (int s = 0; s <= segments; ++s) {
+            float theta = pi * float(r) / float(rings), phi = 2.0f * pi * float(s) / float(segments);
+            glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+            Vertex v;
+            v.position = radius * n;
+            v.normal = n;
+            v.tangent = glm::vec4(-std::sin(phi), 0.0f, std::cos(phi), 1.0f);
+            v.uv0 = {float(s) / float(segments), float(r) / float(rings)};
+            mesh->vertices.push_back(v);
+        }
+    for (int r = 0; r < rings; ++r)
+        for (int s = 0; s < segments; ++s) {
+            uint32_t a = uint32_t(r * (segments + 1) + s), b = a + uint32_t(segments) + 1;
+            mesh->indices.insert(mesh->indices.end(), {a, a + 1, b, a + 1, b + 1, b});
+        }
+    mesh->computeBounds();
+    return mesh;
+}
+
 }  // namespace loom

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <engine/variants.h>
+#include <glm/gtc/quaternion.hpp>
 #include <imgui.h>
 #include <shadergraph/compile_graph.h>
 
@@ -317,8 +318,75 @@ void GraphEditorPlugin::afterEdit(EditorContext& e) {
     }
 }
 
+// [SECTION] Previews
+void GraphEditorPlugin::updatePreviews(EditorContext& e) {
+    const sg::Document& doc = mSession->document();
+    std::set<sg::NodeId> maximized;
+    for (const auto& [id, layout] : doc.layout.nodes) {
+        if (layout.mode == sg::WindowMode::Maximized) maximized.insert(id);
+    }
+    for (auto it = mPreviews.begin(); it != mPreviews.end();) {
+        it = maximized.count(it->first) ? std::next(it) : mPreviews.erase(it);
+    }
+    if (maximized.empty()) return;
+    if (!mPreviewRenderer) {
+        mPreviewRenderer = std::make_unique<Renderer>(e.assets);
+        mPreviewScene = Scene();
+        mPreviewScene.ambient = glm::vec3(0.08f);
+        Node ball;
+        ball.name = "Preview";
+        ball.renderers.push_back({makeSphere(1.0f, 24, 32), nullptr, false, false});
+        mPreviewBall = mPreviewScene.add(std::move(ball));
+        Node light;
+        light.name = "Light";
+        light.local.translation = {-2.0f, 3.0f, 3.0f};
+        light.local.rotation = glm::quatLookAt(glm::normalize(glm::vec3(2.0f, -3.0f, -3.0f)), glm::vec3(0, 1, 0));
+        Light l;
+        l.type = LightType::Directional;
+        l.intensity = 3.0f;
+        l.castShadows = false;
+        light.light = l;
+        mPreviewScene.add(std::move(light));
+        Node camera;
+        camera.name = "Camera";
+        camera.local.translation = {0.0f, 0.0f, 3.2f};
+        camera.camera = Camera();
+        mPreviewCamera = mPreviewScene.add(std::move(camera));
+    }
+    for (sg::NodeId id : maximized) {
+        Preview& p = mPreviews[id];
+        if (p.revision == mSession->revision()) continue;
+        p.revision = mSession->revision();
+        sg::CompilerOptions options;
+        options.name = "preview";
+        options.preview = id;
+        sg::CompiledEffect effect = sg::compileGraph(doc.graph, mSession->library(), options);
+        p.valid = effect.ok();
+        if (!p.valid) continue;  // the last good image stays, dimmed
+        if (!p.target) p.target = std::make_unique<RenderTarget>(128, 128);
+        if (!p.material) p.material = std::make_shared<Material>();
+        p.material->effect = e.assets.generatedEffect(mSession->file().string() + "#preview" + std::to_string(id), effect.text);
+        std::shared_ptr<Material> keep = mMaterial;
+        mMaterial = p.material;
+        applyTextures(e, effect);
+        mMaterial = keep;
+        mPreviewScene.node(mPreviewBall).renderers[0].material = p.material;
+        mPreviewRenderer->render(mPreviewScene, sceneCameraView(mPreviewScene, mPreviewCamera, 1.0f), *p.target);
+        p.valid = mPreviewRenderer->problems().empty();
+    }
+    mView.previews.clear();
+    for (const auto& [id, p] : mPreviews) {
+        if (!p.target) continue;
+        NodePreview preview;
+        preview.texture = reinterpret_cast<ImTextureID>(uintptr_t(p.target->displayTexture()));
+        preview.valid = p.valid;
+        mView.previews[id] = preview;
+    }
+}
+
 void GraphEditorPlugin::onFrame(EditorContext& e, float) {
     if (!mSession) return;
+    updatePreviews(e);
     if (mSession->revision() != mSeenRevision) {
         mSeenRevision = mSession->revision();
         afterEdit(e);

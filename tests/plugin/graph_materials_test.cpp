@@ -198,31 +198,6 @@ TEST(GraphContent, TheSilverGraphIsNoLongerThanTheHandWrittenEffect) {
 }
 
 // [SECTION] Rendering graphs
-// A UV sphere with tangents, `rings` x `segments` quads.
-std::shared_ptr<Mesh> sphereMesh(float radius, int rings, int segments) {
-    auto mesh = std::make_shared<Mesh>();
-    mesh->name = "sphere";
-    const float pi = std::numbers::pi_v<float>;
-    for (int r = 0; r <= rings; ++r)
-        for (int s = 0; s <= segments; ++s) {
-            float theta = pi * r / rings, phi = 2.0f * pi * s / segments;
-            glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
-            Vertex v;
-            v.position = radius * n;
-            v.normal = n;
-            v.tangent = glm::vec4(-std::sin(phi), 0.0f, std::cos(phi), 1.0f);
-            v.uv0 = {float(s) / segments, float(r) / rings};
-            mesh->vertices.push_back(v);
-        }
-    for (int r = 0; r < rings; ++r)
-        for (int s = 0; s < segments; ++s) {
-            uint32_t a = r * (segments + 1) + s, b = a + segments + 1;
-            mesh->indices.insert(mesh->indices.end(), {a, a + 1, b, a + 1, b + 1, b});
-        }
-    mesh->computeBounds();
-    return mesh;
-}
-
 // A coarse sphere seen from above, lit by a point light close to it: per-vertex and
 // per-pixel lighting differ clearly on it.
 struct LitSphere {
@@ -233,7 +208,7 @@ struct LitSphere {
     explicit LitSphere() {
         gpu();
         scene.ambient = glm::vec3(0.0f);
-        addMeshNode(scene, "Ball", sphereMesh(1.0f, 8, 12), material);
+        addMeshNode(scene, "Ball", makeSphere(1.0f, 8, 12), material);
         camera = addTopCamera(scene, 1.2f);
         Light light;
         light.type = LightType::Point;
@@ -414,7 +389,7 @@ TEST(GraphRender, AGraphMaterialFileRendersWithItsTextures) {
     ASSERT_FALSE(hasErrors(scene.assets.problems())) << describe(scene.assets.problems());
     scene.scene = Scene();
     scene.scene.ambient = glm::vec3(0.0f);
-    addMeshNode(scene.scene, "Ball", sphereMesh(1.0f, 8, 12), scene.material);
+    addMeshNode(scene.scene, "Ball", makeSphere(1.0f, 8, 12), scene.material);
     scene.camera = addTopCamera(scene.scene, 1.2f);
     Image image = scene.render();
     ASSERT_TRUE(scene.problems.empty()) << describe(scene.problems);

@@ -57,6 +57,10 @@ struct Mesh {
     void generateTangents();  // per-vertex from UV0 (Lengyel), orthogonalised to the normal
 };
 
+// A UV sphere of `rings` x `segments` quads, with normals, tangents (along +U) and UVs
+// (U around, V from the top): for previews and tests.
+std::shared_ptr<Mesh> makeSphere(float radius, int rings, int segments);
+
 // [SECTION] Components
 enum class LightType { Directional, Point, Spot };
 

@@ -12,6 +12,7 @@
 // cache on the main thread (AssetCache::generatedEffect); the renderer builds the GL programs
 // when it next draws with them.
 #include <chrono>
+#include <map>
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
@@ -103,6 +104,14 @@ public:
     static GraphEditorPlugin* instance();  // the one the editor made, if any
 
 private:
+    // A maximized node's preview (thesis §5.2, fig. 5.2): its subgraph on a lit sphere.
+    struct Preview {
+        std::unique_ptr<RenderTarget> target;
+        std::shared_ptr<Material> material;
+        std::uint64_t revision = ~std::uint64_t(0);
+        bool valid = false;
+    };
+    void updatePreviews(EditorContext& e);
     void afterEdit(EditorContext& e);
     void applyBuild(EditorContext& e, GraphBuild build);
     void applyTextures(EditorContext& e, const sg::CompiledEffect& effect);
@@ -117,6 +126,10 @@ private:
     std::optional<GraphBuild> mLastBuild;
     std::uint64_t mSeenRevision = 0, mRequestedRevision = 0, mDrawnRevision = 0;
     std::chrono::steady_clock::time_point mLastSave{}, mDrawnSince{};
+    std::map<sg::NodeId, Preview> mPreviews;
+    std::unique_ptr<Renderer> mPreviewRenderer;
+    Scene mPreviewScene;
+    NodeId mPreviewCamera = kNoNode, mPreviewBall = kNoNode;
     int mInspectorPresses = 0;
 };
 
