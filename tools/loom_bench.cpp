@@ -65,6 +65,7 @@ struct FrameBench {
     int width = 1280, height = 720;
     int frames = 30;
     bool json = false;
+    bool noShadowCache = false;
 };
 
 // Renders the scene offscreen `frames` times after two warm-up frames (which build the
@@ -81,6 +82,7 @@ int benchFrame(const FrameBench& o) {
     auto scene = loadGltfScene(o.scene, assets, problems);
     if (printProblems(problems) || !scene) return 1;
     Renderer renderer(assets);
+    renderer.cacheShadowMaps = !o.noShadowCache;
     RenderTarget target(o.width, o.height);
     View view = sceneCameraView(*scene, scene->firstCamera(), float(o.width) / float(o.height));
     FrameStats stats;
@@ -105,6 +107,7 @@ int benchFrame(const FrameBench& o) {
                                     {"base_passes", stats.basePasses},
                                     {"light_passes", stats.lightPasses},
                                     {"shadow_maps", stats.shadowMaps},
+                                    {"shadow_maps_reused", stats.shadowMapsReused},
                                     {"shadow_caster_draws", stats.shadowCasterDraws},
                                     {"renderer", gpu->renderer()}}
                          .dump()
@@ -147,6 +150,9 @@ Run addBench(CLI::App& app) {
     frame->add_option("--frames", f->frames, "timed frames (median reported)")
         ->check(CLI::Range(1, 10000));
     frame->add_flag("--json", f->json, "one JSON object on standard output");
+    frame->add_flag("--no-shadow-cache", f->noShadowCache,
+                    "render every shadow map every frame (the scene and camera are still, so by "
+                    "default the maps are kept)");
     auto ed = std::make_shared<EditBench>();
     ed->scene = contentPath("scenes/entrance.gltf");
     auto* editCmd = cmd->add_subcommand(

@@ -409,7 +409,7 @@ void Renderer::drawOutline(const Scene& scene, const View& view, RenderTarget& t
     glEnable(GL_POLYGON_OFFSET_LINE);
     glPolygonOffset(-1.0f, -4.0f);
     glUseProgram(program->id);
-    FrameContext f{impl, scene, view, target, time, false, false, shadows};
+    FrameContext f{impl, scene, view, target, time, false, false, shadows, cacheShadowMaps};
     glm::mat4 world = scene.worldMatrix(node);
     for (const MeshRenderer& r : scene.node(node).renderers) {
         if (!r.mesh) continue;
@@ -432,7 +432,7 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
     std::vector<DrawItem> items;
     std::vector<LightInfo> lights;
     collect(scene, view, items, lights);
-    FrameContext f{impl, scene, view, target, time, scissorLights, recordDraws, shadows};
+    FrameContext f{impl, scene, view, target, time, scissorLights, recordDraws, shadows, cacheShadowMaps};
     renderShadowMaps(f, items, lights);
     auto opaqueEnd = std::partition(items.begin(), items.end(), [](const DrawItem& d) {
         return d.queue < kFirstTransparentQueue;

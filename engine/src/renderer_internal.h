@@ -76,6 +76,7 @@ struct FrameContext {
     bool scissor;
     bool record;
     const ShadowTuning& tuning;
+    bool cacheShadows = true;  // Renderer::cacheShadowMaps
 };
 
 // [SECTION] Shared helpers (renderer.cpp)

@@ -65,6 +65,49 @@ static ShadowProjection fit(const FrameContext& f, const LightInfo& l, const Bou
     return {};
 }
 
+// FNV-1a over what a shadow map shows: when it is the same as last frame's, the map is kept.
+struct Signature {
+    uint64_t value = 1469598103934665603ull;
+    void bytes(const void* data, size_t size) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        for (size_t i = 0; i < size; ++i) value = (value ^ p[i]) * 1099511628211ull;
+    }
+    template <typename T>
+    void add(const T& v) {
+        bytes(&v, sizeof v);
+    }
+};
+
+static uint64_t shadowSignature(const FrameContext& f, const std::vector<DrawItem>& items,
+                                const ShadowMap& map) {
+    Signature s;
+    s.add(map.cube);
+    s.add(map.resolution);
+    for (int face = 0; face < map.projection.faces; ++face) s.add(map.projection.viewProj[face]);
+    s.add(f.tuning.slopeFactor);
+    s.add(f.tuning.slopeUnits);
+    for (const auto& [keyword, on] : globalKeywords()) {
+        s.bytes(keyword.data(), keyword.size());
+        s.add(on);
+    }
+    for (const DrawItem& item : items) {
+        if (!item.renderer->castShadows) continue;
+        const Mesh* mesh = item.renderer->mesh.get();
+        const Material* material = item.renderer->material.get();
+        s.add(item.node);
+        s.add(item.world);
+        s.add(mesh);
+        s.add(mesh->revision);
+        s.add(material);
+        s.add(material->revision);
+        s.add(item.asset);
+        s.add(item.asset->revision);
+        // A caster pass of its own may move vertices with time.
+        if (shadowCasterPass(*item.effect)) s.add(f.time);
+    }
+    return s.value == 0 ? 1 : s.value;
+}
+
 void renderShadowMaps(FrameContext& f, const std::vector<DrawItem>& items,
                       std::vector<LightInfo>& lights) {
     Renderer::Impl& impl = f.impl;
@@ -78,6 +121,14 @@ void renderShadowMaps(FrameContext& f, const std::vector<DrawItem>& items,
         map->allocate(light.light->type == LightType::Point,
                       std::clamp(light.light->shadowResolution, 16, 8192));
         map->projection = fit(f, light, bounds);
+        uint64_t signature = shadowSignature(f, items, *map);
+        light.shadow = map.get();
+        ++impl.stats.shadowMaps;
+        if (f.cacheShadows && map->signature == signature) {
+            ++impl.stats.shadowMapsReused;
+            continue;
+        }
+        map->signature = signature;
         glDisable(GL_BLEND);
         glDisable(GL_SCISSOR_TEST);
         glEnable(GL_DEPTH_TEST);
@@ -95,8 +146,6 @@ void renderShadowMaps(FrameContext& f, const std::vector<DrawItem>& items,
         }
         glDisable(GL_POLYGON_OFFSET_FILL);
         glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-        light.shadow = map.get();
-        ++impl.stats.shadowMaps;
     }
     glBindFramebuffer(GL_FRAMEBUFFER, f.target.framebuffer());
     glViewport(0, 0, f.target.width(), f.target.height());

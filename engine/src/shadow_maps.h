@@ -35,6 +35,7 @@ struct ShadowMap {
     bool cube = false;
     int resolution = 0;
     ShadowProjection projection;
+    uint64_t signature = 0;  // of what was drawn into it (renderShadowMaps), 0: nothing yet
     ~ShadowMap();
     void allocate(bool cube, int resolution);  // no-op when already so
     void bindFace(int face) const;              // as the draw framebuffer, viewport set

@@ -191,6 +191,37 @@ TEST(ShadowSwitches, LightCastShadowsOffAndOn) {
     EXPECT_NEAR(frame(), shadowed, 0.5);
 }
 
+// Shadow maps are kept while nothing they show changes, and drawn again when a caster moves;
+// a kept map gives exactly the image a fresh one does.
+TEST(ShadowCache, MapsAreKeptUntilACasterMoves) {
+    ShadowScene s("shadow-sphere-spot");
+    Renderer renderer(s.assets);
+    RenderTarget target(kSize, kSize);
+    FrameStats first = renderer.render(*s.scene, s.view, target);
+    EXPECT_EQ(first.shadowMapsReused, 0);
+    FrameStats second = renderer.render(*s.scene, s.view, target);
+    EXPECT_EQ(second.shadowMaps, 1);
+    EXPECT_EQ(second.shadowMapsReused, 1);
+    EXPECT_EQ(second.shadowCasterDraws, 0);
+    Image kept = target.readPixels();
+
+    Renderer fresh(s.assets);
+    fresh.cacheShadowMaps = false;
+    RenderTarget freshTarget(kSize, kSize);
+    fresh.render(*s.scene, s.view, freshTarget);
+    EXPECT_EQ(kept.rgba, freshTarget.readPixels().rgba);
+
+    NodeId ball = kNoNode;
+    for (NodeId id = 0; id < s.scene->nodes.size(); ++id)
+        if (!s.scene->node(id).renderers.empty() && s.scene->node(id).name != "Floor") ball = id;
+    ASSERT_NE(ball, kNoNode);
+    s.scene->node(ball).local.translation += glm::vec3(0.3f, 0.0f, 0.0f);
+    FrameStats moved = renderer.render(*s.scene, s.view, target);
+    EXPECT_EQ(moved.shadowMapsReused, 0);
+    EXPECT_GT(moved.shadowCasterDraws, 0);
+    EXPECT_NE(target.readPixels().rgba, kept.rgba);
+}
+
 TEST(ShadowSwitches, ReceiveShadowsOffLightsTheReceiver) {
     ShadowScene s("shadow-sphere-spot");
     std::vector<size_t> region = shadowedFloorPixels(s);

@@ -45,7 +45,8 @@ struct FrameStats {
     int drawCalls = 0;
     int basePasses = 0;
     int lightPasses = 0;
-    int shadowMaps = 0;      // maps rendered (a point light's cube counts once)
+    int shadowMaps = 0;      // maps used (a point light's cube counts once)
+    int shadowMapsReused = 0;  // of those, kept from an earlier frame: nothing they show changed
     int shadowCasterDraws = 0;
     int errorDraws = 0;      // draws made with the error shader
     int programsBuilt = 0;   // GL programs linked during this frame
@@ -91,6 +92,10 @@ public:
     float time = 0.0f;           // seconds, for loom_Time
     ShadowTuning shadows;
     bool scissorLights = true;   // limit light passes to the light's screen rectangle
+    // Keep a light's shadow map while nothing it shows changes (its projection, the casters,
+    // their transforms, meshes, materials and keywords; the time when a caster moves its
+    // vertices), as engines cache static shadows.
+    bool cacheShadowMaps = true;
     bool recordDraws = false;    // fill `draws()` each frame
     const std::vector<DrawRecord>& draws() const;
 
