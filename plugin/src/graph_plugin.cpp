@@ -56,11 +56,11 @@ GraphCompiler::~GraphCompiler() {
     mThread.join();
 }
 
-void GraphCompiler::request(std::uint64_t revision, const sg::Graph& graph,
+void GraphCompiler::request(std::uint64_t generation, std::uint64_t revision, const sg::Graph& graph,
                             const sg::NodeLibrary& library, std::string name) {
     {
         std::lock_guard<std::mutex> lock(mMutex);
-        mJob = Job{revision, graph, &library, std::move(name)};
+        mJob = Job{generation, revision, graph, &library, std::move(name)};
     }
     mWake.notify_one();
 }
@@ -89,8 +89,12 @@ void GraphCompiler::run() {
             mWorking = true;
         }
         GraphBuild build = GraphCompiler::build(job.revision, job.graph, *job.library, job.name);
+        build.generation = job.generation;
         std::lock_guard<std::mutex> lock(mMutex);
-        if (!mDone || mDone->revision < build.revision) mDone = std::move(build);
+        if (!mDone || mDone->generation < build.generation ||
+            (mDone->generation == build.generation && mDone->revision < build.revision)) {
+            mDone = std::move(build);
+        }
         mWorking = false;
     }
 }
@@ -187,7 +191,9 @@ bool GraphEditorPlugin::open(EditorContext& e, const std::shared_ptr<Material>& 
     mSeenRevision = mSession->revision();
     mDrawnRevision = mRequestedRevision = mSeenRevision;
     mLastBuild.reset();
-    mCompiler.request(mSeenRevision, mSession->document().graph, library, mView.name);
+    mPreviews.clear();
+    ++mGeneration;
+    mCompiler.request(mGeneration, mSeenRevision, mSession->document().graph, library, mView.name);
     mRequestedRevision = mSeenRevision;
     return true;
 }
@@ -282,6 +288,7 @@ void GraphEditorPlugin::applyTextures(EditorContext& e, const sg::CompiledEffect
 }
 
 void GraphEditorPlugin::applyBuild(EditorContext& e, GraphBuild build) {
+    if (build.generation != mGeneration) return;  // of a graph opened before this one
     mView.cost = build.cost;
     mView.diagnostics = build.problems;
     mView.code = build.effect.text;
@@ -313,7 +320,8 @@ void GraphEditorPlugin::afterEdit(EditorContext& e) {
     if (change == GraphSession::Change::Structure || change == GraphSession::Change::PublishedValue) {
         // A published value also changes the effect's default: compiled in the background,
         // but the object already shows the new value.
-        mCompiler.request(mSession->revision(), mSession->document().graph, mSession->library(), mView.name);
+        mCompiler.request(mGeneration, mSession->revision(), mSession->document().graph, mSession->library(),
+                          mView.name);
         mRequestedRevision = mSession->revision();
     }
 }

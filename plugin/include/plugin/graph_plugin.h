@@ -35,6 +35,7 @@ void registerGraphEditor();
 
 // What one compile of a graph gave.
 struct GraphBuild {
+    std::uint64_t generation = 0;  // which opened graph it is of (GraphEditorPlugin::open)
     std::uint64_t revision = 0;
     sg::CompiledEffect effect;   // the text and the source map
     sg::Diagnostics problems;    // graph problems and glslang's, on their nodes
@@ -51,8 +52,8 @@ class GraphCompiler {
 public:
     GraphCompiler();
     ~GraphCompiler();
-    void request(std::uint64_t revision, const sg::Graph& graph, const sg::NodeLibrary& library,
-                 std::string name);
+    void request(std::uint64_t generation, std::uint64_t revision, const sg::Graph& graph,
+                 const sg::NodeLibrary& library, std::string name);
     // The newest finished build not taken yet.
     std::optional<GraphBuild> take();
     bool busy() const;
@@ -63,6 +64,7 @@ public:
 
 private:
     struct Job {
+        std::uint64_t generation;
         std::uint64_t revision;
         sg::Graph graph;
         const sg::NodeLibrary* library;
@@ -125,6 +127,7 @@ private:
     GraphView mView;
     std::optional<GraphBuild> mLastBuild;
     std::uint64_t mSeenRevision = 0, mRequestedRevision = 0, mDrawnRevision = 0;
+    std::uint64_t mGeneration = 0;  // grows with every graph opened: older builds are dropped
     std::chrono::steady_clock::time_point mLastSave{}, mDrawnSince{};
     std::map<sg::NodeId, Preview> mPreviews;
     std::unique_ptr<Renderer> mPreviewRenderer;
