@@ -252,15 +252,13 @@ struct Op {
 
 struct PassOutputs {
     std::string color, alpha, emission;  // GLSL expressions; empty: none
-    int colorOp = -1;
 };
 
 class PassBuilder {
 public:
     PassBuilder(const CompileGraph& graph, const std::vector<std::set<std::string>>& used,
-                Mode mode, Properties& properties, Diagnostics& diagnostics)
-        : mGraph(graph), mUsed(used), mMode(mode), mProperties(properties),
-          mDiagnostics(diagnostics) {}
+                Mode mode, Properties& properties)
+        : mGraph(graph), mUsed(used), mMode(mode), mProperties(properties) {}
 
     std::vector<Op> ops;
 
@@ -502,7 +500,6 @@ private:
     const std::vector<std::set<std::string>>& mUsed;
     Mode mMode;
     Properties& mProperties;
-    Diagnostics& mDiagnostics;
     std::map<std::pair<int, std::string>, int> mNodeOps;
     std::map<std::string, int> mBuiltinOps;
     int mMoved = -1;  // the moved world position's op, after moveVertices()
@@ -806,9 +803,8 @@ private:
     bool lit() {
         std::vector<std::set<std::string>> used =
             usedOutputs(mCompiled, {"Color"}, mPreviewOutput, Mode::Light);
-        Diagnostics scratch;
         Properties properties = mProperties;
-        PassBuilder probe(mCompiled, used, Mode::Light, properties, scratch);
+        PassBuilder probe(mCompiled, used, Mode::Light, properties);
         if (preview()) {
             probe.nodeOp(mCompiled.root, mPreviewOutput);
         } else {
@@ -835,7 +831,7 @@ private:
         std::vector<std::string> inputs = rootInputs(mode);
         std::vector<std::set<std::string>> used =
             usedOutputs(mCompiled, inputs, mPreviewOutput, mode);
-        PassBuilder pass(mCompiled, used, mode, mProperties, mResult.diagnostics);
+        PassBuilder pass(mCompiled, used, mode, mProperties);
         std::vector<int> fragmentRoots, vertexRoots;
         if (preview()) {
             int op = pass.nodeOp(mCompiled.root, mPreviewOutput);
