@@ -80,8 +80,7 @@ int benchEdit(const EditBench& o) {
             return frame <= 10;
         }
         plugin::GraphSession& session = *plugin->session();
-        bool drawn = plugin->drawnRevision() == session.revision() && plugin->lastBuild() &&
-                     plugin->lastBuild()->revision == session.revision();
+        bool drawn = plugin->upToDate();
         switch (phase) {
             case Phase::Opening: {
                 if (!drawn) return true;
@@ -140,9 +139,7 @@ int benchEdit(const EditBench& o) {
                 Sample& s = samples.back();
                 // This call comes before the frame is drawn: a frame has been drawn with the
                 // new shader when it was there at the previous call. A constant change is live
-                // (a uniform) in the very frame it is made; its effect is still rebuilt in the
-                // background for the new default, which the bench waits for so samples do not
-                // overlap.
+                // (a uniform, no recompile) in the very frame it is made.
                 bool ready = s.kind == "constant" || plugin->drawnRevision() >= target;
                 if (s.totalMs == 0.0 && ready) {
                     if (s.seenFrame < 0) s.seenFrame = s.kind == "constant" ? s.editFrame : frame;

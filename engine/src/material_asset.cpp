@@ -89,6 +89,10 @@ public:
           mProblems(problems) {}
 
     bool read();
+    void readValues(const Json& properties) {
+        const Effect* effect = mInto.effect && mInto.effect->effect ? &*mInto.effect->effect : nullptr;
+        readProperties(properties, effect);
+    }
 
 private:
     void report(DiagnosticCode code, Severity severity, Position at, std::string message) {
@@ -393,6 +397,12 @@ void MaterialReader::readKeywords(const Json& keywords, const Effect* effect) {
 bool parseMaterial(std::string_view json, const std::string& path, AssetCache& assets,
                    Material& into, std::vector<Diagnostic>& problems) {
     return MaterialReader(json, path, assets, into, problems).read();
+}
+
+void setMaterialValues(Material& into, const nlohmann::json& properties,
+                       const std::string& materialPath, AssetCache& assets,
+                       std::vector<Diagnostic>& problems) {
+    MaterialReader(std::string_view(), materialPath, assets, into, problems).readValues(properties);
 }
 
 }  // namespace loom

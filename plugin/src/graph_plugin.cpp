@@ -104,6 +104,7 @@ GraphBuild GraphCompiler::build(std::uint64_t revision, const sg::Graph& graph,
     auto start = std::chrono::steady_clock::now();
     GraphBuild build;
     build.revision = revision;
+    build.graph = graph;
     sg::CompilerOptions options;
     options.name = name;
     build.effect = sg::compileGraph(graph, library, options);
@@ -149,6 +150,10 @@ GraphBuild GraphCompiler::build(std::uint64_t revision, const sg::Graph& graph,
 // [SECTION] The plugin
 GraphEditorPlugin* GraphEditorPlugin::instance() {
     return gInstance;
+}
+
+bool GraphEditorPlugin::upToDate() const {
+    return mSession && mDrawnRevision == mSession->revision() && !mCompiler.busy();
 }
 
 GraphEditorPlugin::~GraphEditorPlugin() {
@@ -271,20 +276,11 @@ void GraphEditorPlugin::applyPublishedValues(EditorContext& e) {
     }
 }
 
-void GraphEditorPlugin::applyTextures(EditorContext& e, const sg::CompiledEffect& effect) {
-    fs::path folder = mSession->file().parent_path();
-    for (const auto& [name, value] : effect.textures.items()) {
-        if (value.is_string()) {
-            mMaterial->setTexture(name, e.assets.texture((folder / value.get<std::string>()).lexically_normal().string(),
-                                                         ColorSpace::Srgb));
-        } else if (value.contains("cube")) {
-            mMaterial->setTexture(name, e.assets.cubeTexture(
-                                            {(folder / value["cube"].get<std::string>()).lexically_normal().string()}));
-        } else if (value.contains("path")) {
-            mMaterial->setTexture(name, e.assets.texture((folder / value["path"].get<std::string>()).lexically_normal().string(),
-                                                         value.value("linear", false) ? ColorSpace::Linear : ColorSpace::Srgb));
-        }
-    }
+void GraphEditorPlugin::applyTextures(EditorContext& e, Material& material, const sg::CompiledEffect& effect) {
+    // The `.mat` "properties" format, read as the asset cache reads a material file.
+    std::vector<Diagnostic> problems;
+    setMaterialValues(material, effect.textures, mSession->file().string(), e.assets, problems);
+    e.log.insert(e.log.end(), problems.begin(), problems.end());
 }
 
 void GraphEditorPlugin::applyBuild(EditorContext& e, GraphBuild build) {
@@ -297,12 +293,12 @@ void GraphEditorPlugin::applyBuild(EditorContext& e, GraphBuild build) {
         // The object draws the new shader from the next frame; a build with errors never
         // reaches the assets, so the last good one keeps drawing.
         std::shared_ptr<sg::CompiledEffect> effect = std::make_shared<sg::CompiledEffect>(build.effect);
-        std::shared_ptr<sg::Graph> graph = std::make_shared<sg::Graph>(mSession->document().graph);
+        std::shared_ptr<sg::Graph> graph = std::make_shared<sg::Graph>(build.graph);
         e.assets.generatedEffect(mMaterial->effect->path, build.effect.text, [effect, graph](Diagnostic& d) {
             sg::Diagnostic node = nodeDiagnostic(d, *effect, *graph);
             if (node.node != sg::kNoNode) d.message = node.message;
         });
-        applyTextures(e, build.effect);
+        applyTextures(e, *mMaterial, build.effect);
         mDrawnRevision = build.revision;
         mDrawnSince = std::chrono::steady_clock::now();
     }
@@ -315,11 +311,13 @@ void GraphEditorPlugin::afterEdit(EditorContext& e) {
     // last one when it stops: onFrame()).
     if (std::chrono::steady_clock::now() - mLastSave >= std::chrono::milliseconds(100)) save(e);
     if (change == GraphSession::Change::PublishedValue) {
-        applyPublishedValues(e);  // no recompile: the uniforms change
+        // No recompile: the uniforms change, and the GLSL is the same (only the effect's
+        // Properties default differs, which the material's value overrides). A rebuilt
+        // effect would make the renderer link every program again.
+        applyPublishedValues(e);
+        if (mDrawnRevision == mRequestedRevision) mDrawnRevision = mRequestedRevision = mSession->revision();
     }
-    if (change == GraphSession::Change::Structure || change == GraphSession::Change::PublishedValue) {
-        // A published value also changes the effect's default: compiled in the background,
-        // but the object already shows the new value.
+    if (change == GraphSession::Change::Structure) {
         mCompiler.request(mGeneration, mSession->revision(), mSession->document().graph, mSession->library(),
                           mView.name);
         mRequestedRevision = mSession->revision();
@@ -374,10 +372,7 @@ void GraphEditorPlugin::updatePreviews(EditorContext& e) {
         if (!p.target) p.target = std::make_unique<RenderTarget>(128, 128);
         if (!p.material) p.material = std::make_shared<Material>();
         p.material->effect = e.assets.generatedEffect(mSession->file().string() + "#preview" + std::to_string(id), effect.text);
-        std::shared_ptr<Material> keep = mMaterial;
-        mMaterial = p.material;
-        applyTextures(e, effect);
-        mMaterial = keep;
+        applyTextures(e, *p.material, effect);
         mPreviewScene.node(mPreviewBall).renderers[0].material = p.material;
         mPreviewRenderer->render(mPreviewScene, sceneCameraView(mPreviewScene, mPreviewCamera, 1.0f), *p.target);
         p.valid = mPreviewRenderer->problems().empty();

@@ -149,11 +149,6 @@ std::string_view vectorType(int count) {
 }
 
 // [SECTION] Uniforms: material properties and textures
-struct Uniform {
-    std::string name;
-    std::string declaration;  // "uniform vec4 _Color;"
-};
-
 struct TextureUniform {
     std::string name;
     SlotType type = SlotType::Texture2D;
@@ -316,7 +311,6 @@ public:
         op.id = node.id;
         op.forced = node.stage;
         op.fragmentOnly = node.definition && node.definition->stage == Stage::Fragment;
-        if (node.stage == Stage::Fragment) op.forced = Stage::Fragment;
         if (node.definition && node.definition->stage == Stage::Vertex) op.forced = Stage::Vertex;
         op.linear = node.origin == NodeOrigin::Transform ||
                     (node.definition && node.definition->linear);

@@ -213,16 +213,12 @@ std::optional<Vec> literal(const CompileInput& in) {
     return std::nullopt;
 }
 
-std::string settingText(const Value& value) {
-    return formatValue(value);
-}
-
 // What makes two nodes compute the same: the code and every input.
 std::string nodeKey(const CompileNode& node) {
     std::ostringstream key;
     key << node.type << '\x1f' << int(node.origin) << '\x1f' << int(node.stage) << '\x1f'
         << node.glsl << '\x1f';
-    for (const auto& [name, value] : node.settings) key << name << '=' << settingText(value) << ';';
+    for (const auto& [name, value] : node.settings) key << name << '=' << formatValue(value) << ';';
     for (const auto& in : node.inputs) {
         key << '\x1e' << in.name << ':' << typeName(in.type) << ':' << in.source << ':'
             << in.sourceSlot << ':' << in.broadcast << ':' << formatValue(in.value) << ':'

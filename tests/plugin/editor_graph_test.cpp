@@ -150,9 +150,7 @@ struct Script {
     void waitForShader() {
         then([](EditorContext&, EditorInput&) {
             auto* plugin = plugin::GraphEditorPlugin::instance();
-            return plugin && plugin->session() && plugin->lastBuild() &&
-                   plugin->lastBuild()->revision == plugin->session()->revision() &&
-                   plugin->drawnRevision() == plugin->session()->revision();
+            return plugin && plugin->upToDate();
         });
         wait(2);
     }

@@ -107,4 +107,11 @@ private:
 bool parseMaterial(std::string_view json, const std::string& path, AssetCache& assets,
                    Material& into, std::vector<Diagnostic>& problems);
 
+// Sets `into`'s values from a "properties" object as a `.mat` file writes it (textures by
+// path relative to `materialPath`'s folder, `{"path", "linear"}`, `{"cube"}`), checked
+// against its effect: what an importer's or an editor's values go through.
+void setMaterialValues(Material& into, const nlohmann::json& properties,
+                       const std::string& materialPath, AssetCache& assets,
+                       std::vector<Diagnostic>& problems);
+
 }  // namespace loom

@@ -37,6 +37,7 @@ void registerGraphEditor();
 struct GraphBuild {
     std::uint64_t generation = 0;  // which opened graph it is of (GraphEditorPlugin::open)
     std::uint64_t revision = 0;
+    sg::Graph graph;             // what was compiled (node titles for its diagnostics)
     sg::CompiledEffect effect;   // the text and the source map
     sg::Diagnostics problems;    // graph problems and glslang's, on their nodes
     GraphView::Cost cost = GraphView::Cost::Unknown;
@@ -101,6 +102,8 @@ public:
     // The revision of the graph the scene draws with (its effect handed to the assets).
     std::uint64_t drawnRevision() const { return mDrawnRevision; }
     const std::optional<GraphBuild>& lastBuild() const { return mLastBuild; }
+    // The scene draws what the session holds: nothing is compiling or waiting to be drawn.
+    bool upToDate() const;
     // When the newest good build was handed to the asset cache (for `loom bench edit`).
     std::chrono::steady_clock::time_point drawnSince() const { return mDrawnSince; }
     static GraphEditorPlugin* instance();  // the one the editor made, if any
@@ -116,7 +119,7 @@ private:
     void updatePreviews(EditorContext& e);
     void afterEdit(EditorContext& e);
     void applyBuild(EditorContext& e, GraphBuild build);
-    void applyTextures(EditorContext& e, const sg::CompiledEffect& effect);
+    void applyTextures(EditorContext& e, Material& material, const sg::CompiledEffect& effect);
     void applyPublishedValues(EditorContext& e);
     void save(EditorContext& e);
 
