@@ -246,8 +246,23 @@ TEST(EditorGraph, EditTheSteelWallsGraphUndoAndPlayTest) {
         savedWhileEdited = std::string(std::istreambuf_iterator<char>(in), {});
         return true;
     });
-    // Undo the three wires and the node.
-    for (int i = 0; i < 4; ++i) s.keys({'Z'}, true);
+    // Undo the three wires and the node: Ctrl+Z, pressed and released, until there is
+    // nothing left to undo (a press can land in a frame where a widget still holds the
+    // keyboard, as it can for a user).
+    auto presses = std::make_shared<int>(0);
+    s.then([presses](EditorContext&, EditorInput& in) {
+        auto* session = plugin::GraphEditorPlugin::instance()->session();
+        if (!in.keys.empty()) {
+            in.keys.clear();
+            in.ctrl = false;
+            return false;
+        }
+        if (!session->canUndo()) return true;
+        EXPECT_LT(++*presses, 12) << "Ctrl+Z does not undo";
+        in.keys = {'Z'};
+        in.ctrl = true;
+        return *presses >= 12;
+    });
     s.waitForShader();
     s.then([&](EditorContext& e, EditorInput&) {
         undone = meanColor(e, wallAt, 3);
