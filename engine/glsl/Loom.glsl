@@ -89,7 +89,7 @@ float loom_attenuation(vec3 worldPos) {
 
 // [SECTION] Shadows: one lookup with a path per light type
 // Bound by the renderer for Light passes: the light's shadow map (a 1x1 "lit" map when the
-// light has none), hardware depth comparison, 2x2 bilinear taps (a 3x3-texel tent).
+// light has none), hardware depth comparison with bilinear filtering (2x2 PCF).
 uniform sampler2DShadow loom_ShadowMap;    // directional, spot
 uniform samplerCubeShadow loom_ShadowCube; // point
 uniform mat4 loom_ShadowMatrix;            // world -> shadow clip (directional, spot)
@@ -137,16 +137,10 @@ float loom_shadow(vec3 worldPos, vec3 worldNormal) {
     float grazing = clamp(1.0 - dot(n, l), 0.0, 1.0);
     vec3 p = worldPos + n * texel * loom_ShadowBias.x * (0.5 + grazing) +
              l * texel * loom_ShadowBias.y;
-    // 2x2 PCF of bilinear taps (a 3x3-texel tent) spread over the receiver's own plane, not
-    // the light's, so each tap compares the surface with itself: no acne from the kernel on
-    // sloped receivers.
-    vec3 t1 = normalize(cross(n, abs(n.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
-    vec3 t2 = cross(n, t1);
-    float sum = 0.0;
-    for (int y = 0; y < 2; ++y)
-        for (int x = 0; x < 2; ++x)
-            sum += loom_shadowTap(p + (t1 * (float(x) - 0.5) + t2 * (float(y) - 0.5)) * texel);
-    return sum / 4.0;
+    // One hardware-compared bilinear tap: 2x2 PCF. (Four of them spread over the receiver's
+    // plane, a 3x3-texel tent, looked softer but cost 27 ms of a 160 ms frame on llvmpipe;
+    // a uniform-controlled loop or branch between the two costs more than either.)
+    return loom_shadowTap(p);
 #else
     return 1.0;
 #endif

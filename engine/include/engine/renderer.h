@@ -63,7 +63,7 @@ struct DrawRecord {
 // How shadow maps are biased (defaults tuned with `loom shadowcheck` on the content's
 // shadow scenes; a light's `shadowBias` scales the first two).
 struct ShadowTuning {
-    float normalOffsetTexels = 0.25f; // lookup point moved along the normal
+    float normalOffsetTexels = 0.3f;  // lookup point moved along the normal
     float depthBiasTexels = 0.25f;    // ... and towards the light
     float slopeFactor = 1.5f;         // glPolygonOffset while drawing casters
     float slopeUnits = 2.0f;
