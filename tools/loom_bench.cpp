@@ -66,6 +66,7 @@ struct FrameBench {
     int frames = 30;
     bool json = false;
     bool noShadowCache = false;
+    bool noLightVolumes = false;
 };
 
 // Renders the scene offscreen `frames` times after two warm-up frames (which build the
@@ -83,6 +84,7 @@ int benchFrame(const FrameBench& o) {
     if (printProblems(problems) || !scene) return 1;
     Renderer renderer(assets);
     renderer.cacheShadowMaps = !o.noShadowCache;
+    renderer.stencilLights = !o.noLightVolumes;
     RenderTarget target(o.width, o.height);
     View view = sceneCameraView(*scene, scene->firstCamera(), float(o.width) / float(o.height));
     FrameStats stats;
@@ -95,8 +97,12 @@ int benchFrame(const FrameBench& o) {
                                                               start).count();
         if (i >= 2) ms.push_back(t);
     }
+    // One more, untimed frame counts the pixels the Light passes shade (its queries wait).
+    renderer.countLightSamples = true;
+    int64_t lightSamples = renderer.render(*scene, view, target).lightSamples;
     std::sort(ms.begin(), ms.end());
     double p50 = ms[ms.size() / 2];
+    double screens = double(lightSamples) / (double(o.width) * double(o.height));
     int lights = 0;
     for (const Node& n : scene->nodes) lights += n.light.has_value();
     if (o.json) {
@@ -109,15 +115,20 @@ int benchFrame(const FrameBench& o) {
                                     {"shadow_maps", stats.shadowMaps},
                                     {"shadow_maps_reused", stats.shadowMapsReused},
                                     {"shadow_caster_draws", stats.shadowCasterDraws},
+                                    {"light_volumes", stats.lightVolumes},
+                                    {"light_pixels", lightSamples},
+                                    {"light_screens", screens},
                                     {"renderer", gpu->renderer()}}
                          .dump()
                   << '\n';
     } else {
         std::printf("%s at %dx%d, %d lights: %.1f fps (frame p50 %.1f ms, min %.1f, max %.1f; "
-                    "%d draws: %d base, %d light, %d into %d shadow maps) on %s\n",
+                    "%d draws: %d base, %d light, %d into %d shadow maps; %d light volumes; "
+                    "light passes shade %.2f screens) on %s\n",
                     o.scene.c_str(), o.width, o.height, lights, 1000.0 / p50, p50, ms.front(),
                     ms.back(), stats.drawCalls, stats.basePasses, stats.lightPasses,
-                    stats.shadowCasterDraws, stats.shadowMaps, gpu->renderer().c_str());
+                    stats.shadowCasterDraws, stats.shadowMaps, stats.lightVolumes, screens,
+                    gpu->renderer().c_str());
     }
     return 0;
 }
@@ -153,6 +164,9 @@ Run addBench(CLI::App& app) {
     frame->add_flag("--no-shadow-cache", f->noShadowCache,
                     "render every shadow map every frame (the scene and camera are still, so by "
                     "default the maps are kept)");
+    frame->add_flag("--no-light-volumes", f->noLightVolumes,
+                    "shade each light's whole screen rectangle, not only the pixels inside a "
+                    "point or spot light's volume");
     auto ed = std::make_shared<EditBench>();
     ed->scene = contentPath("scenes/entrance.gltf");
     auto* editCmd = cmd->add_subcommand(

@@ -365,7 +365,16 @@ static void drawPass(FrameContext& f, const DrawItem& item, size_t passIndex,
         bindShadow(impl, *program, *light, f.tuning);
     }
     applyMaterial(impl.gpu, *program, *effect, material);
-    drawMesh(impl, *item.renderer->mesh);
+    if (light && f.countSamples) {
+        GLuint query = 0;
+        glGenQueries(1, &query);
+        glBeginQuery(GL_SAMPLES_PASSED, query);
+        drawMesh(impl, *item.renderer->mesh);
+        glEndQuery(GL_SAMPLES_PASSED);
+        impl.sampleQueries.push_back(query);
+    } else {
+        drawMesh(impl, *item.renderer->mesh);
+    }
     ++(light ? impl.stats.lightPasses : impl.stats.basePasses);
     if (f.record) {
         impl.draws.push_back({item.node, lightModeName(pass.lightMode),
@@ -373,25 +382,141 @@ static void drawPass(FrameContext& f, const DrawItem& item, size_t passIndex,
     }
 }
 
-static void drawItem(FrameContext& f, const DrawItem& item, const std::vector<LightInfo>& lights) {
+static void drawBasePasses(FrameContext& f, const DrawItem& item) {
     const auto& passes = item.effect->subShaders.front().passes;
     for (size_t p = 0; p < passes.size(); ++p)
         if (passes[p].lightMode == LightMode::Base || passes[p].lightMode == LightMode::Always)
             drawPass(f, item, p, nullptr);
-    for (const LightInfo& light : lights) {
-        if (!lightReaches(light, item.bounds)) continue;
-        for (size_t p = 0; p < passes.size(); ++p) {
-            if (passes[p].lightMode != LightMode::Light) continue;
-            if (f.scissor) {
-                glm::ivec4 r = lightRect(light, f.view, f.target.width(), f.target.height());
-                if (r.z <= 0 || r.w <= 0) continue;
-                glEnable(GL_SCISSOR_TEST);
-                glScissor(r.x, r.y, r.z, r.w);
-            }
-            drawPass(f, item, p, &light);
-            glDisable(GL_SCISSOR_TEST);
+}
+
+// Whether the item's own Base (or Always) pass writes its depth: only then does a light
+// volume marked against the depth buffer hold for its Light passes.
+static bool writesBaseDepth(const DrawItem& item) {
+    for (const Pass& pass : item.effect->subShaders.front().passes)
+        if ((pass.lightMode == LightMode::Base || pass.lightMode == LightMode::Always) &&
+            pass.state.zWrite.value_or(true))
+            return true;
+    return false;
+}
+
+static void drawLightPasses(FrameContext& f, const DrawItem& item, const LightInfo& light) {
+    if (!lightReaches(light, item.bounds)) return;
+    const auto& passes = item.effect->subShaders.front().passes;
+    for (size_t p = 0; p < passes.size(); ++p) {
+        if (passes[p].lightMode != LightMode::Light) continue;
+        if (f.scissor) {
+            glm::ivec4 r = lightRect(light, f.view, f.target.width(), f.target.height());
+            if (r.z <= 0 || r.w <= 0) continue;
+            glEnable(GL_SCISSOR_TEST);
+            glScissor(r.x, r.y, r.z, r.w);
         }
+        drawPass(f, item, p, &light);
+        glDisable(GL_SCISSOR_TEST);
     }
+}
+
+// [SECTION] Light volumes
+static bool hasStencil(const RenderTarget& target) {
+    GLuint fbo = target.framebuffer();
+    GLenum attachment = fbo ? GL_STENCIL_ATTACHMENT : GL_STENCIL;
+    GLint type = GL_NONE, bits = 0;
+    glGetNamedFramebufferAttachmentParameteriv(fbo, attachment,
+                                               GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE, &type);
+    if (type == GL_NONE) return false;
+    glGetNamedFramebufferAttachmentParameteriv(fbo, attachment,
+                                               GL_FRAMEBUFFER_ATTACHMENT_STENCIL_SIZE, &bits);
+    return bits >= 8;
+}
+
+// A unit cone down -Z: apex at the origin, base at z = -1 whose polygon surrounds the unit
+// circle, closed by a cap.
+static std::shared_ptr<Mesh> makeVolumeCone(int segments) {
+    auto mesh = std::make_shared<Mesh>();
+    mesh->name = "light cone";
+    const float step = 6.28318531f / float(segments);
+    const float outer = 1.0f / std::cos(0.5f * step);  // the polygon's edges touch the circle
+    mesh->vertices.resize(size_t(segments) + 2);
+    mesh->vertices[0].position = glm::vec3(0.0f);
+    mesh->vertices[1].position = glm::vec3(0.0f, 0.0f, -1.0f);
+    for (int i = 0; i < segments; ++i)
+        mesh->vertices[size_t(i) + 2].position =
+            glm::vec3(outer * std::cos(step * float(i)), outer * std::sin(step * float(i)), -1.0f);
+    for (uint32_t i = 0; i < uint32_t(segments); ++i) {
+        uint32_t a = i + 2, b = (i + 1) % uint32_t(segments) + 2;
+        mesh->indices.insert(mesh->indices.end(), {0, b, a, 1, a, b});
+    }
+    mesh->computeBounds();
+    return mesh;
+}
+
+// Marks in the stencil buffer the pixels whose visible surface lies inside the light's
+// volume (its range sphere, or for a spot its cone cut at the range), so that its Light
+// passes shade only those: on llvmpipe the early stencil test skips the shading, and a
+// light whose range covers a corner of the screen costs that corner. Depth-fail counting
+// (faces behind the surface: back +1, front -1) is right with the camera inside the volume
+// too; depth clamping keeps faces beyond the far plane. False for a directional light or an
+// infinite range, whose light reaches everywhere.
+static bool markLightVolume(FrameContext& f, const LightInfo& l) {
+    Renderer::Impl& impl = f.impl;
+    const Light& light = *l.light;
+    if (light.type == LightType::Directional || light.range <= 0.0f) return false;
+    if (!impl.volumeEffect->effect) return false;
+    const GpuProgram* program = impl.program(*impl.volumeEffect, 0, 0);
+    if (!program) return false;
+    float r = light.range;
+    glm::mat4 world;
+    std::shared_ptr<Mesh>* mesh;
+    if (light.type == LightType::Spot && light.outerConeAngle < 1.3f) {  // < 75°
+        glm::vec3 axis = l.direction;
+        glm::vec3 u = glm::normalize(glm::cross(
+            axis, std::abs(axis.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)));
+        glm::vec3 v = glm::cross(axis, u);
+        float radius = r * std::tan(light.outerConeAngle);
+        world = glm::mat4(glm::vec4(u * radius, 0), glm::vec4(v * radius, 0),
+                          glm::vec4(-axis * r, 0), glm::vec4(l.position, 1));
+        mesh = &impl.volumeCone;
+        if (!*mesh) *mesh = makeVolumeCone(24);
+    } else {
+        // A UV sphere's faces lie inside the sphere through its vertices, by at most the
+        // angle from a cell's corner to its centre: grow it by that, and a little more.
+        const int rings = 12, segments = 24;
+        const float pi = 3.14159265f;
+        float half = std::hypot(0.5f * pi / float(rings), pi / float(segments));
+        world = glm::translate(glm::mat4(1.0f), l.position) *
+                glm::scale(glm::mat4(1.0f), glm::vec3(1.01f * r / std::cos(half)));
+        mesh = &impl.volumeSphere;
+        if (!*mesh) *mesh = makeSphere(1.0f, rings, segments);
+    }
+    glm::ivec4 rect = f.scissor ? lightRect(l, f.view, f.target.width(), f.target.height())
+                                : glm::ivec4(0, 0, f.target.width(), f.target.height());
+    if (rect.z <= 0 || rect.w <= 0) return false;
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(rect.x, rect.y, rect.z, rect.w);
+    glEnable(GL_STENCIL_TEST);
+    glStencilMask(0xFF);
+    glClearStencil(0);
+    glClear(GL_STENCIL_BUFFER_BIT);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glDepthMask(GL_FALSE);
+    glDepthFunc(GL_LESS);
+    glEnable(GL_DEPTH_CLAMP);
+    glStencilFunc(GL_ALWAYS, 0, 0xFF);
+    glStencilOpSeparate(GL_BACK, GL_KEEP, GL_INCR_WRAP, GL_KEEP);
+    glStencilOpSeparate(GL_FRONT, GL_KEEP, GL_DECR_WRAP, GL_KEEP);
+    glUseProgram(program->id);
+    DrawItem item{kNoNode, nullptr, world, Bounds{}, nullptr, nullptr, 0, 0};
+    setObjectUniforms(f, *program, item, f.view.projection * f.view.view);
+    drawMesh(impl, **mesh);
+    ++impl.stats.lightVolumes;
+    glDisable(GL_DEPTH_CLAMP);
+    glDisable(GL_SCISSOR_TEST);
+    glStencilMask(0);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    glStencilFunc(GL_NOTEQUAL, 0, 0xFF);  // the Light passes: only the marked pixels
+    return true;
 }
 
 void Renderer::drawOutline(const Scene& scene, const View& view, RenderTarget& target,
@@ -409,7 +534,7 @@ void Renderer::drawOutline(const Scene& scene, const View& view, RenderTarget& t
     glEnable(GL_POLYGON_OFFSET_LINE);
     glPolygonOffset(-1.0f, -4.0f);
     glUseProgram(program->id);
-    FrameContext f{impl, scene, view, target, time, false, false, shadows, cacheShadowMaps};
+    FrameContext f{impl, scene, view, target, time, false, false, false, shadows, cacheShadowMaps};
     glm::mat4 world = scene.worldMatrix(node);
     for (const MeshRenderer& r : scene.node(node).renderers) {
         if (!r.mesh) continue;
@@ -432,7 +557,9 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
     std::vector<DrawItem> items;
     std::vector<LightInfo> lights;
     collect(scene, view, items, lights);
-    FrameContext f{impl, scene, view, target, time, scissorLights, recordDraws, shadows, cacheShadowMaps};
+    FrameContext f{impl,         scene,       view,    target,         time, scissorLights,
+                   stencilLights && hasStencil(target), recordDraws, shadows, cacheShadowMaps,
+                   countLightSamples};
     renderShadowMaps(f, items, lights);
     auto opaqueEnd = std::partition(items.begin(), items.end(), [](const DrawItem& d) {
         return d.queue < kFirstTransparentQueue;
@@ -454,10 +581,37 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
     glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
-    for (const DrawItem& item : items) drawItem(f, item, lights);
+    // Opaque objects: every Base pass first, laying down the depth of what is visible; then
+    // light by light its volume and every Light pass, which shade only the visible pixels the
+    // light can reach.
+    // An object without such a Base pass is drawn whole in its turn, as transparent ones are.
+    for (auto it = items.begin(); it != opaqueEnd; ++it) {
+        drawBasePasses(f, *it);
+        if (!writesBaseDepth(*it))
+            for (const LightInfo& light : lights) drawLightPasses(f, *it, light);
+    }
+    for (const LightInfo& light : lights) {
+        bool masked = f.stencil && markLightVolume(f, light);
+        for (auto it = items.begin(); it != opaqueEnd; ++it)
+            if (writesBaseDepth(*it)) drawLightPasses(f, *it, light);
+        if (masked) glDisable(GL_STENCIL_TEST);
+    }
+    // Transparent objects, back to front, each with its own passes: they write no depth, so
+    // the volumes (marked against the opaque depth) do not hold for them.
+    for (auto it = opaqueEnd; it != items.end(); ++it) {
+        drawBasePasses(f, *it);
+        for (const LightInfo& light : lights) drawLightPasses(f, *it, light);
+    }
     glBindVertexArray(0);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
+    for (GLuint query : impl.sampleQueries) {
+        GLuint64 samples = 0;
+        glGetQueryObjectui64v(query, GL_QUERY_RESULT, &samples);
+        impl.stats.lightSamples += int64_t(samples);
+    }
+    if (!impl.sampleQueries.empty()) glDeleteQueries(GLsizei(impl.sampleQueries.size()), impl.sampleQueries.data());
+    impl.sampleQueries.clear();
     return impl.stats;
 }
 

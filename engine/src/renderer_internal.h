@@ -56,11 +56,17 @@ struct Renderer::Impl {
     ShadowFallback shadowFallback;
     std::shared_ptr<EffectAsset> depthEffect, debugEffect;
 
+    // Light volumes (renderer.cpp): unit meshes scaled to each point or spot light.
+    std::shared_ptr<EffectAsset> volumeEffect;
+    std::shared_ptr<Mesh> volumeSphere, volumeCone;
+    std::vector<unsigned> sampleQueries;  // this frame's Light pass sample counts
+
     explicit Impl(AssetCache& a)
         : assets(a),
           errorEffect(a.builtinEffect("Error")),
           depthEffect(a.builtinEffect("ShadowDepth")),
-          debugEffect(a.builtinEffect("ShadowDebug")) {}
+          debugEffect(a.builtinEffect("ShadowDebug")),
+          volumeEffect(a.builtinEffect("LightVolume")) {}
 
     EffectState& stateFor(EffectAsset& asset);
     const GpuProgram* program(EffectAsset& asset, size_t pass, VariantKey key);
@@ -74,9 +80,11 @@ struct FrameContext {
     const RenderTarget& target;
     float time;
     bool scissor;
+    bool stencil;  // mark each point and spot light's volume in the stencil buffer
     bool record;
     const ShadowTuning& tuning;
     bool cacheShadows = true;  // Renderer::cacheShadowMaps
+    bool countSamples = false; // Renderer::countLightSamples
 };
 
 // [SECTION] Shared helpers (renderer.cpp)

@@ -233,7 +233,7 @@ SurfaceBuffer Renderer::renderShadowDebug(const Scene& scene, const View& view, 
     if (lights.empty() || !impl.debugEffect->effect) return out;
     RenderTarget target;  // only its size: the debug render draws into FloatTargets
     target.resize(width, height);
-    FrameContext f{impl, scene, view, target, time, false, false, shadows};
+    FrameContext f{impl, scene, view, target, time, false, false, false, shadows};
     renderShadowMaps(f, items, lights);
 
     FloatTargets targets(width, height);

@@ -94,6 +94,15 @@ inline glm::u8vec4 pixel(const Image& image, int column, int row) {
     return {p[0], p[1], p[2], p[3]};
 }
 
+// The largest difference of any channel of any pixel (256 when the sizes differ).
+inline int maxChannelDifference(const Image& a, const Image& b) {
+    if (a.width != b.width || a.height != b.height || a.rgba.size() != b.rgba.size()) return 256;
+    int worst = 0;
+    for (size_t i = 0; i < a.rgba.size(); ++i)
+        worst = std::max(worst, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
+    return worst;
+}
+
 inline float srgbEncode(float linear) {
     linear = std::clamp(linear, 0.0f, 1.0f);
     return linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;

@@ -401,6 +401,62 @@ TEST(RenderPasses, ALightDrawsOnlyObjectsItsRangeReaches) {
     EXPECT_EQ(renderer.render(f.scene, view, target).lightPasses, 0);
 }
 
+// Renders with and without light volumes: the same image, and the pixels Light passes shade.
+struct VolumeRun {
+    Image image;
+    int64_t samples = 0;
+    int volumes = 0;
+};
+static VolumeRun renderWithVolumes(LitFloor& f, bool volumes) {
+    Renderer renderer(f.assets);
+    renderer.stencilLights = volumes;
+    renderer.countLightSamples = true;
+    RenderTarget target(kSize, kSize);
+    FrameStats stats = renderer.render(f.scene, sceneCameraView(f.scene, f.camera, 1.0f), target);
+    return {target.readPixels(), stats.lightSamples, stats.lightVolumes};
+}
+
+TEST(RenderPasses, LightVolumesShadeOnlyThePixelsASpotLightReaches) {
+    LitFloor f;
+    Light light;
+    light.type = LightType::Spot;
+    light.range = 10.0f;  // the range alone reaches the whole floor
+    light.intensity = 20.0f;
+    light.outerConeAngle = 0.2f;
+    light.innerConeAngle = 0.1f;
+    light.castShadows = false;
+    addLight(f.scene, light, {0.5f, 3.0f, 0.0f}, {0, -1, 0});
+    VolumeRun without = renderWithVolumes(f, false), with = renderWithVolumes(f, true);
+    EXPECT_EQ(without.volumes, 0);
+    EXPECT_EQ(with.volumes, 1);
+    EXPECT_LE(maxChannelDifference(with.image, without.image), 1);
+    // The cone meets the floor in a disc of radius 3 tan(0.2) = 0.61 (1.2 of the floor's 16
+    // square units): the whole floor without the volume, under a tenth of it with.
+    EXPECT_EQ(without.samples, int64_t(kSize) * kSize);
+    EXPECT_LT(with.samples, without.samples / 10);
+    EXPECT_GT(with.samples, 0);
+}
+
+TEST(RenderPasses, LightVolumesHoldWithTheCameraInsideThem) {
+    LitFloor f;  // the camera is 5 units above the floor
+    Light light;
+    light.type = LightType::Point;
+    light.range = 8.0f;
+    light.castShadows = false;
+    NodeId l = addLight(f.scene, light, {0.0f, 1.0f, 0.0f}, {0, -1, 0});
+    VolumeRun without = renderWithVolumes(f, false), with = renderWithVolumes(f, true);
+    EXPECT_EQ(with.volumes, 1);
+    EXPECT_LE(maxChannelDifference(with.image, without.image), 1);
+    EXPECT_EQ(with.samples, without.samples);
+    Light& spot = *f.scene.node(l).light;  // a wide spot above the camera, pointing down
+    spot.type = LightType::Spot;
+    spot.outerConeAngle = 0.9f;
+    f.scene.node(l).local.translation = {0.0f, 7.0f, 0.0f};
+    without = renderWithVolumes(f, false), with = renderWithVolumes(f, true);
+    EXPECT_LE(maxChannelDifference(with.image, without.image), 1);
+    EXPECT_EQ(with.samples, without.samples);
+}
+
 TEST(RenderPasses, OpaqueFrontToBackThenTransparentBackToFront) {
     gpu();
     AssetCache assets;

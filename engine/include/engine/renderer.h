@@ -1,8 +1,9 @@
 #pragma once
 // The forward renderer (DESIGN.md §5). Per camera: opaque objects front to back, each drawn
-// once in its Base pass (ambient + emission) and once more per light that reaches it (Light
-// pass, additive, limited to the light's screen rectangle); then transparent objects back to
-// front. Variants are chosen per draw from the engine's pass keywords, the material's and the
+// once in its Base pass (ambient + emission); then per light, every object it reaches once
+// more (Light pass, additive, limited to the light's screen rectangle and, for point and spot
+// lights, to the pixels inside the light's volume, marked in the stencil buffer); then
+// transparent objects back to front, each with its own passes. Variants are chosen per draw from the engine's pass keywords, the material's and the
 // global keywords (docs/keywords.md); GL programs are built on first use and cached; a
 // variant that fails draws with the error shader.
 //
@@ -13,6 +14,7 @@
 //     loom::writePng("out.png", target.readPixels());
 #include <glm/mat4x4.hpp>
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +50,8 @@ struct FrameStats {
     int shadowMaps = 0;      // maps used (a point light's cube counts once)
     int shadowMapsReused = 0;  // of those, kept from an earlier frame: nothing they show changed
     int shadowCasterDraws = 0;
+    int lightVolumes = 0;    // point and spot light volumes marked in the stencil buffer
+    int64_t lightSamples = 0;  // pixels shaded by Light passes (with countLightSamples)
     int errorDraws = 0;      // draws made with the error shader
     int programsBuilt = 0;   // GL programs linked during this frame
 };
@@ -92,11 +96,17 @@ public:
     float time = 0.0f;           // seconds, for loom_Time
     ShadowTuning shadows;
     bool scissorLights = true;   // limit light passes to the light's screen rectangle
+    // ... and, on a target with a stencil buffer, to the pixels inside a point or spot
+    // light's volume (its range sphere, a spot's cone)
+    bool stencilLights = true;
     // Keep a light's shadow map while nothing it shows changes (its projection, the casters,
     // their transforms, meshes, materials and keywords; the time when a caster moves its
     // vertices), as engines cache static shadows.
     bool cacheShadowMaps = true;
     bool recordDraws = false;    // fill `draws()` each frame
+    // Count the pixels Light passes shade (FrameStats::lightSamples), with occlusion queries
+    // that make the frame wait for the GPU: for tests and benchmarks.
+    bool countLightSamples = false;
     const std::vector<DrawRecord>& draws() const;
 
     // Every GLSL / link problem met so far (each reported once).
