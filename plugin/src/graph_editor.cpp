@@ -107,6 +107,10 @@ void drawCanvas(GraphEditorState& s, GraphSession& session, const GraphView& vie
     bool firstLook = !s.views.count(s.scope());
     ui::LayoutInputs inputs{s.scope(), s.showTransforms, &s.selection, {0.0f, 0.0f}};
     if (s.gesture.kind == GestureKind::MoveNodes) inputs.dragOffset = s.gesture.offset;
+    if (s.textEditId != 0) {
+        inputs.typing = s.textEditTarget;
+        inputs.typed = &s.textEditBuffer;
+    }
     s.geometry = ui::layoutScope(session.document(), session.library(), inputs);
     s.view = s.scopeView();
     if (firstLook) ui::frameNodes(s, false, 1.0f);  // a graph opens showing all of it
@@ -222,6 +226,20 @@ std::optional<ScreenRect> GraphEditor::nodeScreenRect(sg::NodeId node) const {
     if (!box) return std::nullopt;
     return ScreenRect{graphToScreen({box->position.x, box->position.y}),
                       graphToScreen({box->max().x, box->max().y})};
+}
+
+std::optional<ScreenRect> GraphEditor::settingScreenRect(sg::NodeId node,
+                                                         const std::string& setting) const {
+    const ui::NodeBox* box = mState->geometry.find(node);
+    if (!box || box->mode == sg::WindowMode::Minimized || box->thin) return std::nullopt;
+    for (const auto& row : box->settings) {
+        if (row.name != setting) continue;
+        double x = box->position.x + ui::kLabelInset + ui::textWidth(row.name) + ui::kPadding;
+        double y = box->position.y + row.y;
+        return ScreenRect{graphToScreen({x, y}),
+                          graphToScreen({box->max().x - ui::kPadding, y + row.height})};
+    }
+    return std::nullopt;
 }
 
 std::optional<ImVec2> GraphEditor::titleBarScreenPosition(sg::NodeId node) const {

@@ -92,6 +92,7 @@ constexpr ImU32 kPublished = IM_COL32(120, 200, 255, 255);
 constexpr ImU32 kSlotHole = IM_COL32(25, 25, 28, 255);
 constexpr ImU32 kRefused = IM_COL32(235, 70, 60, 255);
 constexpr ImU32 kSelectionFill = IM_COL32(255, 170, 60, 40);
+constexpr ImU32 kCodeBackground = IM_COL32(18, 18, 22, 255);
 
 ImVec2 operator+(ImVec2 a, ImVec2 b) {
     return {a.x + b.x, a.y + b.y};
@@ -155,14 +156,51 @@ std::string textOf(const sg::Value& value) {
     return s ? *s : std::string();
 }
 
+// Tab in a code editor: ImGui's AllowTabInput offers a '\t', which is dropped and inserted as
+// spaces once the keys of the frame are handled.
+int indentWithSpaces(ImGuiInputTextCallbackData* data) {
+    int& tabs = *static_cast<int*>(data->UserData);
+    if (data->EventFlag == ImGuiInputTextFlags_CallbackCharFilter) {
+        if (data->EventChar != '\t') return 0;
+        ++tabs;
+        return 1;
+    }
+    if (data->EventFlag != ImGuiInputTextFlags_CallbackAlways || tabs == 0) return 0;
+    if (data->HasSelection()) {
+        int from = std::min(data->SelectionStart, data->SelectionEnd);
+        data->DeleteChars(from, std::abs(data->SelectionEnd - data->SelectionStart));
+    }
+    data->InsertChars(data->CursorPos, std::string(size_t(tabs * kTabSpaces), ' ').c_str());
+    tabs = 0;
+    return 0;
+}
+
+// GLSL: a multi-line field on a darker ground (ImGui's default font is monospace). Enter is a
+// new line; Ctrl+Enter or a click away commits, Escape gives the old text back.
+bool codeInput(const char* label, std::string& buffer, ImVec2 size) {
+    int tabs = 0;
+    ImGuiInputTextFlags flags = ImGuiInputTextFlags_AllowTabInput |
+                                ImGuiInputTextFlags_CallbackCharFilter |
+                                ImGuiInputTextFlags_CallbackAlways;
+    ImGui::PushStyleColor(ImGuiCol_FrameBg, kCodeBackground);
+    bool changed = ImGui::InputTextMultiline(label, &buffer, size, flags, indentWithSpaces, &tabs);
+    ImGui::PopStyleColor();
+    return changed;
+}
+
 // A text field that edits a copy and commits when it loses focus (Enter or a click away), so
-// typing a path is one edit, not one per letter.
+// typing a path or code is one edit, not one per letter. `codeSize` (screen px) makes it a
+// code editor.
 std::optional<std::string> textField(GraphEditorState& s, const char* label,
-                                     const std::string& current) {
+                                     const std::string& current, const sg::SlotRef& target,
+                                     std::optional<ImVec2> codeSize = std::nullopt) {
     ImGuiID id = ImGui::GetID(label);
     std::string buffer = s.textEditId == id ? s.textEditBuffer : current;
-    if (ImGui::InputText(label, &buffer) || ImGui::IsItemActivated()) {
+    bool changed =
+        codeSize ? codeInput(label, buffer, *codeSize) : ImGui::InputText(label, &buffer);
+    if (changed || ImGui::IsItemActivated()) {
         s.textEditId = id;
+        s.textEditTarget = target;
         s.textEditBuffer = buffer;
     }
     if (!ImGui::IsItemDeactivated() || s.textEditId != id) return std::nullopt;
@@ -210,7 +248,7 @@ void editValue(GraphEditorState& s, const SlotBox& slot, const sg::Slot& model) 
         }
         case EditorShape::Texture:
         case EditorShape::Text:
-            if (auto typed = textField(s, "##value", textOf(model.value))) set(*typed);
+            if (auto typed = textField(s, "##value", textOf(model.value), slot.ref)) set(*typed);
             break;
         case EditorShape::Binding:
         case EditorShape::None:
@@ -218,7 +256,8 @@ void editValue(GraphEditorState& s, const SlotBox& slot, const sg::Slot& model) 
     }
 }
 
-void editSetting(GraphEditorState& s, const NodeBox& box, const sg::SettingDefinition& setting) {
+void editSetting(GraphEditorState& s, const NodeBox& box, const sg::SettingDefinition& setting,
+                 std::optional<ImVec2> codeSize) {
     const sg::Value* value = box.node->setting(setting.name);
     sg::Value current = value ? *value : setting.defaultValue;
     auto set = [&](sg::Value v, std::string coalesce = {}) {
@@ -242,7 +281,8 @@ void editSetting(GraphEditorState& s, const NodeBox& box, const sg::SettingDefin
         if (ImGui::DragFloat("##setting", &v, 0.01f, 0.0f, 0.0f, "%.3g")) {
             set(double(v), coalesceKey(s, {box.id, setting.name}, "setting"));
         }
-    } else if (auto typed = textField(s, "##setting", textOf(current))) {
+    } else if (auto typed =
+                   textField(s, "##setting", textOf(current), {box.id, setting.name}, codeSize)) {
         set(*typed);
     }
 }
@@ -313,7 +353,7 @@ void drawSlot(const GraphEditorState& s, const NodeBox& box, const SlotBox& slot
     ImVec2 at = s.screen(slot.anchor);
     float r = kSlotRadius * s.zoom();
     ImU32 color = slotTypeColor(slot.type);
-    if (slot.connected || slot.output) {
+    if ((slot.connected || slot.output) && !slot.newSlot) {
         dl->AddCircleFilled(at, r, color);
     } else {
         dl->AddCircleFilled(at, r, kSlotHole);
@@ -324,7 +364,7 @@ void drawSlot(const GraphEditorState& s, const NodeBox& box, const SlotBox& slot
 
 void drawSlotLabel(const GraphEditorState& s, const NodeBox& box, const SlotBox& slot) {
     float z = s.zoom(), inset = rowInset(s, ImGui::GetFontSize());
-    ImU32 color = slot.published ? kPublished : kText;
+    ImU32 color = slot.published ? kPublished : slot.newSlot ? kTextDim : kText;
     ImVec2 row = s.screen({box.position.x, box.position.y + slot.rowY});
     float x = slot.output ? row.x + box.size.x * z - kLabelInset * z -
                                 ImGui::CalcTextSize(slot.label.c_str()).x
@@ -353,24 +393,46 @@ void drawInputEditor(GraphEditorState& s, const NodeBox& box, const SlotBox& slo
     ImGui::PopID();
 }
 
+// The problems of a node in a tooltip, one a line.
+void drawProblemList(const std::vector<const sg::Diagnostic*>& problems, sg::NodeId node) {
+    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 30.0f);
+    for (const auto* d : problems) {
+        ImU32 color = d->severity == sg::Severity::Error ? kError : kWarning;
+        std::string where = d->node == node ? d->slot : "inside: node " + std::to_string(d->node);
+        ImGui::TextColored(ImColor(color), "%s%s%s", where.c_str(), where.empty() ? "" : ": ",
+                           d->message.c_str());
+    }
+    ImGui::PopTextWrapPos();
+}
+
 void drawSettings(GraphEditorState& s, const NodeBox& box) {
     if (!box.definition) return;
     float z = s.zoom();
-    for (const auto& [name, y] : box.settings) {
+    for (const auto& row : box.settings) {
         const sg::SettingDefinition* setting = nullptr;
         for (const auto& d : box.definition->settings) {
-            if (d.name == name) setting = &d;
+            if (d.name == row.name) setting = &d;
         }
-        ImVec2 row = s.screen({box.position.x, box.position.y + y});
-        text({row.x + kLabelInset * z, row.y + rowInset(s, ImGui::GetFontSize())}, kTextDim, name);
+        ImVec2 at = s.screen({box.position.x, box.position.y + row.y});
+        text({at.x + kLabelInset * z, at.y + rowInset(s, ImGui::GetFontSize())}, kTextDim,
+             row.name);
         if (!setting || z < kMinEditorZoom) continue;
-        float x = kLabelInset + textWidth(name) + kPadding;
+        float x = kLabelInset + textWidth(row.name) + kPadding;
         float width = box.size.x - x - kPadding;
-        ImGui::SetCursorScreenPos({row.x + x * z, row.y + rowInset(s, ImGui::GetFrameHeight())});
+        ImGui::SetCursorScreenPos({at.x + x * z, at.y + rowInset(s, ImGui::GetFrameHeight())});
         ImGui::SetNextItemWidth(width * z);
-        ImGui::PushID(name.c_str());
-        editSetting(s, box, *setting);
+        std::optional<ImVec2> codeSize;
+        if (row.code) codeSize = ImVec2{width * z, (row.height - kCodeRowMargin) * z};
+        ImGui::PushID(row.name.c_str());
+        editSetting(s, box, *setting, codeSize);
         ImGui::PopID();
+        // The canvas is not hovered over a code editor: its node's problems show here.
+        const auto* problems = problemsOf(s, box.id);
+        if (row.code && problems && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenOverlapped)) {
+            ImGui::BeginTooltip();
+            drawProblemList(*problems, box.id);
+            ImGui::EndTooltip();
+        }
     }
 }
 
@@ -571,6 +633,11 @@ void drawHoverTooltip(GraphEditorState& s, const Hit& hit) {
     if (hit.kind == HitKind::Slot) {
         const SlotBox* slot = g.findSlot(hit.slot, hit.output);
         if (!slot) return;
+        if (slot->newSlot) {
+            ImGui::SetTooltip(slot->output ? "A new group input: drag it to an input inside"
+                                           : "A new group output: drop a wire here");
+            return;
+        }
         ImGui::BeginTooltip();
         ImGui::Text("%s: %s", slot->name.c_str(), std::string(sg::typeName(slot->type)).c_str());
         if (slot->published)
@@ -586,14 +653,7 @@ void drawHoverTooltip(GraphEditorState& s, const Hit& hit) {
     }
     if (!problems || problems->empty()) return;
     ImGui::BeginTooltip();
-    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 30.0f);
-    for (const auto* d : *problems) {
-        ImU32 color = d->severity == sg::Severity::Error ? kError : kWarning;
-        std::string where = d->node == box.id ? d->slot : "inside: node " + std::to_string(d->node);
-        ImGui::TextColored(ImColor(color), "%s%s%s", where.c_str(), where.empty() ? "" : ": ",
-                           d->message.c_str());
-    }
-    ImGui::PopTextWrapPos();
+    drawProblemList(*problems, box.id);
     ImGui::EndTooltip();
 }
 

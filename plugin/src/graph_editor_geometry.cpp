@@ -53,18 +53,35 @@ SlotBox slotBox(const sg::Slot& slot, sg::NodeId owner, bool output) {
     return box;
 }
 
+// A setting's row: a code setting's editor is sized by its text (what is being typed into it).
+SettingRow settingRow(const NodeBox& box, const sg::SettingDefinition& setting,
+                      const LayoutInputs& in, float y, float& editorWidth) {
+    SettingRow row{setting.name, y, kRowHeight, false};
+    editorWidth = settingEditorWidth(setting);
+    if (!isCodeSetting(*box.definition, setting)) return row;
+    const sg::Value* value = box.node->setting(setting.name);
+    const std::string* text = value ? std::get_if<std::string>(value) : nullptr;
+    if (in.typed && in.typing == sg::SlotRef{box.id, setting.name}) text = in.typed;
+    ImVec2 size = codeEditorSize(text ? *text : std::string());
+    row.code = true;
+    row.height = std::max(kRowHeight, size.y + kCodeRowMargin);
+    editorWidth = size.x;
+    return row;
+}
+
 // Rows top to bottom; the width grows to fit every row.
-void layoutRows(NodeBox& box, bool showEditors) {
+void layoutRows(NodeBox& box, const LayoutInputs& in, bool showEditors) {
     float y = kTitleHeight + kPadding * 0.5f;
     float width = std::max(kMinNodeWidth, textWidth(box.title) + 3.0f * kPadding + kModeButtonSize +
                                               2.0f * kRowHeight);
     if (box.definition && box.kind == BoxKind::Node) {
         for (const auto& setting : box.definition->settings) {
             if (!isShownSetting(setting)) continue;
-            box.settings.push_back({setting.name, y});
-            width = std::max(width, kLabelInset + textWidth(setting.name) + kPadding +
-                                        settingEditorWidth(setting) + kPadding);
-            y += kRowHeight;
+            float editor = 0.0f;
+            box.settings.push_back(settingRow(box, setting, in, y, editor));
+            width = std::max(width,
+                             kLabelInset + textWidth(setting.name) + kPadding + editor + kPadding);
+            y += box.settings.back().height;
         }
     }
     float labels = 0.0f, editors = 0.0f;
@@ -109,7 +126,7 @@ void placeAnchors(NodeBox& box) {
 }
 
 NodeBox nodeBox(const sg::Node& node, const sg::NodeLibrary& library, const sg::NodeLayout& layout,
-                ImVec2 offset) {
+                const LayoutInputs& in, ImVec2 offset) {
     NodeBox box;
     box.id = node.id;
     box.node = &node;
@@ -129,10 +146,21 @@ NodeBox nodeBox(const sg::Node& node, const sg::NodeLibrary& library, const sg::
                              textWidth(box.title) + 3.0f * kPadding + kModeButtonSize + kRowHeight),
                     kTitleHeight};
     } else {
-        layoutRows(box, true);
+        layoutRows(box, in, true);
     }
     placeAnchors(box);
     return box;
+}
+
+// The empty slot at the end of an edge: a wire dropped on it (or from it) adds a group slot.
+SlotBox newEdgeSlot(const sg::Node& group, bool inputs) {
+    SlotBox slot;
+    slot.label = "+";
+    slot.output = inputs;
+    slot.ref = {group.id, ""};
+    slot.accepts = ~sg::TypeSet(0);
+    slot.edge = slot.newSlot = true;
+    return slot;
 }
 
 // Inside a group its own slots are the scope's edges: its inputs are sources on the left,
@@ -150,7 +178,8 @@ NodeBox edgeBox(const sg::Node& group, BoxKind kind) {
         edge.edge = true;
         (inputs ? box.outputs : box.inputs).push_back(std::move(edge));
     }
-    layoutRows(box, false);
+    (inputs ? box.outputs : box.inputs).push_back(newEdgeSlot(group, inputs));
+    layoutRows(box, {}, false);
     return box;
 }
 
@@ -222,6 +251,29 @@ bool isHiddenSetting(const std::string& setting) {
     return setting == "Inserted";
 }
 
+bool isCodeSetting(const sg::NodeDefinition& definition, const sg::SettingDefinition& setting) {
+    if (!setting.options.empty() || !std::holds_alternative<std::string>(setting.defaultValue))
+        return false;
+    std::string placeholder = "{" + setting.name + "}";
+    return definition.glsl == placeholder || definition.baseGlsl == placeholder ||
+           definition.functions == placeholder;
+}
+
+ImVec2 codeEditorSize(const std::string& code) {
+    int lines = 0;
+    float widest = 0.0f;
+    for (size_t start = 0; start <= code.size(); ++lines) {
+        size_t end = std::min(code.find('\n', start), code.size());
+        widest = std::max(widest, textWidth(code.substr(start, end - start)));
+        start = end + 1;
+    }
+    ImFont* font = ImGui::GetFont();
+    float line = font->FontSize * ImGui::GetIO().FontGlobalScale;
+    // Frame padding around the text, and room for a scrollbar past the largest size.
+    float height = float(std::clamp(lines, kCodeMinLines, kCodeMaxLines)) * line + 8.0f;
+    return {std::clamp(widest + 24.0f, kCodeMinWidth, kCodeMaxWidth), height};
+}
+
 float textWidth(const std::string& text) {
     ImFont* font = ImGui::GetFont();
     float size = font->FontSize * ImGui::GetIO().FontGlobalScale;
@@ -272,7 +324,7 @@ ScopeGeometry layoutScope(const sg::Document& document, const sg::NodeLibrary& l
         auto it = document.layout.nodes.find(node.id);
         sg::NodeLayout layout = it == document.layout.nodes.end() ? sg::NodeLayout{} : it->second;
         bool isSelected = in.selection && in.selection->count(node.id);
-        NodeBox box = nodeBox(node, library, layout, isSelected ? in.dragOffset : ImVec2{0, 0});
+        NodeBox box = nodeBox(node, library, layout, in, isSelected ? in.dragOffset : ImVec2{0, 0});
         box.selected = isSelected;
         (isSelected ? selected : unselected).push_back(std::move(box));
     }
@@ -346,6 +398,8 @@ Hit hitTest(const ScopeGeometry& g, const ViewTransform& view, ImVec2 origin, Im
 }
 
 bool mayConnect(const SlotBox& source, const SlotBox& target) {
+    // A new group slot takes any type, from or to a node of the scope.
+    if (source.newSlot || target.newSlot) return !(source.edge && target.edge) && !target.published;
     bool sameNode = source.ref.node == target.ref.node && !(source.edge && target.edge);
     if (target.published || sameNode) return false;
     sg::SlotType from = source.type, to = target.type;

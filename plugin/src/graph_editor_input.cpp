@@ -134,11 +134,66 @@ std::string refusalAt(const GraphEditorState& s, const SlotBox& source, const Hi
     const SlotBox* target = s.geometry.findSlot(hover.slot, false);
     if (!target || mayConnect(source, *target)) return {};
     if (target->published) return "'" + target->name + "' is published: unpublish it to connect it";
+    if (source.newSlot || target->newSlot) return "a new group slot connects to a node inside";
     if (source.ref.node == target->ref.node) return "a node cannot read its own output";
     sg::Compatibility c = sg::compatibility(source.type, target->type);
     std::string reason = c.reason.empty() ? "the types do not match" : std::string(c.reason);
     return "a " + std::string(sg::typeName(source.type)) + " cannot connect into a " +
            std::string(sg::typeName(target->type)) + ": " + reason;
+}
+
+// [SECTION] Wires onto the edges: new group slots
+// A name for a new slot of `group` as sg gives one: `base`, "base 2", ...
+std::string freeSlotName(const sg::Node& group, const std::string& base) {
+    std::string name = base;
+    for (int n = 2; group.findSlot(name); ++n) name = base + " " + std::to_string(n);
+    return name;
+}
+
+// A new input of `group`, wired from `source` outside it. sg has no operation that adds a bare
+// group slot, so the group's scope is put back as it is with one more input (RestoreScope, the
+// inverse of structural edits) and then wired.
+std::vector<sg::Operation> addGroupInput(const sg::Document& document, const sg::Node& group,
+                                         const sg::SlotRef& source) {
+    std::string name = freeSlotName(group, source.slot);
+    sg::op::RestoreScope scope{group.id,      group.children,        group.inputs,
+                               group.outputs, document.graph.nextId, {}};
+    scope.inputs.push_back(sg::makeGroupSlot(name, sg::Direction::Input));
+    for (const auto& child : group.children) {
+        for (sg::NodeId id : sg::subtreeIds(child)) {
+            auto it = document.layout.nodes.find(id);
+            if (it != document.layout.nodes.end()) scope.layout[id] = it->second;
+        }
+    }
+    return {std::move(scope), sg::op::Connect{source, {group.id, name}}};
+}
+
+// What a wire adds when it is dropped on an edge's empty slot or the group outputs edge (a group
+// output: its source is published onto the group), comes from the group inputs' empty slot (a
+// group input feeding `target`: the input is published), or is dropped on a group node's body
+// (a new input of that group). Nothing when it is none of these.
+std::vector<sg::Operation> newGroupSlot(const GraphEditorState& s, const sg::Document& document,
+                                        const std::optional<sg::SlotRef>& target,
+                                        const Hit& hover) {
+    const Gesture& g = s.gesture;
+    if (g.source.slot.empty()) {
+        if (!target || target->node == s.scope()) return {};
+        const sg::Node* reader = sg::findNode(document.graph, target->node);
+        const sg::Slot* slot = reader ? reader->findSlot(target->slot) : nullptr;
+        std::vector<sg::Operation> steps;
+        if (slot && slot->connection) steps.push_back(sg::op::Disconnect{*target});
+        steps.push_back(sg::op::Publish{*target, target->slot, std::nullopt});
+        return steps;
+    }
+    const NodeBox* box = boxAt(s, hover);
+    bool onBody = !target && box && hover.kind != HitKind::Slot;
+    bool onOutputs = target ? target->node == s.scope() && target->slot.empty()
+                            : onBody && box->kind == BoxKind::GroupOutputs;
+    if (onOutputs && g.source.node != s.scope())
+        return {sg::op::Publish{g.source, g.source.slot, std::nullopt}};
+    if (onBody && box->isGroup() && box->id != g.source.node)
+        return addGroupInput(document, *box->node, g.source);
+    return {};
 }
 
 void dropWire(GraphEditorState& s, const sg::Document& document, const Hit& hover) {
@@ -153,7 +208,12 @@ void dropWire(GraphEditorState& s, const sg::Document& document, const Hit& hove
         batch.steps.push_back(sg::op::Disconnect{*g.pickedFrom});
         if (g.pickedVia) batch.steps.push_back(sg::op::RemoveNodes{{*g.pickedVia}});
     }
-    if (target) {
+    std::vector<sg::Operation> adds = newGroupSlot(s, document, target, hover);
+    if (!adds.empty()) {
+        for (auto& step : adds) batch.steps.push_back(std::move(step));
+    } else if (target && (target->slot.empty() || g.source.slot.empty())) {
+        if (!g.refusal.empty()) s.showToast(g.refusal);  // no slot for sg to name
+    } else if (target) {
         const sg::Node* reader = sg::findNode(document.graph, target->node);
         const sg::Slot* slot = reader ? reader->findSlot(target->slot) : nullptr;
         bool same =
@@ -189,7 +249,7 @@ void openContextMenu(GraphEditorState& s, const Hit& hit, ImVec2 at) {
     s.menu = {};
     if (hit.kind == HitKind::HiddenTransform) {
         s.menu = {MenuKind::HiddenTransform, hit.node(), {}, false};
-    } else if (hit.kind == HitKind::Slot && box) {
+    } else if (hit.kind == HitKind::Slot && box && !hit.slot.slot.empty()) {
         s.menu = {MenuKind::Slot, hit.node(), hit.slot, hit.output};
     } else if (box && box->kind == BoxKind::Node) {
         if (!s.selection.count(box->id)) s.selection = {box->id};
@@ -327,11 +387,15 @@ void editingKeys(GraphEditorState& s, const GraphSession& session) {
     }
 }
 
+// Keys that open the search or drop the selection wait for open popups to close (Escape closes
+// them first) and for the gesture to end.
 void viewKeys(GraphEditorState& s) {
     const ImGuiIO& io = ImGui::GetIO();
     if (io.KeyCtrl) return;
     if (pressed('F')) frameNodes(s, true);
     if (pressedNamed(ImGuiKey_Home)) frameNodes(s, false);
+    bool popupOpen = ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId);
+    if (popupOpen || s.gesture.kind != GestureKind::None) return;
     if (pressedNamed(ImGuiKey_Space) || pressedNamed(ImGuiKey_Tab)) {
         ImVec2 mouse = mousePos();
         bool inside = mouse.x >= s.canvas.min.x && mouse.y >= s.canvas.min.y &&
@@ -387,8 +451,11 @@ void handleKeys(GraphEditorState& s, const GraphSession& session) {
         s.gesture = {};  // drops a wire or a rectangle; nodes being moved stay where they were
         return;
     }
-    if (!s.panelActive || ImGui::GetIO().WantTextInput || ImGui::IsAnyItemActive()) return;
-    if (ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId)) return;
+    // Only a text field that has the keyboard keeps the shortcuts: it saw the keys itself. The
+    // canvas (held by every gesture), a drag field or a menu do not, so a press in a frame where
+    // one of them is active is not lost. ImGui 1.86 has no key ownership; io.WantTextInput says
+    // a text field held the keyboard when the frame began.
+    if (!s.panelActive || ImGui::GetIO().WantTextInput) return;
     editingKeys(s, session);
     viewKeys(s);
 }

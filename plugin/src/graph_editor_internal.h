@@ -37,6 +37,10 @@ inline constexpr float kMarkerRadius = 5.0f;   // a hidden Transform on its wire
 inline constexpr float kMinZoom = 0.25f, kMaxZoom = 2.5f;
 inline constexpr float kMinEditorZoom = 0.5f;  // below it values show as text, not widgets
 inline constexpr double kToastSeconds = 4.0;
+inline constexpr int kCodeMinLines = 2, kCodeMaxLines = 16;  // a code editor's height
+inline constexpr float kCodeMinWidth = 220.0f, kCodeMaxWidth = 440.0f;
+inline constexpr float kCodeRowMargin = 4.0f;  // a code setting's row around its editor
+inline constexpr int kTabSpaces = 4;           // Tab in a code editor
 
 // [SECTION] Color tables (graph_editor_draw.cpp)
 ImU32 slotTypeColor(sg::SlotType type);
@@ -52,6 +56,10 @@ struct ValueEditor {
 ValueEditor valueEditorFor(const sg::Slot& slot);
 float editorWidth(const ValueEditor& editor);      // graph units
 bool isHiddenSetting(const std::string& setting);  // "Inserted": not the user's to change
+// A setting that holds GLSL (a Custom GLSL node's Code and Functions): the definition's snippet
+// or its helper functions are that setting alone. It gets a multi-line editor.
+bool isCodeSetting(const sg::NodeDefinition& definition, const sg::SettingDefinition& setting);
+ImVec2 codeEditorSize(const std::string& code);  // graph units: grows with the lines, clamped
 
 // [SECTION] Geometry of one scope, in graph units
 struct ViewTransform {
@@ -70,10 +78,18 @@ struct SlotBox {
     sg::TypeSet accepts = sg::kVectorTypes;
     bool connected = false;
     bool published = false;
-    bool edge = false;  // a slot of the scope's own group (GroupInputs / GroupOutputs)
-    bool shown = true;  // false on minimized nodes: wires meet the title bar
-    float rowY = 0.0f;  // top of its row, from the node's top
-    ImVec2 anchor;      // where wires meet it (absolute)
+    bool edge = false;     // a slot of the scope's own group (GroupInputs / GroupOutputs)
+    bool newSlot = false;  // an edge's empty slot (no name): a wire to or from it adds one
+    bool shown = true;     // false on minimized nodes: wires meet the title bar
+    float rowY = 0.0f;     // top of its row, from the node's top
+    ImVec2 anchor;         // where wires meet it (absolute)
+};
+
+struct SettingRow {
+    std::string name;
+    float y = 0.0f;  // top of its row, from the node's top
+    float height = kRowHeight;
+    bool code = false;  // a multi-line code editor, height - kCodeRowMargin tall
 };
 
 struct NodeBox {
@@ -83,8 +99,8 @@ struct NodeBox {
     const sg::NodeDefinition* definition = nullptr;
     std::string title, category;
     sg::WindowMode mode = sg::WindowMode::Normal;
-    ImVec2 position, size;                                // top-left corner, absolute
-    std::vector<std::pair<std::string, float>> settings;  // shown settings and their row y
+    ImVec2 position, size;             // top-left corner, absolute
+    std::vector<SettingRow> settings;  // the shown settings
     std::vector<SlotBox> inputs, outputs;
     float previewY = -1.0f;  // maximized: top of the preview
     float editorX = 0.0f;    // where inline editors start, from the node's left
@@ -120,6 +136,9 @@ struct LayoutInputs {
     bool showTransforms = true;
     const std::set<sg::NodeId>* selection = nullptr;
     ImVec2 dragOffset{0.0f, 0.0f};  // added to the selected nodes while they are dragged
+    // A code setting being typed in ({node, setting}): its editor grows with the typed text.
+    sg::SlotRef typing;
+    const std::string* typed = nullptr;
 };
 ScopeGeometry layoutScope(const sg::Document& document, const sg::NodeLibrary& library,
                           const LayoutInputs& inputs);
@@ -208,6 +227,7 @@ struct GraphEditorState {
     Gesture gesture;
     int pressCount = 0;  // left presses so far: one value-editing press is one undo step
     ImGuiID textEditId = 0;
+    sg::SlotRef textEditTarget;  // the slot or setting the text field edits
     std::string textEditBuffer;
     // Popups.
     ContextMenu menu;

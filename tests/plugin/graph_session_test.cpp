@@ -630,6 +630,197 @@ TEST_F(GraphWidget, DraggingAValueIsOneUndoStep) {
     EXPECT_EQ(session.document(), before);
 }
 
+// [SECTION] Keys while a widget is active
+TEST_F(GraphWidget, ShortcutsWorkWhileTheCanvasIsTheActiveItem) {
+    sg::NodeId value = addNode("Value", {50, 50});
+    ImVec2 empty{900.0f, 650.0f};
+    mouse(empty, false);
+    mouse(empty, true);  // held on empty canvas: a rectangle, the canvas the active item
+    ASSERT_TRUE(ImGui::IsAnyItemActive());
+    key('Z', true);  // pressed for one frame
+    EXPECT_FALSE(sg::findNode(session.document().graph, value)) << "Ctrl+Z undoes the Add";
+    key('Z', true, true);
+    EXPECT_TRUE(sg::findNode(session.document().graph, value)) << "Ctrl+Shift+Z redoes it";
+    editor.select({value});
+    key(261);  // Delete
+    EXPECT_FALSE(sg::findNode(session.document().graph, value));
+    ASSERT_TRUE(ImGui::IsAnyItemActive()) << "the mouse was held all along";
+    mouse(empty, false);
+}
+
+TEST_F(GraphWidget, CtrlZInAFocusedTextFieldIsTheFieldsOwn) {
+    sg::NodeId texture = addNode("Texture 2D", {50, 50});
+    uint64_t revision = session.revision();
+    float x = editor.nodeScreenRect(texture)->max.x - 30.0f;  // on the inline path field
+    click({x, slot(texture, "Texture", false).y});
+    ASSERT_TRUE(ImGui::GetIO().WantTextInput) << "the path field has the keyboard";
+    type("z");
+    key('Z', true);
+    EXPECT_EQ(session.revision(), revision) << "the graph is not undone";
+    EXPECT_TRUE(sg::findNode(session.document().graph, texture));
+    click({900.0f, 650.0f});  // away: the field lets the keyboard go
+    ASSERT_FALSE(ImGui::GetIO().WantTextInput);
+    revision = session.revision();
+    key('Z', true);
+    EXPECT_GT(session.revision(), revision) << "Ctrl+Z undoes the graph again";
+}
+
+// [SECTION] The code editor of a Custom GLSL node
+std::string settingText(const GraphSession& session, sg::NodeId node, const char* setting) {
+    const sg::Node* found = sg::findNode(session.document().graph, node);
+    const sg::Value* value = found ? found->setting(setting) : nullptr;
+    const auto* text = value ? std::get_if<std::string>(value) : nullptr;
+    return text ? *text : "(none)";
+}
+
+TEST_F(GraphWidget, CustomGlslCodeIsTypedOnSeveralLinesAndCommittedAsOneUndoStep) {
+    sg::NodeId custom = addNode("Custom GLSL", {50, 50});
+    view.diagnostics.push_back({sg::Code::GlslError, sg::Severity::Error, custom, {}, "bad"});
+    frame();
+    sg::Document before = session.document();
+    ASSERT_EQ(settingText(session, custom, "Code"), "{Out} = {In};");
+    auto code = editor.settingScreenRect(custom, "Code");
+    auto inputs = editor.settingScreenRect(custom, "Inputs");
+    ASSERT_TRUE(code && inputs);
+    EXPECT_GT(code->max.y - code->min.y, 1.5f * (inputs->max.y - inputs->min.y)) << "two lines";
+    click({code->min.x + 30.0f, code->min.y + 8.0f});
+    ASSERT_TRUE(ImGui::GetIO().WantTextInput);
+    key('A', true);  // selects the field's text, not the graph's nodes
+    EXPECT_TRUE(editor.selection().empty());
+    type("float k = 2.0;");
+    key(257);  // Enter: a new line
+    key(258);  // Tab: spaces
+    type("{Out} = {In} * k;");
+    EXPECT_EQ(session.document(), before) << "nothing is applied while typing";
+    click({900.0f, 650.0f});  // away: committed
+    EXPECT_EQ(settingText(session, custom, "Code"), "float k = 2.0;\n    {Out} = {In} * k;");
+    key('Z', true);
+    EXPECT_EQ(settingText(session, custom, "Code"), "{Out} = {In};");
+    EXPECT_EQ(session.document(), before) << "one undo step";
+    mouse(editor.settingScreenRect(custom, "Code")->center(), false);
+    frame();
+    ImGuiWindow* tooltip = ImGui::FindWindowByName("##Tooltip_00");
+    EXPECT_TRUE(tooltip && tooltip->Active) << "the node's problems, over its code";
+}
+
+TEST_F(GraphWidget, CtrlEnterCommitsTheCodeAndEscapeGivesTheOldTextBack) {
+    sg::NodeId custom = addNode("Custom GLSL", {50, 50});
+    ScreenRect code = *editor.settingScreenRect(custom, "Code");
+    click({code.min.x + 30.0f, code.min.y + 8.0f});
+    key('A', true);
+    type("{Out} = {In} * 2.0;");
+    key(257, true);  // Ctrl+Enter: nothing else lets the field go
+    EXPECT_EQ(settingText(session, custom, "Code"), "{Out} = {In} * 2.0;");
+    uint64_t revision = session.revision();
+    click({code.min.x + 30.0f, code.min.y + 8.0f});
+    type(" // more");
+    key(256);  // Escape
+    frame();
+    EXPECT_EQ(settingText(session, custom, "Code"), "{Out} = {In} * 2.0;");
+    EXPECT_EQ(session.revision(), revision);
+}
+
+TEST_F(GraphWidget, TheCodeEditorGrowsWithItsLinesUpToALimit) {
+    sg::NodeId custom = addNode("Custom GLSL", {50, 50});
+    auto height = [&] {
+        auto rect = editor.settingScreenRect(custom, "Code");
+        return rect ? rect->max.y - rect->min.y : 0.0f;
+    };
+    auto setCode = [&](int lines) {
+        std::string code;
+        for (int i = 0; i < lines; ++i) code += "{Out} = {In};\n";
+        ASSERT_TRUE(session.apply(sg::op::SetSetting{custom, "Code", code}).applied);
+        frame();
+    };
+    float two = height();
+    setCode(5);  // six lines: the last one empty
+    float six = height();
+    EXPECT_NEAR(six - two, 4.0f * ImGui::GetFontSize(), 1.0f);
+    setCode(100);
+    float most = height();
+    setCode(200);
+    EXPECT_GT(most, six);
+    EXPECT_EQ(height(), most) << "clamped";
+    EXPECT_TRUE(editor.settingScreenRect(custom, "Inputs")) << "one-line fields stay";
+}
+
+// [SECTION] Wires onto group edges
+TEST_F(GraphWidget, WiresDroppedOnGroupEdgesAddGroupSlots) {
+    sg::NodeId color = addNode("Color", {50, 50});
+    sg::NodeId multiply = addNode("Multiply", {300, 50});
+    wire(session, color, "Out", multiply, "A");
+    sg::EditResult grouped = session.apply(sg::op::Group{{color, multiply}, "Tint"});
+    ASSERT_TRUE(grouped.applied);
+    sg::NodeId group = grouped.created.front();
+    sg::NodeId value = addNode("Value", {50, 300});
+    auto groupNode = [&] { return sg::findNode(session.document().graph, group); };
+    ASSERT_TRUE(groupNode()->inputs.empty() && groupNode()->outputs.empty());
+    editor.enterGroup(group);
+    frame();
+    frame();
+
+    // Inside: onto the group outputs' empty slot, a new group output.
+    sg::Document before = session.document();
+    drag(slot(multiply, "Out", true), slot(group, "", false));
+    ASSERT_EQ(groupNode()->outputs.size(), 1u) << editor.toast();
+    ASSERT_TRUE(groupNode()->outputs[0].connection);
+    EXPECT_EQ(groupNode()->outputs[0].connection->source, (sg::SlotRef{multiply, "Out"}));
+    session.undo();
+    EXPECT_EQ(session.document(), before) << "one undo step";
+    frame();
+    // Onto the edge itself, away from its slots: the same.
+    ImVec2 edge = slot(group, "", false);
+    drag(slot(multiply, "Out", true), {edge.x + 50.0f, edge.y});
+    ASSERT_EQ(groupNode()->outputs.size(), 1u) << editor.toast();
+    std::string output = groupNode()->outputs[0].name;
+    frame();
+    // From the group inputs' empty slot into an input: a new group input feeding it.
+    drag(slot(group, "", true), slot(multiply, "B", false));
+    ASSERT_EQ(groupNode()->inputs.size(), 1u) << editor.toast();
+    std::string input = groupNode()->inputs[0].name;
+    EXPECT_EQ(sourceOf(session, multiply, "B"), (sg::SlotRef{group, input}));
+    EXPECT_TRUE(sg::invariantViolations(session.document()).empty());
+
+    // Outside: onto the group node's body, a new input wired from the wire's source.
+    editor.leaveTo(0);
+    frame();
+    frame();
+    before = session.document();
+    drag(slot(value, "Out", true), *editor.titleBarScreenPosition(group));
+    ASSERT_EQ(groupNode()->inputs.size(), 2u) << editor.toast();
+    const sg::Slot& added = groupNode()->inputs[1];
+    EXPECT_NE(added.name, input);
+    EXPECT_NE(added.name, output) << "slot names of a group are unique";
+    EXPECT_EQ(sourceOf(session, group, added.name), (sg::SlotRef{value, "Out"}));
+    EXPECT_EQ(added.type, sg::SlotType::Float) << "typed by its wire";
+    EXPECT_TRUE(sg::invariantViolations(session.document()).empty());
+    session.undo();
+    EXPECT_EQ(session.document(), before) << "one undo step";
+}
+
+TEST_F(GraphWidget, AWireDroppedOnItsOwnGroupOrAPassThroughAddsNothing) {
+    sg::NodeId color = addNode("Color", {50, 50});
+    sg::NodeId multiply = addNode("Multiply", {300, 50});
+    wire(session, color, "Out", multiply, "A");
+    sg::NodeId output = addNode("Output", {600, 50});
+    wire(session, multiply, "Out", output, "Color");
+    sg::EditResult grouped = session.apply(sg::op::Group{{multiply}, "Tint"});
+    ASSERT_TRUE(grouped.applied);
+    sg::NodeId group = grouped.created.front();
+    frame();
+    sg::Document before = session.document();
+    // From the group's own output onto its body.
+    drag(slot(group, "Out", true), *editor.titleBarScreenPosition(group));
+    EXPECT_EQ(session.document(), before);
+    // Inside, from a group input straight to the group outputs' empty slot.
+    editor.enterGroup(group);
+    frame();
+    frame();
+    std::string in = sg::findNode(session.document().graph, group)->inputs.at(0).name;
+    drag(slot(group, in, true), slot(group, "", false));
+    EXPECT_EQ(session.document(), before);
+}
+
 TEST_F(GraphWidget, WheelZoomsAroundTheMouse) {
     sg::NodeId color = addNode("Color", {50, 50});
     ImVec2 at = *editor.titleBarScreenPosition(color);

@@ -23,6 +23,10 @@
 //   left drag on empty space        rectangle selection; Shift / Ctrl add to the selection
 //   title bar button                cycles minimized / normal / maximized (saved in the layout)
 //   double-click a group            enters it; the path at the top left goes back up
+//   wire onto a group edge          inside: dropped on the Group outputs edge adds a group
+//                                   output; dragged from the Group inputs edge's empty slot
+//                                   to an input adds a group input; outside, dropped on a
+//                                   group node's body adds an input wired from its source
 //   right-click, Space, Tab         the add-node search (Enter adds the first match); on a
 //                                   node or slot, its menu (stage, publish, hide, ...)
 //   middle drag, right drag         pan; wheel zooms around the mouse; F frames the
@@ -32,9 +36,11 @@
 //   Ctrl+A, Escape                  select everything; drop the selection (or a dragged wire)
 //   Ctrl+Z, Ctrl+Shift+Z, Ctrl+Y    undo, redo
 // Shortcuts work while the mouse is over the panel (or it has focus) and no text field is
-// being typed in. D, G and F read io.KeysDown['D'] (GLFW's key codes for letters are their
-// ASCII capitals); A, C, V, Y, Z, Delete, Backspace, Home, Space, Tab, Enter and Escape go
-// through io.KeyMap (ImGui 1.86's input API).
+// being typed in (io.WantTextInput), also while the canvas or a drag field is active. D, G
+// and F read io.KeysDown['D'] (GLFW's key codes for letters are their ASCII capitals); A, C,
+// V, Y, Z, Delete, Backspace, Home, Space, Tab, Enter and Escape go through io.KeyMap (ImGui
+// 1.86's input API). A Custom GLSL node's code settings get a multi-line field: Tab indents
+// with spaces, a click away (or Ctrl+Enter) commits it as one edit.
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -110,10 +116,12 @@ public:
     // [SECTION] Where things were drawn in the last frame (for tests and tools); none when
     // the node is not in the current scope or not drawn. Inside a group, `node` = the group
     // itself names its slots as the scope's edges: `output` true for a group input (a source
-    // inside), false for a group output (a target inside).
+    // inside), false for a group output (a target inside); "" names each edge's empty slot.
     std::optional<ImVec2> slotScreenPosition(sg::NodeId node, const std::string& slot,
                                              bool output) const;
     std::optional<ScreenRect> nodeScreenRect(sg::NodeId node) const;
+    // The row of a setting's editor (a Custom GLSL node's code editor spans its lines).
+    std::optional<ScreenRect> settingScreenRect(sg::NodeId node, const std::string& setting) const;
     std::optional<ImVec2> titleBarScreenPosition(sg::NodeId node) const;  // a place to grab
     std::optional<ImVec2> modeButtonScreenPosition(sg::NodeId node) const;
     ImVec2 graphToScreen(sg::Vec2 position) const;
