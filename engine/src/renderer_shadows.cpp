@@ -17,6 +17,13 @@ static std::optional<size_t> shadowCasterPass(const Effect& effect) {
     return std::nullopt;
 }
 
+// Culling: the caster pass's own, else what the material's first pass draws with.
+static CullMode casterCull(const Effect& caster, size_t pass, const Effect& material) {
+    const Pass& casterPass = caster.subShaders.front().passes[pass];
+    const Pass& firstPass = material.subShaders.front().passes.front();
+    return casterPass.state.cull.value_or(firstPass.state.cull.value_or(CullMode::Back));
+}
+
 static void drawCaster(FrameContext& f, const DrawItem& item, const LightInfo& light,
                        const glm::mat4& viewProj) {
     Renderer::Impl& impl = f.impl;
@@ -35,10 +42,7 @@ static void drawCaster(FrameContext& f, const DrawItem& item, const LightInfo& l
     VariantKey key = state.passes[*pass].select({&material.keywords, &globalKeywords(), &engine});
     const GpuProgram* program = impl.program(*asset, *pass, key);
     if (!program) return;
-    // Culling: the caster pass's own, else what the material's first pass draws with.
-    const Pass& casterPass = asset->effect->subShaders.front().passes[*pass];
-    const Pass& firstPass = item.effect->subShaders.front().passes.front();
-    CullMode cull = casterPass.state.cull.value_or(firstPass.state.cull.value_or(CullMode::Back));
+    CullMode cull = casterCull(*asset->effect, *pass, *item.effect);
     if (cull == CullMode::Off) {
         glDisable(GL_CULL_FACE);
     } else {
@@ -98,12 +102,26 @@ static uint64_t shadowSignature(const FrameContext& f, const std::vector<DrawIte
         s.add(item.world);
         s.add(mesh);
         s.add(mesh->revision);
-        s.add(material);
-        s.add(material->revision);
-        s.add(item.asset);
-        s.add(item.asset->revision);
-        // A caster pass of its own may move vertices with time.
-        if (shadowCasterPass(*item.effect)) s.add(f.time);
+        if (std::optional<size_t> pass = shadowCasterPass(*item.effect)) {
+            // A caster pass of its own: the material's values, the effect, and the time
+            // (it may move vertices with them).
+            s.add(material);
+            s.add(material->revision);
+            s.add(item.asset);
+            s.add(item.asset->revision);
+            s.add(f.time);
+        } else {
+            // The engine's depth pass: only its culling and keywords come from the material,
+            // so an edit of the material's shading keeps the map.
+            const EffectAsset& depth = *f.impl.depthEffect;
+            s.add(&depth);
+            s.add(depth.revision);
+            if (depth.effect) s.add(casterCull(*depth.effect, 0, *item.effect));
+            for (const auto& [keyword, on] : material->keywords) {
+                s.bytes(keyword.data(), keyword.size());
+                s.add(on);
+            }
+        }
     }
     return s.value == 0 ? 1 : s.value;
 }

@@ -72,6 +72,18 @@ std::optional<GraphBuild> GraphCompiler::take() {
     return done;
 }
 
+std::optional<GraphCounts> GraphCompiler::takeCounts() {
+    std::lock_guard<std::mutex> lock(mMutex);
+    std::optional<GraphCounts> counted = std::move(mCounted);
+    mCounted.reset();
+    return counted;
+}
+
+bool GraphCompiler::waitFor(std::chrono::milliseconds most) {
+    std::unique_lock<std::mutex> lock(mMutex);
+    return mFinished.wait_for(lock, most, [&] { return mDone.has_value() || mStop; });
+}
+
 bool GraphCompiler::busy() const {
     std::lock_guard<std::mutex> lock(mMutex);
     return mWorking || mJob.has_value();
@@ -88,19 +100,54 @@ void GraphCompiler::run() {
             mJob.reset();
             mWorking = true;
         }
-        GraphBuild build = GraphCompiler::build(job.revision, job.graph, *job.library, job.name);
+        GraphBuild build = validate(job.revision, job.graph, *job.library, job.name);
         build.generation = job.generation;
-        std::lock_guard<std::mutex> lock(mMutex);
-        if (!mDone || mDone->generation < build.generation ||
-            (mDone->generation == build.generation && mDone->revision < build.revision)) {
-            mDone = std::move(build);
+        bool countIt = build.ok();
+        GraphBuild kept = countIt ? build : GraphBuild{};
+        {
+            std::lock_guard<std::mutex> lock(mMutex);
+            if (!mDone || mDone->generation < build.generation ||
+                (mDone->generation == build.generation && mDone->revision < build.revision)) {
+                mDone = std::move(build);
+            }
+            // A newer edit waiting goes first: its counts are the ones that will be shown.
+            countIt = countIt && !mJob && !mStop;
+            if (!countIt) mWorking = false;
         }
+        mFinished.notify_all();
+        if (!countIt) continue;
+        GraphCounts counts = count(kept);
+        std::lock_guard<std::mutex> lock(mMutex);
+        mCounted = std::move(counts);
         mWorking = false;
     }
 }
 
+void GraphCompiler::apply(GraphBuild& build, const GraphCounts& counts) {
+    build.cost = counts.cost;
+    build.variants = counts.variants;
+    build.maxFragmentInstructions = counts.maxFragmentInstructions;
+    build.maxInterpolatorSlots = counts.maxInterpolatorSlots;
+    build.counted = true;
+}
+
 GraphBuild GraphCompiler::build(std::uint64_t revision, const sg::Graph& graph,
                                 const sg::NodeLibrary& library, const std::string& name) {
+    GraphBuild build = validate(revision, graph, library, name);
+    if (build.ok()) apply(build, count(build));
+    return build;
+}
+
+static std::optional<Effect> parseBuilt(const sg::CompiledEffect& compiled, const std::string& name,
+                                        std::vector<Diagnostic>& problems) {
+    std::optional<Effect> effect =
+        parseEffect(compiled.text, name + ".mat#graph", defaultIncludeResolver(), problems);
+    if (effect && effect->subShaders.empty()) effect.reset();
+    return effect;
+}
+
+GraphBuild GraphCompiler::validate(std::uint64_t revision, const sg::Graph& graph,
+                                   const sg::NodeLibrary& library, const std::string& name) {
     auto start = std::chrono::steady_clock::now();
     GraphBuild build;
     build.revision = revision;
@@ -111,13 +158,11 @@ GraphBuild GraphCompiler::build(std::uint64_t revision, const sg::Graph& graph,
     build.problems = build.effect.diagnostics;
     if (build.effect.ok()) {
         std::vector<Diagnostic> problems;
-        std::string key = name + ".mat#graph";
-        std::optional<Effect> effect = parseEffect(build.effect.text, key, defaultIncludeResolver(), problems);
+        std::optional<Effect> effect = parseBuilt(build.effect, name, problems);
         auto glslang = std::chrono::steady_clock::now();
-        if (effect && !effect->subShaders.empty()) {
-            VariantCompiler compiler(true);
+        if (effect) {
+            VariantCompiler compiler(false);
             compiler.compileAll(*effect);
-            std::ostringstream list;
             const auto& passes = effect->subShaders.front().passes;
             for (size_t p = 0; p < passes.size(); ++p) {
                 PassVariants variants(passes[p]);
@@ -125,14 +170,8 @@ GraphBuild GraphCompiler::build(std::uint64_t revision, const sg::Graph& graph,
                     CompiledVariant v = compiler.compile(*effect, p, variants, k);
                     for (const auto* stage : {v.vertex.get(), v.fragment.get()})
                         problems.insert(problems.end(), stage->problems.begin(), stage->problems.end());
-                    build.maxFragmentInstructions = std::max(build.maxFragmentInstructions, v.fragment->instructions);
-                    build.maxInterpolatorSlots = std::max(build.maxInterpolatorSlots, v.vertex->interpolatorSlots);
-                    list << lightModeName(passes[p].lightMode) << "  " << joined(variants.keywords(k)) << ": "
-                         << v.vertex->instructions << " vertex / " << v.fragment->instructions
-                         << " fragment instructions, " << v.vertex->interpolatorSlots << " slots\n";
                 }
             }
-            build.variants = list.str();
         }
         build.glslangMs = millisecondsSince(glslang);
         std::set<std::string> seen;
@@ -141,10 +180,36 @@ GraphBuild GraphCompiler::build(std::uint64_t revision, const sg::Graph& graph,
             if (d.severity == Severity::Error || d.severity == Severity::Warning)
                 build.problems.push_back(nodeDiagnostic(d, build.effect, graph));
         }
-        build.cost = costOf(build.maxFragmentInstructions, build.maxInterpolatorSlots);
     }
     build.compileMs = millisecondsSince(start);
     return build;
+}
+
+GraphCounts GraphCompiler::count(const GraphBuild& build) {
+    GraphCounts counts;
+    counts.generation = build.generation;
+    counts.revision = build.revision;
+    std::vector<Diagnostic> problems;
+    std::optional<Effect> effect = parseBuilt(build.effect, "counted", problems);
+    if (!effect) return counts;
+    VariantCompiler compiler(true);
+    compiler.compileAll(*effect);
+    std::ostringstream list;
+    const auto& passes = effect->subShaders.front().passes;
+    for (size_t p = 0; p < passes.size(); ++p) {
+        PassVariants variants(passes[p]);
+        for (VariantKey k = 0; k < variants.count(); ++k) {
+            CompiledVariant v = compiler.compile(*effect, p, variants, k);
+            counts.maxFragmentInstructions = std::max(counts.maxFragmentInstructions, v.fragment->instructions);
+            counts.maxInterpolatorSlots = std::max(counts.maxInterpolatorSlots, v.vertex->interpolatorSlots);
+            list << lightModeName(passes[p].lightMode) << "  " << joined(variants.keywords(k)) << ": "
+                 << v.vertex->instructions << " vertex / " << v.fragment->instructions
+                 << " fragment instructions, " << v.vertex->interpolatorSlots << " slots\n";
+        }
+    }
+    counts.variants = list.str();
+    counts.cost = costOf(counts.maxFragmentInstructions, counts.maxInterpolatorSlots);
+    return counts;
 }
 
 // [SECTION] The plugin
@@ -305,6 +370,22 @@ void GraphEditorPlugin::applyBuild(EditorContext& e, GraphBuild build) {
     mLastBuild = std::move(build);
 }
 
+bool GraphEditorPlugin::checkEdits(EditorContext& e) {
+    if (mSession->revision() == mSeenRevision) return false;
+    mSeenRevision = mSession->revision();
+    afterEdit(e);
+    return true;
+}
+
+void GraphEditorPlugin::applyCounts(const GraphCounts& counts) {
+    if (!mLastBuild || counts.generation != mLastBuild->generation ||
+        counts.revision != mLastBuild->revision)
+        return;  // of a build already replaced
+    GraphCompiler::apply(*mLastBuild, counts);
+    mView.cost = counts.cost;
+    mView.variants = counts.variants;
+}
+
 void GraphEditorPlugin::afterEdit(EditorContext& e) {
     GraphSession::Change change = mSession->lastChange();
     // Every change is saved at once; while a value is dragged, at most every 100 ms (and the
@@ -390,14 +471,18 @@ void GraphEditorPlugin::updatePreviews(EditorContext& e) {
 void GraphEditorPlugin::onFrame(EditorContext& e, float) {
     if (!mSession) return;
     updatePreviews(e);
-    if (mSession->revision() != mSeenRevision) {
-        mSeenRevision = mSession->revision();
-        afterEdit(e);
-    } else if (mSession->modified() &&
-               std::chrono::steady_clock::now() - mLastSave >= std::chrono::milliseconds(100)) {
+    if (!checkEdits(e) && mSession->modified() &&
+        std::chrono::steady_clock::now() - mLastSave >= std::chrono::milliseconds(100)) {
         save(e);
     }
+    // This frame is out of date if an edit is compiling: give the worker the machine for a
+    // moment (up to one short frame, once per edit) rather than draw the old shader again.
+    if (mRequestedRevision != mDrawnRevision && mWaitedRevision != mRequestedRevision) {
+        mWaitedRevision = mRequestedRevision;
+        mCompiler.waitFor(std::chrono::milliseconds(kBuildWaitMs));
+    }
     if (std::optional<GraphBuild> build = mCompiler.take()) applyBuild(e, std::move(*build));
+    if (std::optional<GraphCounts> counts = mCompiler.takeCounts()) applyCounts(*counts);
 }
 
 void GraphEditorPlugin::drawPanel(EditorContext& e) {
@@ -415,10 +500,14 @@ void GraphEditorPlugin::drawPanel(EditorContext& e) {
     ImGui::TextDisabled("%s", compiling ? "compiling..." : (mLastBuild ? "up to date" : ""));
     if (mLastBuild) {
         ImGui::SameLine();
-        ImGui::TextDisabled("(%.0f ms, %d fragment instructions)", mLastBuild->compileMs,
-                            mLastBuild->maxFragmentInstructions);
+        if (mLastBuild->counted)
+            ImGui::TextDisabled("(%.0f ms, %d fragment instructions)", mLastBuild->compileMs,
+                                mLastBuild->maxFragmentInstructions);
+        else
+            ImGui::TextDisabled("(%.0f ms, counting instructions...)", mLastBuild->compileMs);
     }
     mEditor.draw(*mSession, mView);
+    checkEdits(e);  // an edit made in the panel starts compiling now, not next frame
 }
 
 void GraphEditorPlugin::drawInspector(EditorContext& e, NodeId node) {

@@ -296,6 +296,44 @@ double iou(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
     return either ? double(both) / double(either) : 1.0;
 }
 
+// A caster drawn with the engine's depth pass shows the same in the map whatever its
+// material shades: a material edit (a graph edit in the editor) keeps the maps, unless the
+// material has a ShadowCaster pass of its own.
+TEST(ShadowCache, AMaterialEditKeepsTheMapsUnlessItHasACasterPass) {
+    ShadowScene s("shadow-sphere-spot");
+    NodeId ball = kNoNode;
+    for (NodeId id = 0; id < s.scene->nodes.size(); ++id)
+        if (!s.scene->node(id).renderers.empty() && s.scene->node(id).name != "Floor") ball = id;
+    ASSERT_NE(ball, kNoNode);
+    Renderer renderer(s.assets);
+    RenderTarget target(kSize, kSize);
+    renderer.render(*s.scene, s.view, target);
+    auto red = std::make_shared<Material>();
+    red->effect = s.assets.builtinEffect("Default");
+    red->setVector("_Color", glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
+    for (MeshRenderer& r : s.scene->node(ball).renderers) r.material = red;
+    FrameStats edited = renderer.render(*s.scene, s.view, target);
+    EXPECT_EQ(edited.shadowMapsReused, 1);
+    EXPECT_EQ(edited.shadowCasterDraws, 0);
+    Renderer fresh(s.assets);
+    fresh.cacheShadowMaps = false;
+    RenderTarget freshTarget(kSize, kSize);
+    fresh.render(*s.scene, s.view, freshTarget);
+    EXPECT_EQ(target.readPixels().rgba, freshTarget.readPixels().rgba);
+
+    auto dir = scratchDir("caster_edit");
+    std::string text = kDisplacedEffect;
+    for (size_t at; (at = text.find("OFFSET")) != std::string::npos;) text.replace(at, 6, "0.0, 0.0, 0.0");
+    writeFile(dir / "caster.shader", text);
+    auto own = std::make_shared<Material>();
+    own->effect = s.assets.effect((dir / "caster.shader").string());
+    ASSERT_TRUE(own->effect->effect);
+    for (MeshRenderer& r : s.scene->node(ball).renderers) r.material = own;
+    FrameStats casting = renderer.render(*s.scene, s.view, target);
+    EXPECT_EQ(casting.shadowMapsReused, 0);
+    EXPECT_GT(casting.shadowCasterDraws, 0);
+}
+
 TEST(ShadowCasters, AShadowCasterPassDisplacesTheShadowLikeTheObject) {
     GpuContext& context = gpu();
     (void)context;

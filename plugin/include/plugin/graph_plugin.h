@@ -43,8 +43,18 @@ struct GraphBuild {
     GraphView::Cost cost = GraphView::Cost::Unknown;
     std::string variants;        // "pass keywords: vertex / fragment instructions, slots" lines
     int maxFragmentInstructions = 0, maxInterpolatorSlots = 0;
-    double compileMs = 0.0, glslangMs = 0.0;  // all of it; the glslang part
+    double compileMs = 0.0, glslangMs = 0.0;  // until validated; its glslang part
+    bool counted = false;        // cost, variants and the counts are filled in
     bool ok() const { return !sg::hasErrors(problems); }
+};
+
+// The instruction counts of a validated build, which come after it (spirv-opt -O of every
+// variant takes longer than validating them, and the scene need not wait for it).
+struct GraphCounts {
+    std::uint64_t generation = 0, revision = 0;
+    GraphView::Cost cost = GraphView::Cost::Unknown;
+    std::string variants;
+    int maxFragmentInstructions = 0, maxInterpolatorSlots = 0;
 };
 
 // Compiles graphs on a worker thread; the newest request wins (older ones not yet started
@@ -55,13 +65,23 @@ public:
     ~GraphCompiler();
     void request(std::uint64_t generation, std::uint64_t revision, const sg::Graph& graph,
                  const sg::NodeLibrary& library, std::string name);
-    // The newest finished build not taken yet.
+    // The newest validated build not taken yet, and then its counts.
     std::optional<GraphBuild> take();
+    std::optional<GraphCounts> takeCounts();
+    // Blocks until a validated build is there to take, or `most` has passed: true if there.
+    bool waitFor(std::chrono::milliseconds most);
     bool busy() const;
 
-    // The same work on the calling thread (tests, `loom compile`-like tools).
+    // The same work on the calling thread (tests, `loom compile`-like tools): validated and
+    // counted.
     static GraphBuild build(std::uint64_t revision, const sg::Graph& graph,
                             const sg::NodeLibrary& library, const std::string& name);
+    // The two halves: the graph compiled and every variant validated with glslang; then
+    // every variant optimized and counted (nothing for a build with errors).
+    static GraphBuild validate(std::uint64_t revision, const sg::Graph& graph,
+                               const sg::NodeLibrary& library, const std::string& name);
+    static GraphCounts count(const GraphBuild& build);
+    static void apply(GraphBuild& build, const GraphCounts& counts);
 
 private:
     struct Job {
@@ -73,9 +93,10 @@ private:
     };
     void run();
     mutable std::mutex mMutex;
-    std::condition_variable mWake;
+    std::condition_variable mWake, mFinished;
     std::optional<Job> mJob;
     std::optional<GraphBuild> mDone;
+    std::optional<GraphCounts> mCounted;
     bool mWorking = false, mStop = false;
     std::thread mThread;
 };
@@ -119,6 +140,8 @@ private:
     void updatePreviews(EditorContext& e);
     void afterEdit(EditorContext& e);
     void applyBuild(EditorContext& e, GraphBuild build);
+    void applyCounts(const GraphCounts& counts);
+    bool checkEdits(EditorContext& e);  // afterEdit() once per new revision
     void applyTextures(EditorContext& e, Material& material, const sg::CompiledEffect& effect);
     void applyPublishedValues(EditorContext& e);
     void save(EditorContext& e);
@@ -130,6 +153,8 @@ private:
     GraphView mView;
     std::optional<GraphBuild> mLastBuild;
     std::uint64_t mSeenRevision = 0, mRequestedRevision = 0, mDrawnRevision = 0;
+    std::uint64_t mWaitedRevision = 0;  // the request a frame last waited for
+    static constexpr int kBuildWaitMs = 40;
     std::uint64_t mGeneration = 0;  // grows with every graph opened: older builds are dropped
     std::chrono::steady_clock::time_point mLastSave{}, mDrawnSince{};
     std::map<sg::NodeId, Preview> mPreviews;
