@@ -1,5 +1,7 @@
 #include "engine/assets.h"
 
+#include "engine/variants.h"
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
@@ -54,21 +56,28 @@ std::shared_ptr<EffectAsset> AssetCache::effect(const std::string& path) {
 
 std::shared_ptr<EffectAsset> AssetCache::generatedEffect(const std::string& key,
                                                         const std::string& text,
-                                                        std::function<void(Diagnostic&)> explain) {
+                                                        std::function<void(Diagnostic&)> explain,
+                                                        std::shared_ptr<VariantCompiler> compiled,
+                                                        std::shared_ptr<const Effect> parsed) {
     auto& asset = mEffects[key];
     if (!asset) {
         asset = std::make_shared<EffectAsset>();
         asset->path = key;
     }
     std::vector<Diagnostic> problems;
-    std::optional<Effect> parsed = parseEffect(text, key, defaultIncludeResolver(), problems);
-    bool ok = parsed && !hasErrors(problems);
+    std::optional<Effect> parsedHere = parseEffect(text, key, defaultIncludeResolver(), problems);
+    bool ok = parsedHere && !hasErrors(problems);
     if (explain)
         for (Diagnostic& d : problems) explain(d);
     asset->problems = std::move(problems);
     if (ok) {
-        asset->effect = std::move(parsed);
+        asset->effect = std::move(parsedHere);
         asset->explain = std::move(explain);
+        asset->compiled.reset();
+        if (compiled && parsed) {
+            asset->compiled = std::make_shared<VariantCompiler>(false);
+            asset->compiled->adopt(*compiled, *parsed, *asset->effect);
+        }
         ++asset->revision;
     }
     return asset;

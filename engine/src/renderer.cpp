@@ -68,7 +68,8 @@ EffectState& Renderer::Impl::stateFor(EffectAsset& asset) {
         state.programs.clear();
         state.passes.clear();
         state.revision = asset.revision;
-        state.compiler = std::make_unique<VariantCompiler>(false);
+        // Stages compiled elsewhere for this revision (a graph editor's worker), or none yet.
+        state.compiler = asset.compiled ? asset.compiled : std::make_shared<VariantCompiler>(false);
         for (const Pass& pass : asset.effect->subShaders.front().passes)
             state.passes.emplace_back(pass);
     }

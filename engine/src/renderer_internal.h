@@ -14,7 +14,7 @@ namespace loom {
 
 struct EffectState {
     uint64_t revision = ~0ull;
-    std::unique_ptr<VariantCompiler> compiler;
+    std::shared_ptr<VariantCompiler> compiler;
     std::vector<PassVariants> passes;
     std::map<std::pair<size_t, VariantKey>, std::unique_ptr<GpuProgram>> programs;
     // Working programs of earlier revisions: drawn while the newest edit does not compile.

@@ -229,6 +229,22 @@ CompiledVariant VariantCompiler::compile(const Effect& effect, size_t passIndex,
     return out;
 }
 
+void VariantCompiler::adopt(VariantCompiler& from, const Effect& source, const Effect& target) {
+    if (from.mOptimize != mOptimize || source.subShaders.empty() || target.subShaders.empty())
+        return;
+    const auto& sourcePasses = source.subShaders.front().passes;
+    const auto& targetPasses = target.subShaders.front().passes;
+    std::scoped_lock lock(mMutex, from.mMutex);
+    for (const auto& [id, stage] : from.mStages) {
+        if (id.effect != &source || id.pass >= targetPasses.size() ||
+            sourcePasses[id.pass].program.glsl != targetPasses[id.pass].program.glsl)
+            continue;
+        StageId mine = id;
+        mine.effect = &target;
+        mStages.emplace(mine, stage);
+    }
+}
+
 void VariantCompiler::clear() {
     std::lock_guard lock(mMutex);
     mStages.clear();

@@ -79,11 +79,6 @@ std::optional<GraphCounts> GraphCompiler::takeCounts() {
     return counted;
 }
 
-bool GraphCompiler::waitFor(std::chrono::milliseconds most) {
-    std::unique_lock<std::mutex> lock(mMutex);
-    return mFinished.wait_for(lock, most, [&] { return mDone.has_value() || mStop; });
-}
-
 bool GraphCompiler::busy() const {
     std::lock_guard<std::mutex> lock(mMutex);
     return mWorking || mJob.has_value();
@@ -114,7 +109,6 @@ void GraphCompiler::run() {
             countIt = countIt && !mJob && !mStop;
             if (!countIt) mWorking = false;
         }
-        mFinished.notify_all();
         if (!countIt) continue;
         GraphCounts counts = count(kept);
         std::lock_guard<std::mutex> lock(mMutex);
@@ -161,17 +155,20 @@ GraphBuild GraphCompiler::validate(std::uint64_t revision, const sg::Graph& grap
         std::optional<Effect> effect = parseBuilt(build.effect, name, problems);
         auto glslang = std::chrono::steady_clock::now();
         if (effect) {
-            VariantCompiler compiler(false);
-            compiler.compileAll(*effect);
-            const auto& passes = effect->subShaders.front().passes;
+            auto parsed = std::make_shared<const Effect>(std::move(*effect));
+            auto compiler = std::make_shared<VariantCompiler>(false);
+            compiler->compileAll(*parsed);
+            const auto& passes = parsed->subShaders.front().passes;
             for (size_t p = 0; p < passes.size(); ++p) {
                 PassVariants variants(passes[p]);
                 for (VariantKey k = 0; k < variants.count(); ++k) {
-                    CompiledVariant v = compiler.compile(*effect, p, variants, k);
+                    CompiledVariant v = compiler->compile(*parsed, p, variants, k);
                     for (const auto* stage : {v.vertex.get(), v.fragment.get()})
                         problems.insert(problems.end(), stage->problems.begin(), stage->problems.end());
                 }
             }
+            build.compiled = std::move(compiler);
+            build.parsed = std::move(parsed);
         }
         build.glslangMs = millisecondsSince(glslang);
         std::set<std::string> seen;
@@ -359,10 +356,13 @@ void GraphEditorPlugin::applyBuild(EditorContext& e, GraphBuild build) {
         // reaches the assets, so the last good one keeps drawing.
         std::shared_ptr<sg::CompiledEffect> effect = std::make_shared<sg::CompiledEffect>(build.effect);
         std::shared_ptr<sg::Graph> graph = std::make_shared<sg::Graph>(build.graph);
-        e.assets.generatedEffect(mMaterial->effect->path, build.effect.text, [effect, graph](Diagnostic& d) {
-            sg::Diagnostic node = nodeDiagnostic(d, *effect, *graph);
-            if (node.node != sg::kNoNode) d.message = node.message;
-        });
+        e.assets.generatedEffect(
+            mMaterial->effect->path, build.effect.text,
+            [effect, graph](Diagnostic& d) {
+                sg::Diagnostic node = nodeDiagnostic(d, *effect, *graph);
+                if (node.node != sg::kNoNode) d.message = node.message;
+            },
+            build.compiled, build.parsed);
         applyTextures(e, *mMaterial, build.effect);
         mDrawnRevision = build.revision;
         mDrawnSince = std::chrono::steady_clock::now();
@@ -474,12 +474,6 @@ void GraphEditorPlugin::onFrame(EditorContext& e, float) {
     if (!checkEdits(e) && mSession->modified() &&
         std::chrono::steady_clock::now() - mLastSave >= std::chrono::milliseconds(100)) {
         save(e);
-    }
-    // This frame is out of date if an edit is compiling: give the worker the machine for a
-    // moment (up to one short frame, once per edit) rather than draw the old shader again.
-    if (mRequestedRevision != mDrawnRevision && mWaitedRevision != mRequestedRevision) {
-        mWaitedRevision = mRequestedRevision;
-        mCompiler.waitFor(std::chrono::milliseconds(kBuildWaitMs));
     }
     if (std::optional<GraphBuild> build = mCompiler.take()) applyBuild(e, std::move(*build));
     if (std::optional<GraphCounts> counts = mCompiler.takeCounts()) applyCounts(*counts);

@@ -50,6 +50,31 @@ TEST(Variants, DeduplicatedStagesAreTheSameProgramAsCompilingEachVariant) {
     }
 }
 
+// What a graph editor's worker compiled for its parse of an effect is used for the asset's
+// own parse of the same text (the same stage programs, nothing compiled again), and only
+// where the GLSL is the same.
+TEST(Variants, AdoptedStagesAreUsedForAnotherParseOfTheSameText) {
+    Effect worker = load(content("shaders/glossy.shader"));
+    Effect asset = load(content("shaders/glossy.shader"));
+    VariantCompiler validated(false);
+    validated.compileAll(worker);
+    VariantCompiler renderer(false);
+    renderer.adopt(validated, worker, asset);
+    for (VariantKey k : {VariantKey(0), VariantKey(3)}) {
+        EXPECT_EQ(renderer.compile(asset, 1, k).fragment, validated.compile(worker, 1, k).fragment);
+        EXPECT_EQ(renderer.compile(asset, 1, k).vertex, validated.compile(worker, 1, k).vertex);
+    }
+    Effect edited = asset;
+    edited.subShaders[0].passes[1].program.glsl += "\n// edited";
+    VariantCompiler other(false);
+    other.adopt(validated, worker, edited);
+    EXPECT_NE(other.compile(edited, 1, 0).fragment, validated.compile(worker, 1, 0).fragment);
+    EXPECT_EQ(other.compile(edited, 0, 0).fragment, validated.compile(worker, 0, 0).fragment);
+    VariantCompiler optimizing(true);  // counts differ from validation alone: nothing taken
+    optimizing.adopt(validated, worker, asset);
+    EXPECT_NE(optimizing.compile(asset, 0, 0).fragment, validated.compile(worker, 0, 0).fragment);
+}
+
 TEST(Variants, GlossyCompilesEveryVariantWithInstructionCountsAndReflection) {
     Effect effect = load(content("shaders/glossy.shader"));
     VariantCompiler compiler(true);

@@ -62,8 +62,13 @@ public:
     // An effect made in memory (by an EffectImporter), under a key such as
     // "materials/silver.mat#graph". Calling it again with new text updates the same asset:
     // its revision grows when the text parses, and the last good effect stays otherwise.
+    // `compiled` holds stages another thread compiled for its own parse of the same text,
+    // `parsed` (with a VariantCompiler that does not optimize): the renderer uses them rather
+    // than compile the same GLSL again.
     std::shared_ptr<EffectAsset> generatedEffect(const std::string& key, const std::string& text,
-                                                 std::function<void(Diagnostic&)> explain = {});
+                                                 std::function<void(Diagnostic&)> explain = {},
+                                                 std::shared_ptr<VariantCompiler> compiled = nullptr,
+                                                 std::shared_ptr<const Effect> parsed = nullptr);
 
     // Reloads changed files when at least `interval` has passed since the last check.
     // Returns the paths reloaded (successfully or not).

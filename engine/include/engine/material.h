@@ -23,6 +23,8 @@ namespace loom {
 // An effect as the asset cache holds it: `effect` is the last version that parsed without
 // errors (so drawing goes on while a broken edit is on disk); `problems` are the newest
 // load's. `revision` grows on each successful reload.
+class VariantCompiler;
+
 struct EffectAsset {
     std::string path;
     std::optional<Effect> effect;
@@ -31,6 +33,9 @@ struct EffectAsset {
     // Generated effects (graph materials): rewrites a problem found in the generated text so it
     // says which part of the source it comes from (the graph node). Empty for effect files.
     std::function<void(Diagnostic&)> explain;
+    // Stages already compiled for this revision of `effect` (by a graph editor's worker), for
+    // the renderer to start from; null when there are none.
+    std::shared_ptr<VariantCompiler> compiled;
 };
 
 using MaterialValue = std::variant<float, glm::vec4, std::shared_ptr<Texture>>;

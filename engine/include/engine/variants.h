@@ -104,6 +104,11 @@ public:
     // off every variant compiles both stages itself (for comparison).
     CompileStats compileAll(const Effect& effect, unsigned threads = 0, bool deduplicate = true);
 
+    // Takes the stages `from` compiled for `source` as this compiler's for `target`, an effect
+    // parsed from the same text (another thread's parse of it): a pass whose GLSL differs is
+    // left out. The compilers must optimize alike.
+    void adopt(VariantCompiler& from, const Effect& source, const Effect& target);
+
     void clear();
 
 private:

@@ -45,6 +45,9 @@ struct GraphBuild {
     int maxFragmentInstructions = 0, maxInterpolatorSlots = 0;
     double compileMs = 0.0, glslangMs = 0.0;  // until validated; its glslang part
     bool counted = false;        // cost, variants and the counts are filled in
+    // The validated stages and the parse they were compiled for, handed to the renderer.
+    std::shared_ptr<VariantCompiler> compiled;
+    std::shared_ptr<const Effect> parsed;
     bool ok() const { return !sg::hasErrors(problems); }
 };
 
@@ -68,8 +71,6 @@ public:
     // The newest validated build not taken yet, and then its counts.
     std::optional<GraphBuild> take();
     std::optional<GraphCounts> takeCounts();
-    // Blocks until a validated build is there to take, or `most` has passed: true if there.
-    bool waitFor(std::chrono::milliseconds most);
     bool busy() const;
 
     // The same work on the calling thread (tests, `loom compile`-like tools): validated and
@@ -93,7 +94,7 @@ private:
     };
     void run();
     mutable std::mutex mMutex;
-    std::condition_variable mWake, mFinished;
+    std::condition_variable mWake;
     std::optional<Job> mJob;
     std::optional<GraphBuild> mDone;
     std::optional<GraphCounts> mCounted;
@@ -153,8 +154,6 @@ private:
     GraphView mView;
     std::optional<GraphBuild> mLastBuild;
     std::uint64_t mSeenRevision = 0, mRequestedRevision = 0, mDrawnRevision = 0;
-    std::uint64_t mWaitedRevision = 0;  // the request a frame last waited for
-    static constexpr int kBuildWaitMs = 40;
     std::uint64_t mGeneration = 0;  // grows with every graph opened: older builds are dropped
     std::chrono::steady_clock::time_point mLastSave{}, mDrawnSince{};
     std::map<sg::NodeId, Preview> mPreviews;
