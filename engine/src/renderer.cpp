@@ -558,9 +558,9 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
     std::vector<DrawItem> items;
     std::vector<LightInfo> lights;
     collect(scene, view, items, lights);
-    FrameContext f{impl,         scene,       view,    target,         time, scissorLights,
-                   stencilLights && hasStencil(target), recordDraws, shadows, cacheShadowMaps,
-                   countLightSamples};
+    bool stencil = stencilLights && hasStencil(target);
+    FrameContext f{impl, scene, view, target, time, scissorLights, stencil, recordDraws,
+                   shadows, cacheShadowMaps, countLightSamples};
     renderShadowMaps(f, items, lights);
     auto opaqueEnd = std::partition(items.begin(), items.end(), [](const DrawItem& d) {
         return d.queue < kFirstTransparentQueue;
@@ -611,7 +611,8 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
         glGetQueryObjectui64v(query, GL_QUERY_RESULT, &samples);
         impl.stats.lightSamples += int64_t(samples);
     }
-    if (!impl.sampleQueries.empty()) glDeleteQueries(GLsizei(impl.sampleQueries.size()), impl.sampleQueries.data());
+    if (!impl.sampleQueries.empty())
+        glDeleteQueries(GLsizei(impl.sampleQueries.size()), impl.sampleQueries.data());
     impl.sampleQueries.clear();
     return impl.stats;
 }
