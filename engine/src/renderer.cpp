@@ -83,8 +83,14 @@ const GpuProgram* Renderer::Impl::program(EffectAsset& asset, size_t pass, Varia
         // First use: compile this one variant (at most one compile per draw) and link it.
         CompiledVariant variant =
             state.compiler->compile(*asset.effect, pass, state.passes[pass], key);
-        if (variant.vertex) report(variant.vertex->problems);
-        if (variant.fragment) report(variant.fragment->problems);
+        // A generated effect's problems say which part of its source they come from.
+        for (const auto* stage : {variant.vertex.get(), variant.fragment.get()}) {
+            if (!stage) continue;
+            std::vector<Diagnostic> found = stage->problems;
+            if (asset.explain)
+                for (Diagnostic& d : found) asset.explain(d);
+            report(found);
+        }
         std::vector<Diagnostic> linkProblems;
         slot = GpuCache::link(variant, linkProblems);
         for (Diagnostic& d : linkProblems) d.where.file = asset.path;

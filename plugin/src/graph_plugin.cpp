@@ -497,8 +497,10 @@ void GraphEditorPlugin::drawPanel(EditorContext& e) {
         if (mLastBuild->counted)
             ImGui::TextDisabled("(%.0f ms, %d fragment instructions)", mLastBuild->compileMs,
                                 mLastBuild->maxFragmentInstructions);
-        else
+        else if (mLastBuild->ok())
             ImGui::TextDisabled("(%.0f ms, counting instructions...)", mLastBuild->compileMs);
+        else
+            ImGui::TextDisabled("(%.0f ms, errors: see the nodes)", mLastBuild->compileMs);
     }
     mEditor.draw(*mSession, mView);
     checkEdits(e);  // an edit made in the panel starts compiling now, not next frame

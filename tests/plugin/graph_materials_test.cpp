@@ -360,10 +360,17 @@ TEST(GraphRender, AGlslErrorLandsOnItsNodeAndTheLastGoodShaderKeepsDrawing) {
     }
     EXPECT_TRUE(named) << describe(glsl);
 
-    scene.assets.generatedEffect("typo.mat#graph", broken.text);
+    // As the plugin hands it over: the problems the renderer reports say which node.
+    scene.assets.generatedEffect("typo.mat#graph", broken.text, [&](Diagnostic& d) {
+        sg::Diagnostic onNode = plugin::nodeDiagnostic(d, broken, e.doc.graph);
+        if (onNode.node != sg::kNoNode) d.message = onNode.message;
+    });
     renderer.render(scene.scene, view, target);
     Image after = target.readPixels();
-    EXPECT_FALSE(renderer.problems().empty());
+    ASSERT_FALSE(renderer.problems().empty());
+    for (const Diagnostic& d : renderer.problems())
+        EXPECT_EQ(d.message.rfind("node " + std::to_string(custom) + " 'Custom GLSL': ", 0), 0u)
+            << d.format();
     EXPECT_EQ(differing(before, after, 0), 0) << "the last good shader should still draw";
 }
 
