@@ -110,9 +110,12 @@ void GraphCompiler::run() {
             if (!countIt) mWorking = false;
         }
         if (!countIt) continue;
-        GraphCounts counts = count(kept);
+        std::optional<GraphCounts> counts = count(kept, [this] {
+            std::lock_guard<std::mutex> lock(mMutex);
+            return mJob.has_value() || mStop;
+        });
         std::lock_guard<std::mutex> lock(mMutex);
-        mCounted = std::move(counts);
+        if (counts) mCounted = std::move(*counts);
         mWorking = false;
     }
 }
@@ -128,7 +131,7 @@ void GraphCompiler::apply(GraphBuild& build, const GraphCounts& counts) {
 GraphBuild GraphCompiler::build(std::uint64_t revision, const sg::Graph& graph,
                                 const sg::NodeLibrary& library, const std::string& name) {
     GraphBuild build = validate(revision, graph, library, name);
-    if (build.ok()) apply(build, count(build));
+    if (build.ok()) apply(build, *count(build));
     return build;
 }
 
@@ -182,20 +185,23 @@ GraphBuild GraphCompiler::validate(std::uint64_t revision, const sg::Graph& grap
     return build;
 }
 
-GraphCounts GraphCompiler::count(const GraphBuild& build) {
+std::optional<GraphCounts> GraphCompiler::count(const GraphBuild& build,
+                                                const std::function<bool()>& stop) {
     GraphCounts counts;
     counts.generation = build.generation;
     counts.revision = build.revision;
     std::vector<Diagnostic> problems;
     std::optional<Effect> effect = parseBuilt(build.effect, "counted", problems);
     if (!effect) return counts;
+    // One variant after another (not compileAll's threads), so that a newer edit waiting
+    // stops it between two: its own counts are the ones that will be shown.
     VariantCompiler compiler(true);
-    compiler.compileAll(*effect);
     std::ostringstream list;
     const auto& passes = effect->subShaders.front().passes;
     for (size_t p = 0; p < passes.size(); ++p) {
         PassVariants variants(passes[p]);
         for (VariantKey k = 0; k < variants.count(); ++k) {
+            if (stop && stop()) return std::nullopt;
             CompiledVariant v = compiler.compile(*effect, p, variants, k);
             counts.maxFragmentInstructions = std::max(counts.maxFragmentInstructions, v.fragment->instructions);
             counts.maxInterpolatorSlots = std::max(counts.maxInterpolatorSlots, v.vertex->interpolatorSlots);

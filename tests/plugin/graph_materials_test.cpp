@@ -10,6 +10,11 @@
 #include <engine/assets.h>
 #include <engine/variants.h>
 #include <plugin/graph_materials.h>
+#include <plugin/graph_plugin.h>
+#include <shadergraph/material_file.h>
+
+#include <chrono>
+#include <thread>
 
 #include "../engine/render_support.h"
 #include "../shadergraph/sg_test_util.h"
@@ -403,6 +408,47 @@ TEST(GraphRender, AGraphMaterialFileRendersWithItsTextures) {
     glm::u8vec4 center = pixel(image, 128, 128);
     EXPECT_EQ(center.r, 255);
     EXPECT_EQ(center.g, 0);
+}
+
+
+// [SECTION] The background compiler
+sg::Graph silverGraph() {
+    fs::path file = sourcePath("content/materials/silver.mat");
+    sg::Diagnostics problems;
+    sg::MaterialAsset asset =
+        sg::loadMaterial(file, plugin::libraryFor(file.parent_path()), {.file = file}, problems);
+    EXPECT_FALSE(sg::hasErrors(problems));
+    return asset.document.graph;
+}
+
+TEST(GraphCompiler, ValidatesFirstThenCountsAndACountGivesWayToANewerEdit) {
+    sg::Graph graph = silverGraph();
+    const sg::NodeLibrary& library = plugin::libraryFor(sourcePath("content/materials"));
+    plugin::GraphBuild build = plugin::GraphCompiler::validate(1, graph, library, "silver");
+    ASSERT_TRUE(build.ok());
+    EXPECT_FALSE(build.counted);
+    EXPECT_TRUE(build.variants.empty());
+    ASSERT_TRUE(build.compiled && build.parsed);  // the stages the renderer takes over
+    std::optional<plugin::GraphCounts> counts = plugin::GraphCompiler::count(build);
+    ASSERT_TRUE(counts);
+    EXPECT_GT(counts->maxFragmentInstructions, 100);
+    EXPECT_EQ(std::count(counts->variants.begin(), counts->variants.end(), '\n'), 7);  // Base + 6
+    EXPECT_FALSE(plugin::GraphCompiler::count(build, [] { return true; }));
+
+    plugin::GraphCompiler worker;  // on its thread: the build, then its counts
+    worker.request(1, 5, graph, library, "silver");
+    std::optional<plugin::GraphBuild> taken;
+    std::optional<plugin::GraphCounts> counted;
+    auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while ((!taken || !counted) && std::chrono::steady_clock::now() < until) {
+        if (!taken) taken = worker.take();
+        if (taken && !counted) counted = worker.takeCounts();
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ASSERT_TRUE(taken && counted);
+    EXPECT_EQ(taken->revision, 5u);
+    EXPECT_EQ(counted->revision, 5u);
+    EXPECT_EQ(counted->maxFragmentInstructions, counts->maxFragmentInstructions);
 }
 
 }  // namespace

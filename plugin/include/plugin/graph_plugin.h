@@ -12,6 +12,7 @@
 // cache on the main thread (AssetCache::generatedEffect); the renderer builds the GL programs
 // when it next draws with them.
 #include <chrono>
+#include <functional>
 #include <map>
 #include <condition_variable>
 #include <cstdint>
@@ -81,7 +82,9 @@ public:
     // every variant optimized and counted (nothing for a build with errors).
     static GraphBuild validate(std::uint64_t revision, const sg::Graph& graph,
                                const sg::NodeLibrary& library, const std::string& name);
-    static GraphCounts count(const GraphBuild& build);
+    // `stop`, asked between variants, gives up (nullopt) when it says so.
+    static std::optional<GraphCounts> count(const GraphBuild& build,
+                                            const std::function<bool()>& stop = {});
     static void apply(GraphBuild& build, const GraphCounts& counts);
 
 private:
