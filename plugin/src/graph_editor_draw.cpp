@@ -405,6 +405,33 @@ void drawProblemList(const std::vector<const sg::Diagnostic*>& problems, sg::Nod
     ImGui::PopTextWrapPos();
 }
 
+// Whether a box drawn after `box` (so above it) covers part of the screen rectangle [lo, hi].
+bool coveredByLaterBox(const GraphEditorState& s, const NodeBox& box, ImVec2 lo, ImVec2 hi) {
+    bool later = false;
+    for (const auto& other : s.geometry.boxes) {
+        if (&other == &box) {
+            later = true;
+            continue;
+        }
+        if (!later) continue;
+        ImVec2 a = s.screen(other.position), b = s.screen(other.max());
+        if (a.x < hi.x && b.x > lo.x && a.y < hi.y && b.y > lo.y) return true;
+    }
+    return false;
+}
+
+// A code setting under another node: its text on the canvas (in the canvas's own order), as
+// a live multi-line editor is a window of its own, which would show through the node above.
+void drawCodeText(ImVec2 lo, ImVec2 hi, const std::string& code) {
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    dl->AddRectFilled(lo, hi, kCodeBackground);
+    dl->PushClipRect(lo, hi, true);
+    ImGuiStyle& style = ImGui::GetStyle();
+    dl->AddText(ImGui::GetFont(), ImGui::GetFontSize(),
+                {lo.x + style.FramePadding.x, lo.y + style.FramePadding.y}, kText, code.c_str());
+    dl->PopClipRect();
+}
+
 void drawSettings(GraphEditorState& s, const NodeBox& box) {
     if (!box.definition) return;
     float z = s.zoom();
@@ -422,7 +449,18 @@ void drawSettings(GraphEditorState& s, const NodeBox& box) {
         ImGui::SetCursorScreenPos({at.x + x * z, at.y + rowInset(s, ImGui::GetFrameHeight())});
         ImGui::SetNextItemWidth(width * z);
         std::optional<ImVec2> codeSize;
-        if (row.code) codeSize = ImVec2{width * z, (row.height - kCodeRowMargin) * z};
+        if (row.code) {
+            codeSize = ImVec2{width * z, (row.height - kCodeRowMargin) * z};
+            ImVec2 lo = ImGui::GetCursorScreenPos(), hi{lo.x + codeSize->x, lo.y + codeSize->y};
+            ImGui::PushID(row.name.c_str());
+            bool editing = s.textEditId == ImGui::GetID("##setting");
+            ImGui::PopID();
+            if (!editing && coveredByLaterBox(s, box, lo, hi)) {
+                const sg::Value* value = box.node->setting(setting->name);
+                drawCodeText(lo, hi, textOf(value ? *value : setting->defaultValue));
+                continue;
+            }
+        }
         ImGui::PushID(row.name.c_str());
         editSetting(s, box, *setting, codeSize);
         ImGui::PopID();
