@@ -703,6 +703,27 @@ TEST_F(GraphWidget, CustomGlslCodeIsTypedOnSeveralLinesAndCommittedAsOneUndoStep
     EXPECT_TRUE(tooltip && tooltip->Active) << "the node's problems, over its code";
 }
 
+// A node lying over another's code field is above it for the mouse too: a click there
+// selects that node and types nothing into the code below.
+TEST_F(GraphWidget, ANodeOverACodeFieldTakesTheClick) {
+    sg::NodeId custom = addNode("Custom GLSL", {50, 50});
+    ScreenRect code = *editor.settingScreenRect(custom, "Code");
+    ScreenRect customBox = *editor.nodeScreenRect(custom);
+    // Another node whose top left corner is in the middle of the code field.
+    sg::NodeId above = addNode("Multiply", {50 + (code.center().x - customBox.min.x),
+                                            50 + (code.center().y - customBox.min.y)});
+    ScreenRect aboveBox = *editor.nodeScreenRect(above);
+    ImVec2 at{aboveBox.min.x + 20.0f, std::min(aboveBox.min.y + 8.0f, code.max.y - 4.0f)};
+    ASSERT_LT(at.x, code.max.x);
+    ASSERT_LT(at.y, code.max.y);
+    click(at);
+    EXPECT_FALSE(ImGui::GetIO().WantTextInput) << "the code field below took the click";
+    EXPECT_EQ(editor.selection(), (std::set<sg::NodeId>{above}));
+    type("oops");
+    click({900.0f, 650.0f});
+    EXPECT_EQ(settingText(session, custom, "Code"), "{Out} = {In};");
+}
+
 TEST_F(GraphWidget, CtrlEnterCommitsTheCodeAndEscapeGivesTheOldTextBack) {
     sg::NodeId custom = addNode("Custom GLSL", {50, 50});
     ScreenRect code = *editor.settingScreenRect(custom, "Code");
