@@ -353,10 +353,14 @@ void GraphEditorPlugin::applyTextures(EditorContext& e, Material& material, cons
 
 void GraphEditorPlugin::applyBuild(EditorContext& e, GraphBuild build) {
     if (build.generation != mGeneration) return;  // of a graph opened before this one
-    mView.cost = build.cost;
+    // The cost color and the variant list stay those of the last counted build until this
+    // one's counts come (applyCounts), rather than flicker to unknown after every edit.
+    if (build.counted) {
+        mView.cost = build.cost;
+        mView.variants = build.variants;
+    }
     mView.diagnostics = build.problems;
     mView.code = build.effect.text;
-    mView.variants = build.variants;
     if (build.ok() && mMaterial && mMaterial->effect) {
         // The object draws the new shader from the next frame; a build with errors never
         // reaches the assets, so the last good one keeps drawing.
