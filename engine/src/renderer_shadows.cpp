@@ -102,7 +102,7 @@ static uint64_t shadowSignature(const FrameContext& f, const std::vector<DrawIte
         s.add(item.world);
         s.add(mesh);
         s.add(mesh->revision);
-        if (std::optional<size_t> pass = shadowCasterPass(*item.effect)) {
+        if (shadowCasterPass(*item.effect)) {
             // A caster pass of its own: the material's values, the effect, and the time
             // (it may move vertices with them).
             s.add(material);

@@ -20,11 +20,11 @@
 
 namespace loom {
 
+class VariantCompiler;  // engine/variants.h
+
 // An effect as the asset cache holds it: `effect` is the last version that parsed without
 // errors (so drawing goes on while a broken edit is on disk); `problems` are the newest
 // load's. `revision` grows on each successful reload.
-class VariantCompiler;
-
 struct EffectAsset {
     std::string path;
     std::optional<Effect> effect;
