@@ -406,20 +406,22 @@ static bool writesBaseDepth(const DrawItem& item) {
     return false;
 }
 
-static void drawLightPasses(FrameContext& f, const DrawItem& item, const LightInfo& light) {
-    if (!lightReaches(light, item.bounds)) return;
+// The pixels a light's passes may touch: its screen rectangle, or the whole target.
+static glm::ivec4 lightScissor(const FrameContext& f, const LightInfo& light) {
+    int width = f.target.width(), height = f.target.height();
+    return f.scissor ? lightRect(light, f.view, width, height) : glm::ivec4(0, 0, width, height);
+}
+
+// `rect`: the light's lightScissor().
+static void drawLightPasses(FrameContext& f, const DrawItem& item, const LightInfo& light,
+                            glm::ivec4 rect) {
+    if (rect.z <= 0 || rect.w <= 0 || !lightReaches(light, item.bounds)) return;
     const auto& passes = item.effect->subShaders.front().passes;
-    for (size_t p = 0; p < passes.size(); ++p) {
-        if (passes[p].lightMode != LightMode::Light) continue;
-        if (f.scissor) {
-            glm::ivec4 r = lightRect(light, f.view, f.target.width(), f.target.height());
-            if (r.z <= 0 || r.w <= 0) continue;
-            glEnable(GL_SCISSOR_TEST);
-            glScissor(r.x, r.y, r.z, r.w);
-        }
-        drawPass(f, item, p, &light);
-        glDisable(GL_SCISSOR_TEST);
-    }
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(rect.x, rect.y, rect.z, rect.w);
+    for (size_t p = 0; p < passes.size(); ++p)
+        if (passes[p].lightMode == LightMode::Light) drawPass(f, item, p, &light);
+    glDisable(GL_SCISSOR_TEST);
 }
 
 // [SECTION] Light volumes
@@ -463,7 +465,7 @@ static std::shared_ptr<Mesh> makeVolumeCone(int segments) {
 // (faces behind the surface: back +1, front -1) is right with the camera inside the volume
 // too; depth clamping keeps faces beyond the far plane. False for a directional light or an
 // infinite range, whose light reaches everywhere.
-static bool markLightVolume(FrameContext& f, const LightInfo& l) {
+static bool markLightVolume(FrameContext& f, const LightInfo& l, glm::ivec4 rect) {
     Renderer::Impl& impl = f.impl;
     const Light& light = *l.light;
     if (light.type == LightType::Directional || light.range <= 0.0f) return false;
@@ -494,8 +496,6 @@ static bool markLightVolume(FrameContext& f, const LightInfo& l) {
         mesh = &impl.volumeSphere;
         if (!*mesh) *mesh = makeSphere(1.0f, rings, segments);
     }
-    glm::ivec4 rect = f.scissor ? lightRect(l, f.view, f.target.width(), f.target.height())
-                                : glm::ivec4(0, 0, f.target.width(), f.target.height());
     if (rect.z <= 0 || rect.w <= 0) return false;
     glEnable(GL_SCISSOR_TEST);
     glScissor(rect.x, rect.y, rect.z, rect.w);
@@ -592,23 +592,25 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
     // light by light its volume and every Light pass, which shade only the visible pixels the
     // light can reach.
     // An object without such a Base pass is drawn whole in its turn, as transparent ones are.
+    std::vector<glm::ivec4> rects;
+    for (const LightInfo& light : lights) rects.push_back(lightScissor(f, light));
+    auto drawWhole = [&](const DrawItem& item) {
+        drawBasePasses(f, item);
+        for (size_t l = 0; l < lights.size(); ++l) drawLightPasses(f, item, lights[l], rects[l]);
+    };
     for (auto it = items.begin(); it != opaqueEnd; ++it) {
-        drawBasePasses(f, *it);
-        if (!writesBaseDepth(*it))
-            for (const LightInfo& light : lights) drawLightPasses(f, *it, light);
+        if (writesBaseDepth(*it)) drawBasePasses(f, *it);
+        else drawWhole(*it);
     }
-    for (const LightInfo& light : lights) {
-        bool masked = f.stencil && markLightVolume(f, light);
+    for (size_t l = 0; l < lights.size(); ++l) {
+        bool masked = f.stencil && markLightVolume(f, lights[l], rects[l]);
         for (auto it = items.begin(); it != opaqueEnd; ++it)
-            if (writesBaseDepth(*it)) drawLightPasses(f, *it, light);
+            if (writesBaseDepth(*it)) drawLightPasses(f, *it, lights[l], rects[l]);
         if (masked) glDisable(GL_STENCIL_TEST);
     }
     // Transparent objects, back to front, each with its own passes: they write no depth, so
     // the volumes (marked against the opaque depth) do not hold for them.
-    for (auto it = opaqueEnd; it != items.end(); ++it) {
-        drawBasePasses(f, *it);
-        for (const LightInfo& light : lights) drawLightPasses(f, *it, light);
-    }
+    for (auto it = opaqueEnd; it != items.end(); ++it) drawWhole(*it);
     glBindVertexArray(0);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);

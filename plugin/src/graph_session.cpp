@@ -72,25 +72,22 @@ sg::EditResult GraphSession::apply(const sg::Operation& operation, const std::st
 }
 
 bool GraphSession::undo() {
-    if (mUndo.empty()) return false;
-    Step step = std::move(mUndo.back());
-    mUndo.pop_back();
-    mCoalesce.clear();
-    sg::EditResult result = sg::apply(mAsset.document, *mLibrary, step.operation);
-    if (!result.applied) return false;  // an inverse always applies; a bug otherwise
-    mRedo.push_back({result.inverse, step.description});
-    changed(step.operation);
-    return true;
+    return replay(mUndo, mRedo);
 }
 
 bool GraphSession::redo() {
-    if (mRedo.empty()) return false;
-    Step step = std::move(mRedo.back());
-    mRedo.pop_back();
+    return replay(mRedo, mUndo);
+}
+
+// Applies the newest step of `from` and keeps its inverse in `to`.
+bool GraphSession::replay(std::vector<Step>& from, std::vector<Step>& to) {
+    if (from.empty()) return false;
+    Step step = std::move(from.back());
+    from.pop_back();
     mCoalesce.clear();
     sg::EditResult result = sg::apply(mAsset.document, *mLibrary, step.operation);
-    if (!result.applied) return false;
-    mUndo.push_back({result.inverse, step.description});
+    if (!result.applied) return false;  // an inverse always applies; a bug otherwise
+    to.push_back({result.inverse, step.description});
     changed(step.operation);
     return true;
 }

@@ -87,6 +87,7 @@ private:
     sg::MaterialAsset mAsset;
     std::filesystem::path mFile;
     std::vector<Step> mUndo, mRedo;
+    bool replay(std::vector<Step>& from, std::vector<Step>& to);
     std::string mCoalesce;  // the key of the last apply, while it is the top of the undo stack
     std::uint64_t mRevision = 0, mSavedRevision = 0;
     Change mLastChange = Change::None;
