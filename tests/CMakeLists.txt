@@ -64,6 +64,11 @@ loom_cli_test(check_graph_glsl_error_names_node 1
     check ${CORPUS}/compile/custom_typo.mat)
 loom_cli_test(variants_graph_material 0 "custom_ok\\.mat: 7 variants"
     variants ${CORPUS}/compile/custom_ok.mat)
+loom_cli_test(bench_frame_keeps_only_the_named_light 0
+    "\"base_passes\":9,.*\"light_passes\":9,.*\"lights\":1,.*\"shadow_maps\":1,"
+    bench frame --flat --light Sun --frames 1 --width 64 --height 36 --json)
+loom_cli_test(bench_frame_unknown_light_exits_1 1 "has no light node named 'Moon'"
+    bench frame --light Moon --frames 1 --width 64 --height 36)
 loom_cli_test(bench_edit_json 0 "\"constant\":.*\"glslang_ms_p50\":[0-9.]+.*\"p50_ms\":[0-9.]+"
     bench edit --samples 2 --json)
 add_subdirectory(shadergraph)

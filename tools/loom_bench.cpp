@@ -67,7 +67,39 @@ struct FrameBench {
     bool json = false;
     bool noShadowCache = false;
     bool noLightVolumes = false;
+    bool flat = false;                // every object with the built-in Flat material
+    bool noShadows = false;           // no light casts shadows
+    std::vector<std::string> only;    // keep only the lights of these nodes
 };
+
+// Turns the loaded scene into the variant `o` asks for; false (with a message) for a light
+// name the scene has not.
+bool adaptScene(const FrameBench& o, Scene& scene, AssetCache& assets) {
+    for (const std::string& name : o.only) {
+        bool found = false;
+        for (const Node& n : scene.nodes) found |= n.light && n.name == name;
+        if (!found) {
+            std::cerr << "loom bench frame: " << o.scene << " has no light node named '" << name
+                      << "'\n";
+            return false;
+        }
+    }
+    std::shared_ptr<Material> flat;
+    if (o.flat) {
+        flat = std::make_shared<Material>();
+        flat->name = "Flat";
+        flat->effect = assets.builtinEffect("Flat");
+    }
+    for (Node& n : scene.nodes) {
+        if (n.light && !o.only.empty() &&
+            std::find(o.only.begin(), o.only.end(), n.name) == o.only.end())
+            n.light.reset();
+        if (n.light && o.noShadows) n.light->castShadows = false;
+        if (flat)
+            for (MeshRenderer& r : n.renderers) r.material = flat;
+    }
+    return true;
+}
 
 // Renders the scene offscreen `frames` times after two warm-up frames (which build the
 // programs), each frame finished on the GPU before the clock stops.
@@ -81,7 +113,7 @@ int benchFrame(const FrameBench& o) {
     AssetCache assets;
     std::vector<Diagnostic> problems;
     auto scene = loadGltfScene(o.scene, assets, problems);
-    if (printProblems(problems) || !scene) return 1;
+    if (printProblems(problems) || !scene || !adaptScene(o, *scene, assets)) return 1;
     Renderer renderer(assets);
     renderer.cacheShadowMaps = !o.noShadowCache;
     renderer.stencilLights = !o.noLightVolumes;
@@ -107,7 +139,8 @@ int benchFrame(const FrameBench& o) {
     for (const Node& n : scene->nodes) lights += n.light.has_value();
     if (o.json) {
         std::cout << nlohmann::json{{"scene", o.scene}, {"width", o.width}, {"height", o.height},
-                                    {"lights", lights}, {"fps", 1000.0 / p50},
+                                    {"lights", lights}, {"flat", o.flat},
+                                    {"shadows", !o.noShadows}, {"fps", 1000.0 / p50},
                                     {"frame_ms_p50", p50}, {"frame_ms_min", ms.front()},
                                     {"frame_ms_max", ms.back()}, {"draw_calls", stats.drawCalls},
                                     {"base_passes", stats.basePasses},
@@ -122,10 +155,13 @@ int benchFrame(const FrameBench& o) {
                          .dump()
                   << '\n';
     } else {
-        std::printf("%s at %dx%d, %d lights: %.1f fps (frame p50 %.1f ms, min %.1f, max %.1f; "
+        std::printf("%s at %dx%d, %d lights%s: %.1f fps (frame p50 %.1f ms, min %.1f, max %.1f; "
                     "%d draws: %d base, %d light, %d into %d shadow maps; %d light volumes; "
                     "light passes shade %.2f screens) on %s\n",
-                    o.scene.c_str(), o.width, o.height, lights, 1000.0 / p50, p50, ms.front(),
+                    o.scene.c_str(), o.width, o.height, lights,
+                    o.flat ? (o.noShadows ? ", flat, no shadows" : ", flat")
+                           : (o.noShadows ? ", no shadows" : ""),
+                    1000.0 / p50, p50, ms.front(),
                     ms.back(), stats.drawCalls, stats.basePasses, stats.lightPasses,
                     stats.shadowCasterDraws, stats.shadowMaps, stats.lightVolumes, screens,
                     gpu->renderer().c_str());
@@ -167,6 +203,14 @@ Run addBench(CLI::App& app) {
     frame->add_flag("--no-light-volumes", f->noLightVolumes,
                     "shade each light's whole screen rectangle, not only the pixels inside a "
                     "point or spot light's volume");
+    frame->add_flag("--flat", f->flat,
+                    "draw every object (transparent ones too, as opaque) with the built-in Flat "
+                    "material: one color, lit with attenuation, shadow and facing; no textures. "
+                    "What the passes and shadow lookups cost apart from the scene's materials");
+    frame->add_flag("--no-shadows", f->noShadows, "no light casts shadows");
+    frame->add_option("--light", f->only,
+                      "keep only the light of this node (repeat for several); the others are "
+                      "removed");
     auto ed = std::make_shared<EditBench>();
     ed->scene = contentPath("scenes/entrance.gltf");
     auto* editCmd = cmd->add_subcommand(
