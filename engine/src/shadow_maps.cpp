@@ -134,7 +134,11 @@ void ShadowMap::allocate(bool wantCube, int wantResolution) {
     cube = wantCube;
     resolution = wantResolution;
     glCreateTextures(cube ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D, 1, &texture);
-    glTextureStorage2D(texture, 1, GL_DEPTH_COMPONENT32F, resolution, resolution);
+    // 16-bit depth, as Unity's URP: half the memory of 32-bit float (a 2048 cube map is 48 MiB
+    // instead of 96) and on llvmpipe a cheaper lookup (about a quarter of a flat-shaded
+    // frame's shadow cost). The entrance image changes by at most 3/255 and the Embree checks
+    // give the same wrong pixels; glPolygonOffset's units follow the format's precision.
+    glTextureStorage2D(texture, 1, GL_DEPTH_COMPONENT16, resolution, resolution);
     compareParameters(texture);
     glCreateFramebuffers(1, &framebuffer);
     glNamedFramebufferDrawBuffer(framebuffer, GL_NONE);
