@@ -12,15 +12,21 @@ Run addEdit(CLI::App& app) {
                 "wheel zooms, click selects), hierarchy, inspector, problems, Play / Stop.");
     cmd->add_option("scene", o->scene, ".gltf or .glb file (default: the demo scene)")
         ->check(CLI::ExistingFile);
-    cmd->add_option("--width", o->width, "window width")->check(CLI::Range(320, 8192));
-    cmd->add_option("--height", o->height, "window height")->check(CLI::Range(240, 8192));
+    cmd->add_option("--width", o->width, "window width (default 1600, or the screen's if smaller)")
+        ->check(CLI::Range(320, 8192));
+    cmd->add_option("--height", o->height, "window height (default 900, or the screen's if smaller)")
+        ->check(CLI::Range(240, 8192));
     cmd->add_option("--frames", o->frames, "stop after N frames (for scripts)");
     cmd->add_option("--screenshot", o->screenshot, "write the last frame to this PNG");
     cmd->add_flag("--play", o->startPlaying, "start in play mode");
     cmd->add_option("--select", o->select,
                     "select the node with this name at start (its graph material opens in the "
                     "Shader Graph panel)");
-    return [o] { return runEditor(*o); };
+    return [o, cmd] {
+        // The default size fits the screen; a size asked for is kept (scripts, screenshots).
+        o->fitScreen = cmd->count("--width") == 0 && cmd->count("--height") == 0;
+        return runEditor(*o);
+    };
 }
 
 }  // namespace loom::tools

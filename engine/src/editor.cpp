@@ -163,6 +163,9 @@ void drawInspector(EditorState& s) {
         return;
     }
     Node& node = s.scene->node(id);
+    // Room on the right for the longest label ("Range (0: infinite)", "Shadow resolution").
+    ImGui::PushItemWidth(-ImGui::CalcTextSize("Range (0: infinite)").x -
+                         ImGui::GetStyle().ItemInnerSpacing.x * 2.0f);
     ImGui::Text("%s", node.name.c_str());
     if (ImGui::CollapsingHeader("Transform", ImGuiTreeNodeFlags_DefaultOpen)) {
         ImGui::DragFloat3("Position", &node.local.translation.x, 0.01f);
@@ -189,6 +192,7 @@ void drawInspector(EditorState& s) {
     if (node.light && ImGui::CollapsingHeader("Light", ImGuiTreeNodeFlags_DefaultOpen))
         drawLightInspector(*node.light);
     for (auto& p : s.plugins) p->drawInspector(*s.context, id);
+    ImGui::PopItemWidth();
 }
 
 void drawProblems(EditorState& s) {
@@ -321,7 +325,8 @@ static void applyInput(const EditorInput& input) {
 
 int runEditor(const EditorOptions& o) {
     std::string error;
-    auto gpu = GpuContext::createWindow(o.width, o.height, "Loom editor - " + o.scene, error);
+    auto gpu = GpuContext::createWindow(o.width, o.height, "Loom editor - " + o.scene, error,
+                                        o.fitScreen);
     if (!gpu) {
         std::cerr << "loom edit: " << error << '\n';
         return 1;

@@ -3,6 +3,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "engine/gpu.h"
@@ -46,7 +47,7 @@ std::unique_ptr<GpuContext> GpuContext::createOffscreen(std::string& error) {
 
 std::unique_ptr<GpuContext> GpuContext::createWindow(int width, int height,
                                                      const std::string& title,
-                                                     std::string& error) {
+                                                     std::string& error, bool fitScreen) {
     if (!glfwInit()) {
         error = "cannot initialise GLFW (no display? set DISPLAY or use `loom render`)";
         return nullptr;
@@ -56,6 +57,15 @@ std::unique_ptr<GpuContext> GpuContext::createWindow(int width, int height,
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
     glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_TRUE);
+    int areaX = 0, areaY = 0, areaW = 0, areaH = 0;
+    if (GLFWmonitor* monitor = fitScreen ? glfwGetPrimaryMonitor() : nullptr)
+        glfwGetMonitorWorkarea(monitor, &areaX, &areaY, &areaW, &areaH);
+    bool fit = areaW > 0 && areaH > 0 && (width > areaW || height > areaH);
+    if (fit) {
+        width = std::min(width, areaW);
+        height = std::min(height, areaH);
+    }
+    glfwWindowHint(GLFW_MAXIMIZED, fit ? GLFW_TRUE : GLFW_FALSE);
     GLFWwindow* window = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
     if (!window) {
         error = "cannot open a window with an OpenGL 4.5 core context";

@@ -2,6 +2,9 @@
 #include <engine/editor.h>
 #include <gtest/gtest.h>
 
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
 #include <cstdlib>
 
 #include "render_support.h"
@@ -64,6 +67,30 @@ TEST(EditorWindow, OpensTheSceneWithPanelsAndPlugins) {
     EXPECT_GT(int(scene.r) + scene.g + scene.b, 180);  // the lit stone floor
     glm::u8vec4 hierarchy = pixel(*image, 120, 600);
     EXPECT_LT(int(hierarchy.r) + hierarchy.g + hierarchy.b, 120);
+}
+
+// On a screen smaller than the default 1600x900 (CI's Xvfb is 1280x800) the window shrinks to
+// the screen's work area, so the inspector on the right is not off the screen.
+TEST(EditorWindow, TheDefaultSizeFitsTheScreen) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    auto shot = scratchDir("editor") / "default-size.png";
+    EditorOptions o;
+    o.scene = sourcePath("content/scenes/shadows.gltf");
+    o.frames = 2;
+    o.screenshot = shot.string();
+    ASSERT_EQ(o.width, 1600);
+    ASSERT_EQ(o.height, 900);
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(glfwInit());
+    int x = 0, y = 0, areaW = 0, areaH = 0;
+    glfwGetMonitorWorkarea(glfwGetPrimaryMonitor(), &x, &y, &areaW, &areaH);
+    glfwTerminate();
+    ASSERT_GT(areaW, 0);
+    std::vector<Diagnostic> problems;
+    auto image = loadImage(shot.string(), problems);
+    ASSERT_TRUE(image);
+    EXPECT_EQ(image->width, std::min(1600, areaW));
+    EXPECT_EQ(image->height, std::min(900, areaH));
 }
 
 }  // namespace

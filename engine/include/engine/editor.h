@@ -71,6 +71,7 @@ void registerEditorPlugin(EditorPluginFactory factory);
 struct EditorOptions {
     std::string scene;
     int width = 1600, height = 900;
+    bool fitScreen = true;       // shrink a window larger than the screen (GpuContext::createWindow)
     int frames = 0;              // stop after this many frames (0: until closed), for scripts
     std::string screenshot;      // write the last frame here
     bool startPlaying = false;

@@ -19,8 +19,10 @@ namespace loom {
 class GpuContext {
 public:
     static std::unique_ptr<GpuContext> createOffscreen(std::string& error);
+    // `fitScreen`: a size larger than the primary monitor's work area shrinks to it and the
+    // window opens maximized, so that no panel starts off the screen.
     static std::unique_ptr<GpuContext> createWindow(int width, int height, const std::string& title,
-                                                    std::string& error);
+                                                    std::string& error, bool fitScreen = false);
     ~GpuContext();
     GpuContext(const GpuContext&) = delete;
     GpuContext& operator=(const GpuContext&) = delete;
