@@ -71,6 +71,11 @@ loom_cli_test(bench_frame_unknown_light_exits_1 1 "has no light node named 'Moon
     bench frame --light Moon --frames 1 --width 64 --height 36)
 loom_cli_test(bench_edit_json 0 "\"constant\":.*\"glslang_ms_p50\":[0-9.]+.*\"p50_ms\":[0-9.]+"
     bench edit --samples 2 --json)
+# The real editor window driven with xdotool: key taps shorter than a frame still count.
+add_test(NAME editor.quick_key_taps
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/quick_key_taps.sh $<TARGET_FILE:loom>)
+# Alone: another test's new editor window would take the keyboard focus.
+set_tests_properties(editor.quick_key_taps PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 RUN_SERIAL TRUE)
 add_subdirectory(shadergraph)
 target_include_directories(shadow_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 loom_test(graph_materials_test SOURCES plugin/graph_materials_test.cpp DEPS shadergraph_plugin)

@@ -10,9 +10,11 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <vector>
 
 #include "engine/behaviour.h"
 
@@ -308,6 +310,42 @@ void drawLayout(EditorState& s, int width, int height) {
 
 }  // namespace
 
+// [SECTION] Key taps shorter than a frame
+// ImGui 1.86 reads the keys as held-down state once per frame, so a key pressed and released
+// between two frames was never seen: a quick tap of Enter did not commit a field, Ctrl+Z or
+// Ctrl+S did nothing (on llvmpipe the editor draws 10-25 frames a second, and a tap lasts
+// 30-100 ms). The editor's key callback holds releases back until a frame has seen the keys
+// pressed before them, as ImGui 1.87's event queue does.
+namespace {
+struct HeldRelease {
+    int key, scancode, mods;
+};
+bool gUnseenPress = false;  // a key was pressed since the last ImGui::NewFrame
+std::vector<HeldRelease> gHeldReleases;
+
+void keyCallback(GLFWwindow* window, int key, int scancode, int action, int mods) {
+    // While any press is unseen, every release waits, so that a chord keeps its order: in a
+    // quick Ctrl+S, Ctrl may be seen in one frame and S pressed and Ctrl released before the
+    // next, which must still see Ctrl down with S.
+    if (action == GLFW_RELEASE && gUnseenPress) {
+        gHeldReleases.push_back({key, scancode, mods});
+        return;
+    }
+    if (action == GLFW_PRESS) gUnseenPress = true;
+    ImGui_ImplGlfw_KeyCallback(window, key, scancode, action, mods);
+}
+
+// At the end of a frame: it has seen every key pressed so far (events come only from
+// glfwPollEvents, at the start of the next).
+void releaseHeldKeys(GLFWwindow* window) {
+    gUnseenPress = false;
+    std::vector<HeldRelease> held;
+    held.swap(gHeldReleases);
+    for (const HeldRelease& r : held)
+        ImGui_ImplGlfw_KeyCallback(window, r.key, r.scancode, GLFW_RELEASE, r.mods);
+}
+}  // namespace
+
 // [SECTION] Main loop
 // A script's input replaces what GLFW reported this frame.
 static void applyInput(const EditorInput& input) {
@@ -348,6 +386,9 @@ int runEditor(const EditorOptions& o) {
     ImGui::GetIO().IniFilename = nullptr;
     ImGui::StyleColorsDark();
     ImGui_ImplGlfw_InitForOpenGL(gpu->window(), true);
+    glfwSetKeyCallback(gpu->window(), keyCallback);  // in place of the backend's, which it calls
+    gUnseenPress = false;
+    gHeldReleases.clear();
     ImGui_ImplOpenGL3_Init("#version 450");
     if (o.startPlaying) setPlaying(s, true);
     if (!o.select.empty()) {
@@ -380,6 +421,7 @@ int runEditor(const EditorOptions& o) {
         ImGui::NewFrame();
         drawLayout(s, w, h);
         ImGui::Render();
+        releaseHeldKeys(gpu->window());
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
         glDisable(GL_FRAMEBUFFER_SRGB);
         glViewport(0, 0, w, h);
