@@ -245,19 +245,37 @@ bool GraphEditorPlugin::open(EditorContext& e, const std::shared_ptr<Material>& 
         material->effect->path.find("#graph") == std::string::npos) {
         return false;
     }
-    if (mMaterial == material && mSession) return true;
-    sg::Diagnostics problems;
     fs::path file = material->path;
+    std::error_code ec;
+    fs::file_time_type stamp = fs::last_write_time(file, ec);
+    if (mMaterial == material && (mSession || mUnopened.stamp == stamp)) return true;
+    if (mSession && mSession->modified()) save(e);  // the last edit of the graph left behind
+    sg::Diagnostics problems;
     const sg::NodeLibrary& library = libraryFor(file.parent_path(), &problems);
     sg::LoadOptions load;
     load.file = file;
     load.projectRoot = projectRootFor(file.parent_path());
     sg::MaterialAsset asset = sg::loadMaterial(file, library, load, problems);
+    mMaterial = material;
+    mUnopened = Unopened{};
     if (sg::hasErrors(problems)) {
-        for (const auto& p : problems) e.log.push_back(toEngineDiagnostic(p, file.string()));
+        // Editing what did load would save it over the file and lose the rest: show the
+        // problems instead, and open the file when it changes (onFrame).
+        mUnopened.file = file;
+        mUnopened.stamp = stamp;
+        for (const auto& p : problems) {
+            Diagnostic d = toEngineDiagnostic(p, file.string());
+            if (d.severity == Severity::Error) mUnopened.problems.push_back(d.format());
+            e.log.push_back(std::move(d));
+        }
+        mSession.reset();
+        mEditor.reset();
+        mLastBuild.reset();
+        mPreviews.clear();
+        ++mGeneration;
+        return true;
     }
     mSession = std::make_unique<GraphSession>(library, std::move(asset), file);
-    mMaterial = material;
     mEditor.reset();
     mView = GraphView();
     mView.name = file.stem().string();
@@ -479,6 +497,10 @@ void GraphEditorPlugin::updatePreviews(EditorContext& e) {
 }
 
 void GraphEditorPlugin::onFrame(EditorContext& e, float) {
+    if (!mSession && !mUnopened.file.empty() && mMaterial) {
+        std::error_code ec;
+        if (fs::last_write_time(mUnopened.file, ec) != mUnopened.stamp) open(e, mMaterial);
+    }
     if (!mSession) return;
     updatePreviews(e);
     if (!checkEdits(e) && mSession->modified() &&
@@ -490,8 +512,18 @@ void GraphEditorPlugin::onFrame(EditorContext& e, float) {
 }
 
 void GraphEditorPlugin::drawPanel(EditorContext& e) {
+    if (!mSession && !mUnopened.file.empty()) {
+        ImGui::TextWrapped("%s cannot be opened for editing:", mUnopened.file.filename().string().c_str());
+        ImGui::PushTextWrapPos(0.0f);
+        for (const std::string& problem : mUnopened.problems)
+            ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", problem.c_str());
+        ImGui::PopTextWrapPos();
+        ImGui::TextWrapped("Fix the file: the graph opens here as soon as it loads without errors. "
+                           "Nothing is written to it meanwhile.");
+    }
     if (!mSession) {
-        ImGui::TextWrapped("Select an object with a graph material to edit its shader graph.");
+        if (mUnopened.file.empty())
+            ImGui::TextWrapped("Select an object with a graph material to edit its shader graph.");
         if (e.selection != kNoNode && e.selection < static_cast<NodeId>(e.scene.nodes.size()) &&
             !e.scene.node(e.selection).renderers.empty() && ImGui::Button("New graph material")) {
             createFor(e, e.selection);

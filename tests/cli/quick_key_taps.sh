@@ -13,7 +13,7 @@ scene=$dir/content/scenes/shadows.gltf
 editor=$!
 cleanup() { kill "$editor" 2>/dev/null; wait "$editor" 2>/dev/null; rm -rf "$dir"; }
 trap cleanup EXIT
-window=$(timeout 60 xdotool search --sync --name "Loom editor" | head -1)
+window=$(timeout 60 xdotool search --sync --name "Loom editor - $scene" | head -1)  # this one
 [ -n "$window" ] || { echo "the editor window did not open"; cat "$dir/editor.log"; exit 1; }
 # Other tests' editor windows may be open on the same display: give this one the keyboard
 # (there is no window manager), and let its first frames build.

@@ -8,6 +8,7 @@
 #include <GLFW/glfw3.h>
 
 #include <deque>
+#include <fstream>
 #include <functional>
 
 #include <engine/editor.h>
@@ -22,8 +23,8 @@ using namespace loom::test;
 namespace fs = std::filesystem;
 
 // A copy of content/ to edit: the test saves graph materials as the editor always does.
-fs::path contentCopy() {
-    fs::path dir = scratchDir("editor-content");
+fs::path contentCopy(const std::string& name = "editor-content") {
+    fs::path dir = scratchDir(name);
     fs::copy(sourcePath("content"), dir / "content", fs::copy_options::recursive);
     return dir / "content";
 }
@@ -324,6 +325,62 @@ TEST(EditorGraph, EditTheSteelWallsGraphUndoAndPlayTest) {
               read(sourcePath("content/materials/brushed-steel.mat")));
     EXPECT_GT(savedWhileEdited.size(), 0u);
     EXPECT_NE(savedWhileEdited, read(sourcePath("content/materials/brushed-steel.mat")));
+}
+
+// A graph file broken on disk after the scene loaded (a bad hand edit, a merge conflict): the
+// object keeps its last good shader, and selecting it must not open an editable graph, whose
+// first edit would save what did load over the file and lose the rest. Fixed, it opens.
+TEST(EditorGraph, ABrokenGraphFileIsNotOpenedForEditingUntilItIsFixed) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path content = contentCopy("editor-broken-graph");
+    fs::path file = content / "materials" / "brushed-steel.mat";
+    auto read = [](const fs::path& f) {
+        std::ifstream in(f, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    auto write = [](const fs::path& f, const std::string& text) {
+        std::ofstream(f, std::ios::binary) << text;
+    };
+    const std::string good = read(file);
+    std::string broken = good;
+    broken.erase(broken.find(',', broken.find("\"nodes\"")), 1);  // one comma missing
+    bool unopened = false, noSessionWhileBroken = false, keptTheFile = false;
+    size_t nodesAfterFix = 0;
+    Script s;
+    s.wait(3);
+    s.then([&](EditorContext& e, EditorInput&) {
+        write(file, broken);
+        auto* plugin = plugin::GraphEditorPlugin::instance();
+        plugin->onSelect(e, e.scene.find("Steel Wall"));  // as a click on it does
+        unopened = plugin->unopenedFile() == file;
+        noSessionWhileBroken = plugin->session() == nullptr;
+        return true;
+    });
+    s.wait(10);
+    s.then([&](EditorContext&, EditorInput&) {
+        keptTheFile = read(file) == broken;
+        write(file, good);
+        return true;
+    });
+    s.then([&](EditorContext&, EditorInput&) {  // the panel opens the fixed file by itself
+        auto* session = plugin::GraphEditorPlugin::instance()->session();
+        if (!session) return false;
+        nodesAfterFix = session->document().graph.nodes.size();
+        return true;
+    });
+    EditorOptions o;
+    o.scene = (content / "scenes" / "entrance.gltf").string();
+    o.width = 960;
+    o.height = 540;
+    o.script = [&](EditorContext& e, EditorInput& in, int) { return s.run(e, in); };
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.steps.empty());
+    EXPECT_TRUE(unopened);
+    EXPECT_TRUE(noSessionWhileBroken) << "the broken file was opened for editing";
+    EXPECT_TRUE(keptTheFile);
+    EXPECT_GT(nodesAfterFix, 5u);
+    EXPECT_EQ(read(file), good);
 }
 
 }  // namespace

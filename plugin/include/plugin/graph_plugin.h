@@ -117,8 +117,12 @@ public:
     void onFrame(EditorContext& e, float dt) override;
 
     // Opens `material`'s graph (a graph material loaded by the asset cache); false if it is
-    // none.
+    // none. A file that does not load without errors is not opened for editing (an edit would
+    // save a partial graph over it): the panel shows its problems and opens it as soon as the
+    // file, fixed, loads.
     bool open(EditorContext& e, const std::shared_ptr<Material>& material);
+    // The graph material file that could not be opened, empty when there is none.
+    const std::filesystem::path& unopenedFile() const { return mUnopened.file; }
     // A new graph material for the selected object, from the template, assigned to it.
     bool createFor(EditorContext& e, NodeId node);
 
@@ -150,8 +154,16 @@ private:
     void applyPublishedValues(EditorContext& e);
     void save(EditorContext& e);
 
+    // A selected graph material whose file did not load (no session then).
+    struct Unopened {
+        std::filesystem::path file;
+        std::filesystem::file_time_type stamp{};
+        std::vector<std::string> problems;
+    };
+
     std::unique_ptr<GraphSession> mSession;
-    std::shared_ptr<Material> mMaterial;
+    std::shared_ptr<Material> mMaterial;  // the session's, or the unopened file's
+    Unopened mUnopened;
     GraphEditor mEditor;
     GraphCompiler mCompiler;
     GraphView mView;
