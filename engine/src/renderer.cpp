@@ -292,7 +292,7 @@ const std::vector<DrawRecord>& Renderer::draws() const { return mImpl->draws; }
 const std::vector<Diagnostic>& Renderer::problems() const { return mImpl->problems; }
 
 void collect(const Scene& scene, const View& view, std::vector<DrawItem>& items,
-             std::vector<LightInfo>& lights) {
+             std::vector<LightInfo>& lights, EffectAsset* error) {
     for (NodeId id = 0; id < scene.nodes.size(); ++id) {
         const Node& node = scene.node(id);
         glm::mat4 world = scene.worldMatrix(id);
@@ -300,9 +300,13 @@ void collect(const Scene& scene, const View& view, std::vector<DrawItem>& items,
             lights.push_back({id, &*node.light, glm::vec3(world[3]),
                               glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0))), nullptr});
         for (const MeshRenderer& r : node.renderers) {
-            if (!r.mesh || r.mesh->indices.empty() || !r.material || !r.material->effect) continue;
+            if (!r.mesh || r.mesh->indices.empty() || !r.material) continue;
             EffectAsset* asset = r.material->effect.get();
-            if (!asset->effect || asset->effect->subShaders.empty()) continue;
+            auto unusable = [](const EffectAsset* a) {
+                return !a || !a->effect || a->effect->subShaders.empty();
+            };
+            if (unusable(asset)) asset = error;
+            if (unusable(asset)) continue;
             const Effect* effect = &*asset->effect;
             Bounds b = r.mesh->bounds.transformed(world);
             float depth = -(view.view * glm::vec4(b.center(), 1.0f)).z;
@@ -563,7 +567,7 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
 
     std::vector<DrawItem> items;
     std::vector<LightInfo> lights;
-    collect(scene, view, items, lights);
+    collect(scene, view, items, lights, impl.errorEffect.get());
     bool stencil = stencilLights && hasStencil(target);
     FrameContext f{impl, scene, view, target, time, scissorLights, stencil, recordDraws,
                    shadows, cacheShadowMaps, countLightSamples};

@@ -98,8 +98,10 @@ void applyMaterial(GpuCache& gpu, const GpuProgram& p, const Effect& effect,
 void setLightUniforms(const GpuProgram& p, const LightInfo& l);
 void setObjectUniforms(const FrameContext& f, const GpuProgram& p, const DrawItem& item,
                        const glm::mat4& viewProj);
+// `error`: drawn for a material whose effect did not load (as Unity's magenta), so that the
+// object stays visible where it is broken.
 void collect(const Scene& scene, const View& view, std::vector<DrawItem>& items,
-             std::vector<LightInfo>& lights);
+             std::vector<LightInfo>& lights, EffectAsset* error);
 KeywordSwitches engineKeywords(const DrawItem& item, const LightInfo* light);
 void drawMesh(Renderer::Impl& impl, const Mesh& mesh);
 

@@ -244,7 +244,7 @@ SurfaceBuffer Renderer::renderShadowDebug(const Scene& scene, const View& view, 
     out.height = height;
     std::vector<DrawItem> items;
     std::vector<LightInfo> lights;
-    collect(scene, view, items, lights);
+    collect(scene, view, items, lights, impl.errorEffect.get());
     lights.erase(std::remove_if(lights.begin(), lights.end(),
                                 [&](const LightInfo& l) { return l.node != lightNode; }),
                  lights.end());

@@ -320,11 +320,12 @@ struct SolidScene {
     NodeId camera;
     Renderer renderer{assets};
     RenderTarget target{32, 32};
-    explicit SolidScene(const std::string& name, const std::string& effectText)
+    explicit SolidScene(const std::string& name, const std::string& effectText,
+                        const std::string& materialText = R"({"shader": "solid.shader"})")
         : dir(scratchDir(name)) {
         gpu();
         writeFile(dir / "solid.shader", effectText);
-        writeFile(dir / "solid.mat", R"({"shader": "solid.shader"})");
+        writeFile(dir / "solid.mat", materialText);
         addMeshNode(scene, "Floor", floorMesh(kHalf), assets.material((dir / "solid.mat").string()));
         camera = addTopCamera(scene, kHalf);
     }
@@ -350,6 +351,20 @@ TEST(RenderErrors, AFailingVariantDrawsTheErrorShaderAndNamesTheLine) {
     EXPECT_EQ(d.code, DiagnosticCode::GlslError);
     EXPECT_EQ(fs::path(d.where.file).filename(), "solid.shader");
     EXPECT_EQ(d.where.line, 12);
+}
+
+// An object whose material or effect never loaded stays visible, in the error color (as
+// Unity's magenta), rather than vanishing from the scene.
+TEST(RenderErrors, AnEffectThatNeverParsedDrawsTheErrorShader) {
+    SolidScene s("never_parsed", solidEffect("vec3(1.0, 0.0, 0.0)").substr(0, 60));
+    EXPECT_EQ(s.frame(), glm::u8vec4(255, 0, 255, 255));
+}
+
+TEST(RenderErrors, AMaterialThatDoesNotLoadDrawsTheErrorShader) {
+    SolidScene s("material_broken", solidEffect("vec3(1.0, 0.0, 0.0)"), R"({"shader": )");
+    EXPECT_EQ(s.frame(), glm::u8vec4(255, 0, 255, 255));
+    s.edit("solid.mat", R"({"shader": "solid.shader"})");  // fixed: drawn with its effect
+    EXPECT_EQ(s.frame(), glm::u8vec4(255, 0, 0, 255));
 }
 
 TEST(RenderHotReload, EditedEffectShowsWithinASecond) {
