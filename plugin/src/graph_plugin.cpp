@@ -276,6 +276,7 @@ bool GraphEditorPlugin::open(EditorContext& e, const std::shared_ptr<Material>& 
         return true;
     }
     mSession = std::make_unique<GraphSession>(library, std::move(asset), file);
+    mSessionStamp = stamp;
     mEditor.reset();
     mView = GraphView();
     mView.name = file.stem().string();
@@ -339,6 +340,8 @@ void GraphEditorPlugin::save(EditorContext& e) {
     }
     mSession->markSaved();
     mLastSave = std::chrono::steady_clock::now();
+    std::error_code ec;
+    mSessionStamp = fs::last_write_time(mSession->file(), ec);
     e.assets.wrote(mSession->file().string());  // already in memory: no reload of our own write
 }
 
@@ -500,6 +503,18 @@ void GraphEditorPlugin::onFrame(EditorContext& e, float) {
     if (!mSession && !mUnopened.file.empty() && mMaterial) {
         std::error_code ec;
         if (fs::last_write_time(mUnopened.file, ec) != mUnopened.stamp) open(e, mMaterial);
+    }
+    if (mSession && !mSession->modified()) {
+        std::error_code ec;
+        if (fs::last_write_time(mSession->file(), ec) != mSessionStamp && !ec) {
+            // Written by someone else: read it again (the undo history starts over), or show
+            // its problems if it no longer loads.
+            std::shared_ptr<Material> material = mMaterial;
+            mSession.reset();
+            mMaterial.reset();
+            open(e, material);
+            e.message("reloaded " + material->path + ": it changed on disk");
+        }
     }
     if (!mSession) return;
     updatePreviews(e);

@@ -10,6 +10,7 @@
 #include <deque>
 #include <fstream>
 #include <functional>
+#include <set>
 
 #include <engine/editor.h>
 #include <plugin/graph_plugin.h>
@@ -381,6 +382,55 @@ TEST(EditorGraph, ABrokenGraphFileIsNotOpenedForEditingUntilItIsFixed) {
     EXPECT_TRUE(keptTheFile);
     EXPECT_GT(nodesAfterFix, 5u);
     EXPECT_EQ(read(file), good);
+}
+
+// A graph file written by someone else while its graph is open (a text editor, `git
+// checkout`): the panel reads it again, rather than saving its own graph over it later.
+TEST(EditorGraph, AGraphChangedOnDiskIsReadAgain) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path content = contentCopy("editor-changed-graph");
+    fs::path file = content / "materials" / "brushed-steel.mat";
+    auto read = [](const fs::path& f) {
+        std::ifstream in(f, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    auto types = [](const plugin::GraphSession& session) {
+        std::multiset<std::string> out;
+        for (const auto& node : session.document().graph.nodes) out.insert(node.type);
+        return out;
+    };
+    const std::string other = read(content / "materials" / "glossy-graph.mat");
+    std::multiset<std::string> before, after;
+    Script s;
+    s.then([](EditorContext&, EditorInput&) {
+        auto* plugin = plugin::GraphEditorPlugin::instance();
+        return plugin->session() && plugin->upToDate();
+    });
+    s.then([&](EditorContext&, EditorInput&) {
+        before = types(*plugin::GraphEditorPlugin::instance()->session());
+        std::ofstream(file, std::ios::binary) << other;
+        return true;
+    });
+    s.then([&](EditorContext&, EditorInput&) {
+        auto* session = plugin::GraphEditorPlugin::instance()->session();
+        if (!session || types(*session) == before) return false;
+        after = types(*session);
+        return true;
+    });
+    s.waitForShader();
+    EditorOptions o;
+    o.scene = (content / "scenes" / "entrance.gltf").string();
+    o.select = "Steel Wall";
+    o.width = 960;
+    o.height = 540;
+    o.script = [&](EditorContext& e, EditorInput& in, int) { return s.run(e, in); };
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.steps.empty());
+    EXPECT_EQ(before.count("Ward"), 1u);
+    EXPECT_EQ(after.count("Ward"), 0u);
+    EXPECT_EQ(after.count("Blinn-Phong"), 1u);
+    EXPECT_EQ(read(file), other);  // and nothing was written over it
 }
 
 }  // namespace

@@ -164,6 +164,9 @@ private:
     std::unique_ptr<GraphSession> mSession;
     std::shared_ptr<Material> mMaterial;  // the session's, or the unopened file's
     Unopened mUnopened;
+    // The session's file as the session last read or wrote it: another stamp means someone
+    // else wrote it (a text editor, `git checkout`), and the graph is read again.
+    std::filesystem::file_time_type mSessionStamp{};
     GraphEditor mEditor;
     GraphCompiler mCompiler;
     GraphView mView;
