@@ -30,6 +30,11 @@ fs::path contentCopy(const std::string& name = "editor-content") {
     return dir / "content";
 }
 
+std::string read(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 // The mean colour (0..255 per channel) of a square of the scene view around window pixel `at`.
 glm::vec3 meanColor(EditorContext& e, glm::vec2 at, int half) {
     Image image = e.sceneView->readPixels();
@@ -318,10 +323,6 @@ TEST(EditorGraph, EditTheSteelWallsGraphUndoAndPlayTest) {
     EXPECT_LT(floorDifference(stopped, restored), 0.05f) << "Stop did not restore the scene";
     EXPECT_EQ(keywordAfter, keywordBefore);
     // Every edit was saved, and so was every undo: the file is as it was.
-    auto read = [](const fs::path& file) {
-        std::ifstream in(file, std::ios::binary);
-        return std::string(std::istreambuf_iterator<char>(in), {});
-    };
     EXPECT_EQ(read(content / "materials" / "brushed-steel.mat"),
               read(sourcePath("content/materials/brushed-steel.mat")));
     EXPECT_GT(savedWhileEdited.size(), 0u);
@@ -336,13 +337,6 @@ TEST(EditorGraph, ABrokenGraphFileIsNotOpenedForEditingUntilItIsFixed) {
     plugin::registerGraphEditor();
     fs::path content = contentCopy("editor-broken-graph");
     fs::path file = content / "materials" / "brushed-steel.mat";
-    auto read = [](const fs::path& f) {
-        std::ifstream in(f, std::ios::binary);
-        return std::string(std::istreambuf_iterator<char>(in), {});
-    };
-    auto write = [](const fs::path& f, const std::string& text) {
-        std::ofstream(f, std::ios::binary) << text;
-    };
     const std::string good = read(file);
     std::string broken = good;
     broken.erase(broken.find(',', broken.find("\"nodes\"")), 1);  // one comma missing
@@ -351,7 +345,7 @@ TEST(EditorGraph, ABrokenGraphFileIsNotOpenedForEditingUntilItIsFixed) {
     Script s;
     s.wait(3);
     s.then([&](EditorContext& e, EditorInput&) {
-        write(file, broken);
+        writeFile(file, broken);
         auto* plugin = plugin::GraphEditorPlugin::instance();
         plugin->onSelect(e, e.scene.find("Steel Wall"));  // as a click on it does
         unopened = plugin->unopenedFile() == file;
@@ -361,7 +355,7 @@ TEST(EditorGraph, ABrokenGraphFileIsNotOpenedForEditingUntilItIsFixed) {
     s.wait(10);
     s.then([&](EditorContext&, EditorInput&) {
         keptTheFile = read(file) == broken;
-        write(file, good);
+        writeFile(file, good);
         return true;
     });
     s.then([&](EditorContext&, EditorInput&) {  // the panel opens the fixed file by itself
@@ -391,10 +385,6 @@ TEST(EditorGraph, AGraphChangedOnDiskIsReadAgain) {
     plugin::registerGraphEditor();
     fs::path content = contentCopy("editor-changed-graph");
     fs::path file = content / "materials" / "brushed-steel.mat";
-    auto read = [](const fs::path& f) {
-        std::ifstream in(f, std::ios::binary);
-        return std::string(std::istreambuf_iterator<char>(in), {});
-    };
     auto types = [](const plugin::GraphSession& session) {
         std::multiset<std::string> out;
         for (const auto& node : session.document().graph.nodes) out.insert(node.type);
@@ -409,7 +399,7 @@ TEST(EditorGraph, AGraphChangedOnDiskIsReadAgain) {
     });
     s.then([&](EditorContext&, EditorInput&) {
         before = types(*plugin::GraphEditorPlugin::instance()->session());
-        std::ofstream(file, std::ios::binary) << other;
+        writeFile(file, other);
         return true;
     });
     s.then([&](EditorContext&, EditorInput&) {
