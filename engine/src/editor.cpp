@@ -202,11 +202,15 @@ void drawProblems(EditorState& s) {
         ImVec4 color = d.severity == Severity::Error     ? ImVec4(1.0f, 0.45f, 0.4f, 1.0f)
                        : d.severity == Severity::Warning ? ImVec4(1.0f, 0.8f, 0.3f, 1.0f)
                                                          : ImVec4(0.8f, 0.8f, 0.8f, 1.0f);
-        ImGui::TextColored(color, "%s", d.format().c_str());
+        // The editor's own messages ("saved ...") are not about a file: just the text.
+        bool message = d.code == DiagnosticCode::EditorMessage;
+        ImGui::TextColored(color, "%s", message ? d.message.c_str() : d.format().c_str());
     };
+    ImGui::PushTextWrapPos(0.0f);  // long paths and GLSL lines wrap rather than run off
     for (const Diagnostic& d : s.assets.problems()) show(d);
     for (const Diagnostic& d : s.renderer->problems()) show(d);
     for (const Diagnostic& d : s.context->log) show(d);
+    ImGui::PopTextWrapPos();
 }
 
 // Orbit with the right mouse button, pan with the middle, zoom with the wheel; a left click
