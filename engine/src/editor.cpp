@@ -24,6 +24,21 @@ void EditorContext::message(const std::string& text) {
     log.push_back(makeDiagnostic(DiagnosticCode::EditorMessage, Severity::Note, "", "", 0, 0, text));
 }
 
+glm::vec3 EulerAngles::degrees(NodeId node, const glm::quat& rotation) {
+    if (node != mNode || rotation != mRotation) {
+        mNode = node;
+        mRotation = rotation;
+        mDegrees = glm::degrees(glm::eulerAngles(rotation));
+    }
+    return mDegrees;
+}
+
+glm::quat EulerAngles::set(glm::vec3 degrees) {
+    mDegrees = degrees;
+    mRotation = glm::quat(glm::radians(degrees));
+    return mRotation;
+}
+
 static std::vector<EditorPluginFactory>& pluginFactories() {
     static std::vector<EditorPluginFactory> factories;
     return factories;
@@ -81,6 +96,7 @@ struct EditorState {
     RenderTarget sceneTarget{16, 16};
     std::unique_ptr<PlayMode> play;
     glm::vec2 viewOrigin{0.0f}, viewSize{0.0f};
+    EulerAngles euler;  // the inspector's rotation field
 };
 
 void select(EditorState& s, NodeId node) {
@@ -171,9 +187,8 @@ void drawInspector(EditorState& s) {
     ImGui::Text("%s", node.name.c_str());
     if (ImGui::CollapsingHeader("Transform", ImGuiTreeNodeFlags_DefaultOpen)) {
         ImGui::DragFloat3("Position", &node.local.translation.x, 0.01f);
-        glm::vec3 euler = glm::degrees(glm::eulerAngles(node.local.rotation));
-        if (ImGui::DragFloat3("Rotation", &euler.x, 0.5f))
-            node.local.rotation = glm::quat(glm::radians(euler));
+        glm::vec3 euler = s.euler.degrees(id, node.local.rotation);
+        if (ImGui::DragFloat3("Rotation", &euler.x, 0.5f)) node.local.rotation = s.euler.set(euler);
         ImGui::DragFloat3("Scale", &node.local.scale.x, 0.01f);
     }
     for (size_t i = 0; i < node.renderers.size(); ++i) {

@@ -34,6 +34,31 @@ TEST(Picking, TheNearestObjectUnderTheRayIsPicked) {
     EXPECT_EQ(pickNode(*scene, center + glm::vec3(0, 5, 0), {0, 1, 0}), kNoNode);
 }
 
+TEST(Inspector, RotationAnglesKeepGoingPastNinetyDegrees) {
+    EulerAngles angles;
+    glm::quat rotation(1.0f, 0.0f, 0.0f, 0.0f);
+    EXPECT_NEAR(glm::length(angles.degrees(3, rotation)), 0.0f, 1e-4f);
+    // Turning a node about the vertical axis by dragging Y from 89 to 100: the field shows
+    // 100 (not the equivalent (180, 80, 180), from which a drag could not go on), and the
+    // node is turned 100 degrees.
+    for (int step = 0; step <= 22; ++step) {  // 89, 89.5, ... 100
+        glm::vec3 shown = angles.degrees(3, rotation);
+        shown.y = 89.0f + 0.5f * float(step);
+        rotation = angles.set(shown);
+    }
+    glm::vec3 shown = angles.degrees(3, rotation);
+    EXPECT_NEAR(shown.x, 0.0f, 1e-3f);
+    EXPECT_NEAR(shown.y, 100.0f, 1e-3f);
+    EXPECT_NEAR(shown.z, 0.0f, 1e-3f);
+    glm::vec3 forward = rotation * glm::vec3(0.0f, 0.0f, 1.0f);
+    EXPECT_NEAR(forward.x, std::sin(glm::radians(100.0f)), 1e-4f);
+    EXPECT_NEAR(forward.z, std::cos(glm::radians(100.0f)), 1e-4f);
+    // A rotation changed elsewhere (Stop, an undo) or another node shows its own angles.
+    glm::quat other = glm::angleAxis(glm::radians(30.0f), glm::vec3(1.0f, 0.0f, 0.0f));
+    EXPECT_NEAR(angles.degrees(3, other).x, 30.0f, 1e-3f);
+    EXPECT_NEAR(angles.degrees(4, rotation).y, glm::degrees(glm::eulerAngles(rotation)).y, 1e-3f);
+}
+
 struct CountingPlugin : EditorPlugin {
     static inline int frames = 0, panels = 0;
     const char* name() const override { return "Counting"; }

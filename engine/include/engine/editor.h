@@ -85,4 +85,19 @@ int runEditor(const EditorOptions& options);
 // The first node whose triangles the ray hits (world space), kNoNode when none.
 NodeId pickNode(const Scene& scene, glm::vec3 origin, glm::vec3 direction);
 
+// The Euler angles (degrees) the inspector shows for a node's rotation. They are worked out
+// from the quaternion again only when something else changed it (another node, Stop, an
+// undo), so that dragging Y past 90° goes on to 100° instead of jumping to the equivalent
+// (180, 80, 180), from which the drag cannot go on; Unity's inspector keeps its angles so.
+class EulerAngles {
+public:
+    glm::vec3 degrees(NodeId node, const glm::quat& rotation);
+    glm::quat set(glm::vec3 degrees);  // the rotation for the angles edited in the inspector
+
+private:
+    NodeId mNode = kNoNode;
+    glm::quat mRotation{1.0f, 0.0f, 0.0f, 0.0f};
+    glm::vec3 mDegrees{0.0f};
+};
+
 }  // namespace loom
