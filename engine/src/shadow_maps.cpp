@@ -135,8 +135,8 @@ void ShadowMap::allocate(bool wantCube, int wantResolution) {
     resolution = wantResolution;
     glCreateTextures(cube ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D, 1, &texture);
     // 16-bit depth, as Unity's URP: half the memory of 32-bit float (a 2048 cube map is 48 MiB
-    // instead of 96) and on llvmpipe a cheaper lookup (about a quarter of a flat-shaded
-    // frame's shadow cost). The entrance image changes by at most 3/255 and the Embree checks
+    // instead of 96) and on llvmpipe a cheaper lookup (`loom bench frame --flat` 35 -> 30 ms on
+    // entrance.gltf, alternated with the old build). The entrance image changes by at most 3/255 and the Embree checks
     // give the same wrong pixels; glPolygonOffset's units follow the format's precision.
     glTextureStorage2D(texture, 1, GL_DEPTH_COMPONENT16, resolution, resolution);
     compareParameters(texture);

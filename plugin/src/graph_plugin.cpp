@@ -248,7 +248,7 @@ bool GraphEditorPlugin::open(EditorContext& e, const std::shared_ptr<Material>& 
     fs::path file = material->path;
     std::error_code ec;
     fs::file_time_type stamp = fs::last_write_time(file, ec);
-    if (mMaterial == material && (mSession || mUnopened.stamp == stamp)) return true;
+    if (mMaterial == material && (mSession || mFileStamp == stamp)) return true;
     if (mSession && mSession->modified()) save(e);  // the last edit of the graph left behind
     sg::Diagnostics problems;
     const sg::NodeLibrary& library = libraryFor(file.parent_path(), &problems);
@@ -257,15 +257,14 @@ bool GraphEditorPlugin::open(EditorContext& e, const std::shared_ptr<Material>& 
     load.projectRoot = projectRootFor(file.parent_path());
     sg::MaterialAsset asset = sg::loadMaterial(file, library, load, problems);
     mMaterial = material;
-    mUnopened = Unopened{};
+    mFileStamp = stamp;
+    mUnopenedProblems.clear();
     if (sg::hasErrors(problems)) {
         // Editing what did load would save it over the file and lose the rest: show the
         // problems instead, and open the file when it changes (onFrame).
-        mUnopened.file = file;
-        mUnopened.stamp = stamp;
         for (const auto& p : problems) {
             Diagnostic d = toEngineDiagnostic(p, file.string());
-            if (d.severity == Severity::Error) mUnopened.problems.push_back(d.format());
+            if (d.severity == Severity::Error) mUnopenedProblems.push_back(d.format());
             e.log.push_back(std::move(d));
         }
         mSession.reset();
@@ -276,7 +275,6 @@ bool GraphEditorPlugin::open(EditorContext& e, const std::shared_ptr<Material>& 
         return true;
     }
     mSession = std::make_unique<GraphSession>(library, std::move(asset), file);
-    mSessionStamp = stamp;
     mEditor.reset();
     mView = GraphView();
     mView.name = file.stem().string();
@@ -341,7 +339,7 @@ void GraphEditorPlugin::save(EditorContext& e) {
     mSession->markSaved();
     mLastSave = std::chrono::steady_clock::now();
     std::error_code ec;
-    mSessionStamp = fs::last_write_time(mSession->file(), ec);
+    mFileStamp = fs::last_write_time(mSession->file(), ec);
     e.assets.wrote(mSession->file().string());  // already in memory: no reload of our own write
 }
 
@@ -500,20 +498,19 @@ void GraphEditorPlugin::updatePreviews(EditorContext& e) {
 }
 
 void GraphEditorPlugin::onFrame(EditorContext& e, float) {
-    if (!mSession && !mUnopened.file.empty() && mMaterial) {
+    // Someone else wrote the file (or fixed the one that did not load): read it again, at the
+    // asset cache's polling interval. The undo history starts over.
+    auto now = std::chrono::steady_clock::now();
+    if (mMaterial && !(mSession && mSession->modified()) &&
+        now - mLastFileCheck >= std::chrono::milliseconds(250)) {
+        mLastFileCheck = now;
         std::error_code ec;
-        if (fs::last_write_time(mUnopened.file, ec) != mUnopened.stamp) open(e, mMaterial);
-    }
-    if (mSession && !mSession->modified()) {
-        std::error_code ec;
-        if (fs::last_write_time(mSession->file(), ec) != mSessionStamp && !ec) {
-            // Written by someone else: read it again (the undo history starts over), or show
-            // its problems if it no longer loads.
-            std::shared_ptr<Material> material = mMaterial;
+        if (fs::last_write_time(mMaterial->path, ec) != mFileStamp && !ec) {
+            std::shared_ptr<Material> material = std::move(mMaterial);
+            bool hadSession = mSession != nullptr;
             mSession.reset();
-            mMaterial.reset();
             open(e, material);
-            e.message("reloaded " + material->path + ": it changed on disk");
+            if (hadSession) e.message("reloaded " + material->path + ": it changed on disk");
         }
     }
     if (!mSession) return;
@@ -527,17 +524,19 @@ void GraphEditorPlugin::onFrame(EditorContext& e, float) {
 }
 
 void GraphEditorPlugin::drawPanel(EditorContext& e) {
-    if (!mSession && !mUnopened.file.empty()) {
-        ImGui::TextWrapped("%s cannot be opened for editing:", mUnopened.file.filename().string().c_str());
+    bool unopened = mMaterial && !mSession;
+    if (unopened) {
+        ImGui::TextWrapped("%s cannot be opened for editing:",
+                           fs::path(mMaterial->path).filename().string().c_str());
         ImGui::PushTextWrapPos(0.0f);
-        for (const std::string& problem : mUnopened.problems)
+        for (const std::string& problem : mUnopenedProblems)
             ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", problem.c_str());
         ImGui::PopTextWrapPos();
         ImGui::TextWrapped("Fix the file: the graph opens here as soon as it loads without errors. "
                            "Nothing is written to it meanwhile.");
     }
     if (!mSession) {
-        if (mUnopened.file.empty())
+        if (!unopened)
             ImGui::TextWrapped("Select an object with a graph material to edit its shader graph.");
         if (e.selection != kNoNode && e.selection < static_cast<NodeId>(e.scene.nodes.size()) &&
             !e.scene.node(e.selection).renderers.empty() && ImGui::Button("New graph material")) {

@@ -163,6 +163,18 @@ struct Script {
     }
 };
 
+// Runs the editor on `content`'s entrance scene with the script's input, until it is done.
+int runScript(const fs::path& content, Script& s, int width, int height,
+              const std::string& select = "") {
+    EditorOptions o;
+    o.scene = (content / "scenes" / "entrance.gltf").string();
+    o.select = select;
+    o.width = width;
+    o.height = height;
+    o.script = [&s](EditorContext& e, EditorInput& in, int) { return s.run(e, in); };
+    return runEditor(o);
+}
+
 TEST(EditorGraph, EditTheSteelWallsGraphUndoAndPlayTest) {
     if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
     plugin::registerGraphEditor();
@@ -302,12 +314,7 @@ TEST(EditorGraph, EditTheSteelWallsGraphUndoAndPlayTest) {
         return true;
     });
 
-    EditorOptions o;
-    o.scene = (content / "scenes" / "entrance.gltf").string();
-    o.width = 1280;
-    o.height = 720;
-    o.script = [&](EditorContext& e, EditorInput& in, int) { return s.run(e, in); };
-    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_EQ(runScript(content, s, 1280, 720), 0);
     ASSERT_TRUE(s.steps.empty());
 
     auto differs = [](glm::vec3 a, glm::vec3 b) { return glm::length(a - b); };
@@ -364,12 +371,7 @@ TEST(EditorGraph, ABrokenGraphFileIsNotOpenedForEditingUntilItIsFixed) {
         nodesAfterFix = session->document().graph.nodes.size();
         return true;
     });
-    EditorOptions o;
-    o.scene = (content / "scenes" / "entrance.gltf").string();
-    o.width = 960;
-    o.height = 540;
-    o.script = [&](EditorContext& e, EditorInput& in, int) { return s.run(e, in); };
-    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_EQ(runScript(content, s, 960, 540), 0);
     ASSERT_TRUE(s.steps.empty());
     EXPECT_TRUE(unopened);
     EXPECT_TRUE(noSessionWhileBroken) << "the broken file was opened for editing";
@@ -409,13 +411,7 @@ TEST(EditorGraph, AGraphChangedOnDiskIsReadAgain) {
         return true;
     });
     s.waitForShader();
-    EditorOptions o;
-    o.scene = (content / "scenes" / "entrance.gltf").string();
-    o.select = "Steel Wall";
-    o.width = 960;
-    o.height = 540;
-    o.script = [&](EditorContext& e, EditorInput& in, int) { return s.run(e, in); };
-    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_EQ(runScript(content, s, 960, 540, "Steel Wall"), 0);
     ASSERT_TRUE(s.steps.empty());
     EXPECT_EQ(before.count("Ward"), 1u);
     EXPECT_EQ(after.count("Ward"), 0u);

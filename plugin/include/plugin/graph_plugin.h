@@ -122,7 +122,9 @@ public:
     // file, fixed, loads.
     bool open(EditorContext& e, const std::shared_ptr<Material>& material);
     // The graph material file that could not be opened, empty when there is none.
-    const std::filesystem::path& unopenedFile() const { return mUnopened.file; }
+    std::filesystem::path unopenedFile() const {
+        return mMaterial && !mSession ? std::filesystem::path(mMaterial->path) : std::filesystem::path();
+    }
     // A new graph material for the selected object, from the template, assigned to it.
     bool createFor(EditorContext& e, NodeId node);
 
@@ -154,19 +156,14 @@ private:
     void applyPublishedValues(EditorContext& e);
     void save(EditorContext& e);
 
-    // A selected graph material whose file did not load (no session then).
-    struct Unopened {
-        std::filesystem::path file;
-        std::filesystem::file_time_type stamp{};
-        std::vector<std::string> problems;
-    };
-
     std::unique_ptr<GraphSession> mSession;
-    std::shared_ptr<Material> mMaterial;  // the session's, or the unopened file's
-    Unopened mUnopened;
-    // The session's file as the session last read or wrote it: another stamp means someone
-    // else wrote it (a text editor, `git checkout`), and the graph is read again.
-    std::filesystem::file_time_type mSessionStamp{};
+    // The session's material; without a session, a graph material whose file did not load.
+    std::shared_ptr<Material> mMaterial;
+    std::vector<std::string> mUnopenedProblems;  // why, then
+    // The material's file as the panel last read or wrote it: another stamp means someone
+    // else wrote it (a text editor, `git checkout`), and the file is read again.
+    std::filesystem::file_time_type mFileStamp{};
+    std::chrono::steady_clock::time_point mLastFileCheck{};
     GraphEditor mEditor;
     GraphCompiler mCompiler;
     GraphView mView;
