@@ -1,11 +1,14 @@
 loom_library(engine
     SOURCES
         src/diagnostics.cpp
+        src/project.cpp
+        src/content_file.cpp
         src/effect_parser.cpp
         src/image.cpp
         src/mesh.cpp
         src/material_asset.cpp
         src/gltf_loader.cpp
+        src/gltf_validate.cpp
         src/gltf_writer.cpp
         src/assets.cpp
         src/keywords.cpp

@@ -1,6 +1,7 @@
 # Each TEST() is its own ctest (gtest_discover_tests). Corpus files live in tests/corpus.
 loom_test(effect_parser_test SOURCES engine/effect_parser_test.cpp DEPS engine)
 loom_test(scene_test SOURCES engine/scene_test.cpp DEPS engine)
+loom_test(gltf_validate_test SOURCES engine/gltf_validate_test.cpp DEPS shadergraph_plugin)
 loom_test(material_test SOURCES engine/material_test.cpp DEPS engine)
 loom_test(keywords_test SOURCES engine/keywords_test.cpp DEPS engine)
 loom_test(variants_test SOURCES engine/variants_test.cpp DEPS engine)
@@ -71,6 +72,26 @@ loom_cli_test(bench_frame_unknown_light_exits_1 1 "has no light node named 'Moon
     bench frame --light Moon --frames 1 --width 64 --height 36)
 loom_cli_test(bench_edit_json 0 "\"constant\":.*\"glslang_ms_p50\":[0-9.]+.*\"p50_ms\":[0-9.]+"
     bench edit --samples 2 --json)
+# Hostile files (tests/corpus/hostile/expected.txt): one ctest each, as `loom check` runs on
+# them; a crash, a hang (the timeout), a wrong code or a quoted byte of /etc/passwd fails.
+set(HOSTILE ${CORPUS}/hostile)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${HOSTILE}/expected.txt)
+file(STRINGS ${HOSTILE}/expected.txt hostile_lines REGEX "^[^#]")
+foreach(line IN LISTS hostile_lines)
+    separate_arguments(parts UNIX_COMMAND "${line}")
+    list(POP_FRONT parts file)
+    add_test(NAME hostile.${file}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile.sh $<TARGET_FILE:loom>
+                     ${HOSTILE}/${file} ${parts}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(hostile.${file} PROPERTIES TIMEOUT 30)
+endforeach()
+add_test(NAME hostile.every_file_is_listed
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_listed.sh ${HOSTILE})
+# limit.file_size: a 17 MiB material, made sparse at test time rather than committed.
+add_test(NAME hostile.file_size_limit
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_big_file.sh $<TARGET_FILE:loom>
+                 ${CMAKE_CURRENT_BINARY_DIR}/hostile-big)
 # The real editor window driven with xdotool: key taps shorter than a frame still count.
 add_test(NAME editor.quick_key_taps
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/quick_key_taps.sh $<TARGET_FILE:loom>)
@@ -82,3 +103,11 @@ loom_test(graph_materials_test SOURCES plugin/graph_materials_test.cpp DEPS shad
 loom_test(graph_session_test SOURCES plugin/graph_session_test.cpp DEPS shadergraph_plugin)
 loom_test(editor_graph_test SOURCES plugin/editor_graph_test.cpp DEPS shadergraph_plugin glfw)
 loom_test(editor_kill_test SOURCES plugin/editor_kill_test.cpp DEPS shadergraph_plugin)
+
+# The loaders' libFuzzer targets (docs/fuzzing.md, tools/fuzz.sh): -DLOOM_FUZZ=ON, clang only.
+option(LOOM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+if(LOOM_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    add_subdirectory(fuzz)
+elseif(LOOM_FUZZ)
+    message(WARNING "LOOM_FUZZ needs clang (CXX=clang++); the fuzz targets are not built")
+endif()

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include <engine/assets.h>
+#include <engine/project.h>
 #include <plugin/graph_materials.h>
 #include <plugin/graph_plugin.h>
 
@@ -16,6 +17,7 @@ std::string contentPath(const std::string& relative) {
 
 std::optional<Effect> loadEffectOrMaterial(const std::string& file, std::vector<Diagnostic>& problems,
                                            std::function<void(Diagnostic&)>& explain) {
+    if (!checkOpenedFile(file, problems)) return std::nullopt;
     if (std::filesystem::path(file).extension() != ".mat") return loadEffectFile(file, problems);
     AssetCache assets;
     std::shared_ptr<Material> material = assets.material(file);
@@ -40,6 +42,12 @@ int main(int argc, char** argv) {
     CLI::App app{"loom: a forward-rendering engine with keyword variants and a shader graph.\n"
                  "Exit status: 0 success, 1 a failed check or bad input, 2 bad usage."};
     app.require_subcommand(1);
+    app.fallthrough();  // --root may follow the command
+    std::string root;
+    app.add_option("--root", root,
+                   "The project root every file reference must stay inside (default: the folder "
+                   "holding loom.project above each file; docs/project.md)")
+        ->check(CLI::ExistingDirectory);
     std::vector<std::pair<CLI::App*, Run>> commands;
     auto add = [&](Run (*make)(CLI::App&)) {
         size_t before = app.get_subcommands({}).size();
@@ -61,6 +69,7 @@ int main(int argc, char** argv) {
         int code = app.exit(e);
         return code == 0 ? 0 : 2;
     }
+    loom::setProjectRoot(root);
     for (auto& [command, run] : commands)
         if (command->parsed()) return run();
     return 2;

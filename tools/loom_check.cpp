@@ -1,4 +1,7 @@
 #include <engine/check.h>
+#include <plugin/graph_materials.h>
+
+#include <filesystem>
 
 #include <iostream>
 
@@ -8,15 +11,18 @@ namespace loom::tools {
 
 Run addCheck(CLI::App& app) {
     auto* cmd = app.add_subcommand(
-        "check", "Validate effect files (.shader, every variant compiled), materials (.mat) and "
-                 "glTF scenes (.gltf/.glb, with every material and texture they use); print "
-                 "every problem as file:line:col.");
+        "check", "Validate effect files (.shader, every variant compiled), materials (.mat), "
+                 "glTF scenes (.gltf/.glb, with every material and texture they use) and "
+                 "data-file nodes (.json); print every problem as file:line:col. References "
+                 "stay inside the project root (docs/project.md).");
     auto files = std::make_shared<std::vector<std::string>>();
     cmd->add_option("files", *files, "files to check")->required();
     return [files] {
         int errors = 0, warnings = 0;
         for (const std::string& file : *files) {
-            std::vector<Diagnostic> problems = checkFile(file);
+            std::vector<Diagnostic> problems = std::filesystem::path(file).extension() == ".json"
+                                                   ? plugin::checkNodeFile(file)
+                                                   : checkFile(file);
             printProblems(problems);
             for (const Diagnostic& d : problems)
                 ++(d.severity == Severity::Error ? errors : warnings);

@@ -1,5 +1,8 @@
 #include "engine/assets.h"
 
+#include "content_file.h"
+#include "engine/limits.h"
+#include "engine/project.h"
 #include "engine/variants.h"
 
 #include <algorithm>
@@ -47,8 +50,11 @@ std::shared_ptr<EffectAsset> AssetCache::effect(const std::string& path) {
     if (auto it = mEffects.find(k); it != mEffects.end()) return it->second;
     auto asset = std::make_shared<EffectAsset>();
     asset->path = k;
-    reloadEffect(*asset);
     mEffects[k] = asset;
+    // The engine's own effects live outside every project; any other must lie inside its own.
+    static const std::string kBuiltins = key(std::string(LOOM_ENGINE_DIR) + "/shaders") + "/";
+    if (k.rfind(kBuiltins, 0) != 0 && !checkOpenedFile(path, asset->problems)) return asset;
+    reloadEffect(*asset);
     EffectAsset* raw = asset.get();
     watch(k, [raw] { return reloadEffect(*raw); }, &raw->problems);
     return asset;
@@ -117,23 +123,12 @@ std::shared_ptr<EffectAsset> AssetCache::builtinEffect(const std::string& name) 
 }
 
 // [SECTION] Materials
-static std::optional<std::string> readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return std::nullopt;
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
 static bool reloadMaterial(const std::string& path, AssetCache& assets, Material& material,
                            std::vector<Diagnostic>& problems) {
     problems.clear();
-    std::optional<std::string> text = readText(path);
-    if (!text) {
-        problems.push_back(makeDiagnostic(DiagnosticCode::FileNotFound, Severity::Error, path, {},
-                                          0, 0, "cannot open material file"));
-        return false;
-    }
+    std::optional<std::string> text =
+        readContentFile(path, limits::kTextFileBytes, "material file", problems);
+    if (!text) return false;
     return parseMaterial(*text, path, assets, material, problems);
 }
 
@@ -143,8 +138,11 @@ std::shared_ptr<Material> AssetCache::material(const std::string& path) {
     auto material = std::make_shared<Material>();
     material->path = k;
     std::vector<Diagnostic>& problems = mMaterialProblems[k];
-    reloadMaterial(k, *this, *material, problems);
     mMaterials[k] = material;
+    // The key follows symlinks: whether the file lies in the project is asked of the path
+    // as given. A material outside it stays empty and is never read or watched.
+    if (!checkOpenedFile(path, problems)) return material;
+    reloadMaterial(k, *this, *material, problems);
     Material* raw = material.get();
     watch(k, [this, k, raw] { return reloadMaterial(k, *this, *raw, mMaterialProblems[k]); },
           &problems);

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "engine/assets.h"
+#include "engine/project.h"
 #include "engine/scene.h"
 #include "engine/variants.h"
 
@@ -45,6 +46,7 @@ std::vector<Diagnostic> checkFile(const std::string& path) {
                                           0, 0, "no such file"));
         return problems;
     }
+    if (!checkOpenedFile(path, problems)) return problems;
     if (ext == ".shader") {
         std::optional<Effect> effect = loadEffectFile(path, problems);
         if (effect && !hasErrors(problems)) checkVariants(*effect, problems);

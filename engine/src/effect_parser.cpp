@@ -10,7 +10,10 @@
 #include "effect_lexer.h"
 #include "effect_program.h"
 #include "effect_vocabulary.h"
+#include "content_file.h"
 #include "engine/effect.h"
+#include "engine/limits.h"
+#include "engine/project.h"
 
 namespace loom {
 
@@ -826,37 +829,48 @@ bool Parser::textureDefault(Property& p, int line) {
 }  // namespace effect_detail
 
 // [SECTION] Files and include resolution
-namespace {
-
-std::optional<std::string> readFile(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return std::nullopt;
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) return std::nullopt;
-    return text.str();
-}
-
-}  // namespace
-
 std::string glslLibraryDir() {
     return LOOM_ENGINE_DIR "/glsl";
 }
 
+namespace {
+
+bool hasControlCharacter(std::string_view name) {
+    return std::any_of(name.begin(), name.end(),
+                       [](char c) { return static_cast<unsigned char>(c) < 32; });
+}
+
+// A name that stays inside the engine's GLSL library, read from there.
+std::optional<IncludedFile> fromLibrary(std::string_view name) {
+    namespace fs = std::filesystem;
+    static const fs::path library = fs::weakly_canonical(glslLibraryDir());
+    fs::path path = (fs::path(glslLibraryDir()) / name).lexically_normal();
+    std::error_code ec;
+    if (hasControlCharacter(name) || !insideRoot(path, library) || !fs::is_regular_file(path, ec))
+        return std::nullopt;
+    std::vector<Diagnostic> ignored;
+    auto text = readContentFile(path, limits::kTextFileBytes, "include", ignored);
+    if (!text) return std::nullopt;
+    return IncludedFile{path.string(), std::move(*text)};
+}
+
+}  // namespace
+
+// `#include "name"`: the engine's GLSL library first, then beside the including file,
+// inside the project (docs/project.md).
 IncludeResolver defaultIncludeResolver() {
     return
         [](std::string_view name, std::string_view includingFile) -> std::optional<IncludedFile> {
-            namespace fs = std::filesystem;
             if (name.empty()) return std::nullopt;
-            const fs::path candidates[] = {fs::path(glslLibraryDir()) / name,
-                                           fs::path(includingFile).parent_path() / name};
-            for (const fs::path& candidate : candidates) {
-                if (std::optional<std::string> text = readFile(candidate))
-                    return IncludedFile{candidate.lexically_normal().string(), std::move(*text)};
-            }
-            return std::nullopt;
+            if (auto found = fromLibrary(name)) return found;
+            ResolvedReference beside = resolveReference(name, std::string(includingFile));
+            if (beside.refused) return IncludedFile{{}, {}, beside.refused, beside.why};
+            std::error_code ec;
+            if (!std::filesystem::is_regular_file(beside.path, ec)) return std::nullopt;
+            std::vector<Diagnostic> problems;
+            auto text = readContentFile(beside.path, limits::kTextFileBytes, "include", problems);
+            if (!text) return IncludedFile{{}, {}, problems[0].code, problems[0].message};
+            return IncludedFile{beside.path, std::move(*text)};
         };
 }
 
@@ -870,18 +884,9 @@ std::optional<Effect> parseEffect(std::string_view text, std::string_view path,
 }
 
 std::optional<Effect> loadEffectFile(const std::string& path, std::vector<Diagnostic>& problems) {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) {
-        problems.push_back(makeDiagnostic(DiagnosticCode::FileNotFound, Severity::Error, path, "",
-                                          0, 0, "no such effect file"));
-        return std::nullopt;
-    }
-    std::optional<std::string> text = readFile(path);
-    if (!text) {
-        problems.push_back(makeDiagnostic(DiagnosticCode::FileUnreadable, Severity::Error, path, "",
-                                          0, 0, "cannot read the effect file"));
-        return std::nullopt;
-    }
+    std::optional<std::string> text =
+        readContentFile(path, limits::kTextFileBytes, "effect file", problems);
+    if (!text) return std::nullopt;
     return parseEffect(*text, path, defaultIncludeResolver(), problems);
 }
 

@@ -192,6 +192,10 @@ private:
                       std::string(file.source.path));
             return std::nullopt;
         }
+        if (found->refused) {
+            error(*found->refused, file, lineNo, column, "#include " + found->why);
+            return std::nullopt;
+        }
         auto first = std::find(mStack.begin(), mStack.end(), found->path);
         if (first != mStack.end()) {
             std::string chain;

@@ -14,10 +14,15 @@
 #include <iterator>
 #include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 
+#include "content_file.h"
 #include "engine/assets.h"
+#include "engine/limits.h"
+#include "engine/project.h"
 #include "engine/scene.h"
+#include "gltf_validate.h"
 
 namespace loom {
 namespace fs = std::filesystem;
@@ -25,15 +30,19 @@ namespace fs = std::filesystem;
 namespace {
 
 // [SECTION] tinygltf glue
-// The image callback's state: where decoding problems go.
-struct ImageDecoding {
+// The callbacks' state: where problems go, and the only files tinygltf may open — the
+// buffer and image URIs that resolved inside the project root (docs/project.md).
+struct LoadContext {
     std::string file;
+    std::string_view text;  // the JSON, for the line of a reference
     std::vector<Diagnostic>* problems = nullptr;
+    std::set<std::string> allowed;  // paths as tinygltf joins them: base dir + '/' + URI
+    std::set<std::string> refused;  // URIs as tinygltf decodes them
 };
 
 bool decodeGltfImage(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
                      const unsigned char* bytes, int size, void* user) {
-    auto& state = *static_cast<ImageDecoding*>(user);
+    auto& state = *static_cast<LoadContext*>(user);
     std::string name = state.file + "#image" + std::to_string(index);
     auto decoded = decodeImage(bytes, size_t(std::max(size, 0)), name, *state.problems);
     // Returning false would make tinygltf drop the whole file; an undecodable image only
@@ -48,13 +57,85 @@ bool decodeGltfImage(tinygltf::Image* image, const int index, std::string*, std:
     return true;
 }
 
-std::optional<std::vector<unsigned char>> readBytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return std::nullopt;
-    return std::vector<unsigned char>(std::istreambuf_iterator<char>(in), {});
+// tinygltf's file system: only files that checkReferences allowed exist; nothing is
+// written; no `~` or `$VAR` expansion.
+bool allowedFileExists(const std::string& path, void* user) {
+    std::error_code ec;
+    return static_cast<LoadContext*>(user)->allowed.count(path) && fs::is_regular_file(path, ec);
 }
 
-bool isBinaryGltf(const std::string& path, const std::vector<unsigned char>& bytes) {
+std::string keepFilePath(const std::string& path, void*) {
+    return path;
+}
+
+bool readAllowedFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                     void* user) {
+    auto& state = *static_cast<LoadContext*>(user);
+    if (!state.allowed.count(path)) return false;
+    std::optional<std::string> bytes =
+        readContentFile(path, limits::kSceneFileBytes, "file", *state.problems);
+    if (!bytes) {
+        *err = "see above";
+        return false;
+    }
+    out->assign(bytes->begin(), bytes->end());
+    return true;
+}
+
+bool writeNothing(std::string*, const std::string&, const std::vector<unsigned char>&, void*) {
+    return false;
+}
+
+// What tinygltf makes of a URI before it opens the file.
+std::string decodeUri(const std::string& uri) {
+    auto hex = [](char c) {
+        if (c >= '0' && c <= '9') return c - '0';
+        if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+        if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+        return 0;
+    };
+    std::string decoded;
+    for (size_t i = 0; i < uri.size(); ++i) {
+        if (uri[i] == '+') {
+            decoded += ' ';
+        } else if (uri[i] == '%' && uri.size() > i + 2) {
+            decoded += char((hex(uri[i + 1]) << 4) | hex(uri[i + 2]));
+            i += 2;
+        } else {
+            decoded += uri[i];
+        }
+    }
+    return decoded;
+}
+
+// Every external buffer and image URI in the document resolves inside the project root, or
+// is refused (path.*) and never opened.
+void checkReferences(const nlohmann::json& document, LoadContext& state) {
+    std::string base = fs::path(state.file).parent_path().string();
+    for (const char* list : {"buffers", "images"}) {
+        auto it = document.find(list);
+        if (it == document.end() || !it->is_array()) continue;
+        for (const nlohmann::json& entry : *it) {
+            auto uri = entry.is_object() ? entry.find("uri") : entry.end();
+            if (uri == entry.end() || !uri->is_string()) continue;
+            const std::string& text = uri->get_ref<const std::string&>();
+            if (text.rfind("data:", 0) == 0) continue;
+            std::string decoded = decodeUri(text);
+            ResolvedReference r = resolveReference(decoded, state.file);
+            if (!r.refused) {
+                state.allowed.insert(base.empty() ? decoded : base + "/" + decoded);
+                continue;
+            }
+            state.refused.insert(decoded);
+            TextSpot at = findString(state.text, text);
+            state.problems->push_back(makeDiagnostic(*r.refused, Severity::Error, state.file,
+                                                     state.text, at.line, at.column,
+                                                     std::string(list) + ": " + r.why));
+        }
+    }
+}
+
+bool isBinaryGltf(const std::string& path, std::string_view bytes) {
     if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) return true;
     std::string ext = fs::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -152,10 +233,10 @@ struct AttributesRead {
 // [SECTION] Loader
 class GltfReader {
 public:
-    GltfReader(const std::string& path, const tinygltf::Model& model, AssetCache& assets,
-               std::vector<Diagnostic>& problems)
+    GltfReader(const std::string& path, std::string_view text, const tinygltf::Model& model,
+               AssetCache& assets, std::vector<Diagnostic>& problems)
         : mPath(path),
-          mDir(fs::path(path).parent_path()),
+          mText(text),
           mModel(model),
           mAssets(assets),
           mProblems(problems) {}
@@ -171,6 +252,12 @@ private:
     }
     void warning(DiagnosticCode code, std::string message) {
         report(code, Severity::Warning, std::move(message));
+    }
+    // At the line of the first `"text"` in the file, quoting it.
+    void errorAt(DiagnosticCode code, std::string_view text, std::string message) {
+        TextSpot at = findString(mText, text);
+        mProblems.push_back(makeDiagnostic(code, Severity::Error, mPath, mText, at.line,
+                                           at.column, std::move(message)));
     }
 
     // Accessors
@@ -189,6 +276,7 @@ private:
     const std::vector<MeshRenderer>& renderersFor(int meshIndex);
     std::shared_ptr<Mesh> buildPrimitive(const tinygltf::Primitive& primitive,
                                          const std::string& what);
+    size_t triangleCount(const tinygltf::Primitive& primitive, int mode) const;
     std::optional<AttributesRead> readAttributes(const tinygltf::Primitive& primitive, Mesh& mesh,
                                                  const std::string& what);
     std::optional<std::vector<double>> attribute(const tinygltf::Primitive& primitive,
@@ -215,9 +303,10 @@ private:
     std::optional<Camera> cameraFor(int index, int nodeIndex);
     std::vector<int> sceneRoots();
     void readAmbient(Scene& scene);
+    void limitShadows(const Scene& scene);
 
     std::string mPath;
-    fs::path mDir;
+    std::string_view mText;  // the JSON, for the line of a reference
     const tinygltf::Model& mModel;
     AssetCache& mAssets;
     std::vector<Diagnostic>& mProblems;
@@ -225,6 +314,7 @@ private:
     std::map<int, std::shared_ptr<Material>> mMaterials;
     std::map<std::pair<int, ColorSpace>, std::shared_ptr<Texture>> mTextures;
     std::shared_ptr<Material> mDefaultMaterial;
+    size_t mTriangles = 0;  // in the meshes read so far, against limits::kSceneTriangles
 };
 
 // [SECTION] Reading accessors
@@ -406,6 +496,14 @@ std::shared_ptr<Mesh> GltfReader::buildPrimitive(const tinygltf::Primitive& prim
         error(DiagnosticCode::GltfBadMesh, what + ": unknown mode " + std::to_string(mode));
         return nullptr;
     }
+    size_t triangles = triangleCount(primitive, mode);
+    if (mTriangles + triangles > limits::kSceneTriangles) {
+        error(DiagnosticCode::LimitTriangles,
+              what + ": " + std::to_string(triangles) + " more triangles would pass the scene's " +
+                  "limit of " + std::to_string(limits::kSceneTriangles) + "; skipped");
+        return nullptr;
+    }
+    mTriangles += triangles;
     auto mesh = std::make_shared<Mesh>();
     auto read = readAttributes(primitive, *mesh, what);
     if (!read) return nullptr;
@@ -418,6 +516,21 @@ std::shared_ptr<Mesh> GltfReader::buildPrimitive(const tinygltf::Primitive& prim
     mesh->computeBounds();
     mesh->revision = 0;
     return mesh;
+}
+
+// What the primitive's accessors claim, before anything is read.
+size_t GltfReader::triangleCount(const tinygltf::Primitive& primitive, int mode) const {
+    auto count = [&](int accessor) -> size_t {
+        return accessor >= 0 && size_t(accessor) < mModel.accessors.size()
+                   ? mModel.accessors[size_t(accessor)].count
+                   : 0;
+    };
+    auto position = primitive.attributes.find("POSITION");
+    size_t elements = primitive.indices >= 0 ? count(primitive.indices)
+                      : position != primitive.attributes.end() ? count(position->second)
+                                                               : 0;
+    if (mode == TINYGLTF_MODE_TRIANGLES) return elements / 3;
+    return elements > 2 ? elements - 2 : 0;
 }
 
 std::optional<AttributesRead> GltfReader::readAttributes(const tinygltf::Primitive& primitive,
@@ -521,7 +634,13 @@ std::shared_ptr<Material> GltfReader::linkedMaterial(const tinygltf::Material& g
         warning(DiagnosticCode::GltfBadExtras, what + ": extras.material must be a path string");
         return nullptr;
     }
-    fs::path file = (mDir / link->Get<std::string>()).lexically_normal();
+    const std::string& target = link->Get<std::string>();
+    ResolvedReference resolved = resolveReference(target, mPath);
+    if (resolved.refused) {
+        errorAt(*resolved.refused, target, what + ": extras.material " + resolved.why);
+        return nullptr;
+    }
+    fs::path file = resolved.path;
     std::error_code ec;
     if (!fs::is_regular_file(file, ec)) {
         error(DiagnosticCode::GltfMissingMaterial,
@@ -849,14 +968,33 @@ std::unique_ptr<Scene> GltfReader::read() {
     scene->path = mPath;
     readHierarchy(*scene, sceneRoots());
     readAmbient(*scene);
+    limitShadows(*scene);
     return scene;
+}
+
+// Lights past the scene's shadow-map budget, in node order, draw without shadows (the
+// renderer keeps the budget; the file keeps what it says).
+void GltfReader::limitShadows(const Scene& scene) {
+    size_t bytes = 0;
+    for (const Node& node : scene.nodes) {
+        if (!node.light || !node.light->castShadows) continue;
+        size_t need = shadowMapBytes(*node.light);
+        if (bytes + need <= limits::kShadowMapBytes) {
+            bytes += need;
+            continue;
+        }
+        warning(DiagnosticCode::LimitShadowLights,
+                "light '" + node.name + "': its shadow map would pass the scene's " +
+                    std::to_string(limits::kShadowMapBytes >> 20) +
+                    " MiB of shadow maps; it draws without shadows");
+    }
 }
 
 // tinygltf reports several problems in one string, a line each. A missing image file comes
 // as two lines ("File not found : x.png", "Failed to load external 'uri' for image[0] ...");
-// they become one texture.not_found, as the image only costs its texture.
-void reportTinyGltf(const std::string& text, Severity severity, const std::string& path,
-                    std::vector<Diagnostic>& problems) {
+// they become one texture.not_found, as the image only costs its texture. A URI that was
+// refused is already reported (path.*): what tinygltf says of it is dropped.
+void reportTinyGltf(const std::string& text, Severity severity, const LoadContext& state) {
     std::vector<std::string> lines;
     std::istringstream stream(text);
     for (std::string line; std::getline(stream, line);)
@@ -865,43 +1003,76 @@ void reportTinyGltf(const std::string& text, Severity severity, const std::strin
         return i < lines.size() && lines[i].find("for image[") != std::string::npos &&
                lines[i].find("Failed to load external") != std::string::npos;
     };
+    auto report = [&](DiagnosticCode code, Severity s, std::string message) {
+        state.problems->push_back(makeDiagnostic(code, s, state.file, {}, 0, 0, std::move(message)));
+    };
+    const std::string kNotFound = "File not found : ";
     for (size_t i = 0; i < lines.size(); ++i) {
-        if (lines[i].rfind("File not found", 0) == 0 && missingImage(i + 1)) {
-            problems.push_back(makeDiagnostic(DiagnosticCode::TextureNotFound, Severity::Error,
-                                              path, {}, 0, 0, lines[i + 1] + ": " + lines[i]));
+        bool notFound = lines[i].rfind(kNotFound, 0) == 0;
+        if (notFound && state.refused.count(lines[i].substr(kNotFound.size()))) {
+            i += missingImage(i + 1);
+        } else if (lines[i].find(" : see above") != std::string::npos) {
+            i += missingImage(i + 1);
+        } else if (notFound && missingImage(i + 1)) {
+            report(DiagnosticCode::TextureNotFound, Severity::Error, lines[i + 1] + ": " + lines[i]);
             ++i;
         } else if (missingImage(i)) {
-            problems.push_back(makeDiagnostic(DiagnosticCode::TextureNotFound, Severity::Error,
-                                              path, {}, 0, 0, lines[i]));
+            report(DiagnosticCode::TextureNotFound, Severity::Error, lines[i]);
         } else {
-            problems.push_back(
-                makeDiagnostic(DiagnosticCode::GltfParse, severity, path, {}, 0, 0, lines[i]));
+            report(DiagnosticCode::GltfParse, severity, lines[i]);
         }
     }
 }
 
-bool parseModel(const std::string& path, const std::vector<unsigned char>& bytes,
-                tinygltf::Model& model, std::vector<Diagnostic>& problems) {
+// The JSON of a .gltf file, or the JSON chunk of a .glb one (empty when there is none).
+std::string_view gltfJson(const std::string& path, const std::string& bytes) {
+    if (!isBinaryGltf(path, bytes)) return bytes;
+    if (bytes.size() < 20 || bytes.compare(16, 4, "JSON") != 0) return {};
+    uint32_t length = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    return std::string_view(bytes).substr(20, length);
+}
+
+// The JSON before tinygltf sees it: not nested past the limit (tinygltf's reader recurses),
+// and every file it names inside the project. A document nlohmann cannot read is left to
+// tinygltf, which says why.
+bool checkDocument(LoadContext& state, nlohmann::json& document) {
+    if (std::optional<TextPosition> at = jsonTooDeep(state.text, limits::kJsonDepth)) {
+        state.problems->push_back(makeDiagnostic(
+            DiagnosticCode::LimitDepth, Severity::Error, state.file, state.text, at->line,
+            at->column, "arrays and objects nest deeper than " +
+                            std::to_string(limits::kJsonDepth) + " levels"));
+        return false;
+    }
+    document = nlohmann::json::parse(state.text, nullptr, /*allow_exceptions=*/false);
+    if (document.is_object()) checkReferences(document, state);
+    return true;
+}
+
+bool parseModel(const std::string& path, const std::string& bytes, tinygltf::Model& model,
+                nlohmann::json& document, std::vector<Diagnostic>& problems) {
+    size_t before = problems.size();
+    LoadContext state{path, gltfJson(path, bytes), &problems, {}, {}};
+    if (!checkDocument(state, document)) return false;
     tinygltf::TinyGLTF parser;
-    ImageDecoding decoding{path, &problems};
-    parser.SetImageLoader(&decodeGltfImage, &decoding);
+    parser.SetImageLoader(&decodeGltfImage, &state);
+    parser.SetFsCallbacks({&allowedFileExists, &keepFilePath, &readAllowedFile, &writeNothing, &state});
     std::string err, warn, base = fs::path(path).parent_path().string();
+    auto data = reinterpret_cast<const unsigned char*>(bytes.data());
     bool ok = false;
     try {
         if (isBinaryGltf(path, bytes))
-            ok = parser.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
-                                             unsigned(bytes.size()), base);
+            ok = parser.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(bytes.size()), base);
         else
-            ok = parser.LoadASCIIFromString(&model, &err, &warn,
-                                            reinterpret_cast<const char*>(bytes.data()),
+            ok = parser.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
                                             unsigned(bytes.size()), base);
     } catch (const std::exception& e) {  // tinygltf's JSON library may throw
         err += std::string("glTF parser failed: ") + e.what();
         ok = false;
     }
-    reportTinyGltf(warn, Severity::Warning, path, problems);
-    reportTinyGltf(err, Severity::Error, path, problems);
-    if (!ok && err.empty())
+    reportTinyGltf(warn, Severity::Warning, state);
+    reportTinyGltf(err, Severity::Error, state);
+    if (!ok && !hasErrors({problems.begin() + long(before), problems.end()}))
         problems.push_back(makeDiagnostic(DiagnosticCode::GltfParse, Severity::Error, path, {}, 0,
                                           0, "not a readable glTF file"));
     return ok;
@@ -911,20 +1082,16 @@ bool parseModel(const std::string& path, const std::vector<unsigned char>& bytes
 
 std::unique_ptr<Scene> loadGltfScene(const std::string& path, AssetCache& assets,
                                      std::vector<Diagnostic>& problems) {
-    auto bytes = readBytes(path);
-    if (!bytes) {
-        problems.push_back(makeDiagnostic(DiagnosticCode::FileNotFound, Severity::Error, path, {},
-                                          0, 0, "cannot open glTF file"));
-        return nullptr;
-    }
-    if (bytes->size() > 0xffffffffu) {
-        problems.push_back(makeDiagnostic(DiagnosticCode::GltfParse, Severity::Error, path, {}, 0,
-                                          0, "file larger than 4 GB"));
-        return nullptr;
-    }
+    if (!checkOpenedFile(path, problems)) return nullptr;
+    std::optional<std::string> bytes =
+        readContentFile(path, limits::kSceneFileBytes, "glTF file", problems);
+    if (!bytes) return nullptr;
     tinygltf::Model model;
-    if (!parseModel(path, *bytes, model, problems)) return nullptr;
-    return GltfReader(path, model, assets, problems).read();
+    nlohmann::json document;  // the raw JSON, as tinygltf read it (null if unreadable)
+    bool parsed = parseModel(path, *bytes, model, document, problems);
+    validateGltf(path, document, parsed ? &model : nullptr, problems);  // docs/gltf.md
+    if (!parsed) return nullptr;
+    return GltfReader(path, gltfJson(path, *bytes), model, assets, problems).read();
 }
 
 }  // namespace loom

@@ -104,7 +104,8 @@ void rebaseUris(Json& root, const fs::path& from, const fs::path& to) {
 
 }  // namespace
 
-bool saveGltfScene(const Scene& scene, const std::string& path, std::vector<Diagnostic>& problems) {
+static bool writeScene(const Scene& scene, const std::string& path,
+                       std::vector<Diagnostic>& problems) {
     if (fs::path(scene.path).extension() != ".gltf" || fs::path(path).extension() != ".gltf") {
         fail(problems, DiagnosticCode::GltfUnsupported, path,
              "scenes are saved from and to .gltf files (this one came from '" + scene.path + "')");
@@ -127,10 +128,11 @@ bool saveGltfScene(const Scene& scene, const std::string& path, std::vector<Diag
     extras["ambient"] = {scene.ambient.r, scene.ambient.g, scene.ambient.b};
     rebaseUris(root, sourceDir.lexically_normal(), targetDir.lexically_normal());
 
+    std::string text = root.dump(2) + '\n';
     fs::path temporary = fs::path(path).concat(".saving");
     {
         std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        out << root.dump(2) << '\n';
+        out << text;
         if (!out.flush()) {
             fail(problems, DiagnosticCode::FileUnreadable, path, "cannot write the scene");
             return false;
@@ -140,6 +142,21 @@ bool saveGltfScene(const Scene& scene, const std::string& path, std::vector<Diag
     fs::rename(temporary, path, ec);
     if (ec) fail(problems, DiagnosticCode::FileUnreadable, path, "cannot replace: " + ec.message());
     return !ec;
+}
+
+// A source whose JSON has other types where a scene has its nodes, meshes and lights (or a
+// name that is not UTF-8) is not saved over: nlohmann's exceptions become a problem.
+bool saveGltfScene(const Scene& scene, const std::string& path, std::vector<Diagnostic>& problems) {
+    try {
+        return writeScene(scene, path, problems);
+    } catch (const Json::exception& e) {
+        std::string why = e.what();
+        size_t detail = why.find("] ");
+        fail(problems, DiagnosticCode::GltfParse, path,
+             "not saved: the scene's JSON cannot be updated (" +
+                 (detail == std::string::npos ? why : why.substr(detail + 2)) + ")");
+        return false;
+    }
 }
 
 }  // namespace loom

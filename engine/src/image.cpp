@@ -10,6 +10,9 @@
 #include <filesystem>
 #include <numbers>
 
+#include "content_file.h"
+#include "engine/limits.h"
+
 namespace loom {
 
 namespace {
@@ -50,7 +53,18 @@ Image toRgba(const std::vector<uint8_t>& pixels, int width, int height, int chan
 std::optional<Image> readOpened(OIIO::ImageInput& input, const std::string& name,
                                 std::vector<Diagnostic>& problems) {
     const OIIO::ImageSpec& spec = input.spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1) {
+    // The header's claim, before a pixel is allocated: a few-KB PNG may say 30000 x 30000.
+    if (spec.width > limits::kImageSide || spec.height > limits::kImageSide ||
+        size_t(std::max(spec.width, 0)) * size_t(std::max(spec.height, 0)) > limits::kImagePixels) {
+        problems.push_back(problem(DiagnosticCode::LimitImageSize, name,
+                                   "the image is " + std::to_string(spec.width) + "x" +
+                                       std::to_string(spec.height) + "; the limit is " +
+                                       std::to_string(limits::kImageSide) + " on a side and " +
+                                       std::to_string(limits::kImagePixels >> 20) + " Mpixels"));
+        return std::nullopt;
+    }
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.nchannels > 16 ||
+        spec.depth > 1) {
         problems.push_back(problem(DiagnosticCode::TextureBadImage, name,
                                    "unsupported image shape (" + std::to_string(spec.width) + "x" +
                                        std::to_string(spec.height) + ", " +
@@ -67,7 +81,9 @@ std::optional<Image> readOpened(OIIO::ImageInput& input, const std::string& name
 }
 
 // OpenImageIO picks a reader by file extension; memory has none, so guess it from the magic.
-std::string formatHint(const uint8_t* bytes, size_t size) {
+// Files are decoded from memory too, so that no reader opens anything but the bytes given
+// (a video or playlist reader could open other files); TGA has no magic, only its extension.
+std::string formatHint(const uint8_t* bytes, size_t size, std::string_view extension = {}) {
     auto starts = [&](std::string_view magic) {
         return size >= magic.size() && std::memcmp(bytes, magic.data(), magic.size()) == 0;
     };
@@ -79,6 +95,7 @@ std::string formatHint(const uint8_t* bytes, size_t size) {
     if (starts("\x76\x2F\x31\x01")) return "memory.exr";
     if (starts("II*") || starts("MM")) return "memory.tif";
     if (size >= 12 && std::memcmp(bytes + 8, "WEBP", 4) == 0) return "memory.webp";
+    if (extension == ".tga" || extension == ".TGA") return "memory.tga";
     return "memory.png";
 }
 
@@ -222,24 +239,8 @@ std::array<float, 3> cubeFaceDirection(int face, float s, float t) {
 
 
 // [SECTION] Public API
-std::optional<Image> loadImage(const std::string& path, std::vector<Diagnostic>& problems) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) {
-        problems.push_back(problem(DiagnosticCode::TextureNotFound, path, "image not found"));
-        return std::nullopt;
-    }
-    OIIO::ImageSpec config = straightAlpha();
-    auto input = OIIO::ImageInput::open(path, &config);
-    if (!input) {
-        problems.push_back(problem(DiagnosticCode::TextureBadImage, path,
-                                   "cannot read image: " + OIIO::geterror()));
-        return std::nullopt;
-    }
-    return readOpened(*input, path, problems);
-}
-
-std::optional<Image> decodeImage(const uint8_t* bytes, size_t size, const std::string& name,
-                                 std::vector<Diagnostic>& problems) {
+static std::optional<Image> decodeAs(const uint8_t* bytes, size_t size, const std::string& name,
+                              std::string_view extension, std::vector<Diagnostic>& problems) {
     if (bytes == nullptr || size == 0) {
         problems.push_back(problem(DiagnosticCode::TextureBadImage, name, "image has no data"));
         return std::nullopt;
@@ -247,7 +248,7 @@ std::optional<Image> decodeImage(const uint8_t* bytes, size_t size, const std::s
     OIIO::Filesystem::IOMemReader memory(bytes, size);
     // OpenImageIO 2.4's ImageInput::open(name, config, proxy) ignores the proxy when given a
     // config, so the reader is created, pointed at the memory and opened in three steps.
-    std::string hint = formatHint(bytes, size);
+    std::string hint = formatHint(bytes, size, extension);
     auto input = OIIO::ImageInput::create(hint, false, nullptr, &memory);
     OIIO::ImageSpec spec;
     if (!input || !input->set_ioproxy(&memory) || !input->open(hint, spec, straightAlpha())) {
@@ -257,6 +258,24 @@ std::optional<Image> decodeImage(const uint8_t* bytes, size_t size, const std::s
         return std::nullopt;
     }
     return readOpened(*input, name, problems);
+}
+
+std::optional<Image> loadImage(const std::string& path, std::vector<Diagnostic>& problems) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+        problems.push_back(problem(DiagnosticCode::TextureNotFound, path, "image not found"));
+        return std::nullopt;
+    }
+    std::optional<std::string> bytes =
+        readContentFile(path, limits::kSceneFileBytes, "image", problems);
+    if (!bytes) return std::nullopt;
+    return decodeAs(reinterpret_cast<const uint8_t*>(bytes->data()), bytes->size(), path,
+                    std::filesystem::path(path).extension().string(), problems);
+}
+
+std::optional<Image> decodeImage(const uint8_t* bytes, size_t size, const std::string& name,
+                                 std::vector<Diagnostic>& problems) {
+    return decodeAs(bytes, size, name, {}, problems);
 }
 
 bool writePng(const std::string& path, const Image& image) {

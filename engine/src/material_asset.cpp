@@ -11,7 +11,10 @@
 #include <filesystem>
 #include <set>
 
+#include "content_file.h"
 #include "engine/assets.h"
+#include "engine/limits.h"
+#include "engine/project.h"
 
 namespace loom {
 namespace fs = std::filesystem;
@@ -83,7 +86,6 @@ public:
                    Material& into, std::vector<Diagnostic>& problems)
         : mText(text),
           mPath(path),
-          mDir(fs::path(path).parent_path()),
           mAssets(assets),
           mInto(into),
           mProblems(problems) {}
@@ -107,6 +109,7 @@ private:
     size_t offsetOf(const std::string& key) const;
 
     std::optional<Json> parse();
+    std::optional<fs::path> resolve(const std::string& target, Position at);
     std::shared_ptr<EffectAsset> resolveEffect(const Json& root);
     std::shared_ptr<EffectAsset> importEffect(const Json& root);
     void readProperties(const Json& properties, const Effect* effect);
@@ -121,7 +124,6 @@ private:
 
     std::string_view mText;
     std::string mPath;
-    fs::path mDir;
     AssetCache& mAssets;
     Material& mInto;
     std::vector<Diagnostic>& mProblems;
@@ -154,6 +156,12 @@ Position MaterialReader::locate(const std::string& key, size_t from) const {
 }
 
 std::optional<Json> MaterialReader::parse() {
+    if (std::optional<TextPosition> deep = jsonTooDeep(mText, limits::kJsonDepth)) {
+        error(DiagnosticCode::LimitDepth, {deep->line, deep->column},
+              "arrays and objects nest deeper than " + std::to_string(limits::kJsonDepth) +
+                  " levels");
+        return std::nullopt;
+    }
     try {
         Json root = Json::parse(mText.begin(), mText.end());
         if (root.is_object()) return root;
@@ -168,7 +176,29 @@ std::optional<Json> MaterialReader::parse() {
         size_t detail = column == std::string::npos ? column : message.find(": ", column);
         if (detail != std::string::npos) message = message.substr(detail + 2);
         error(DiagnosticCode::MaterialBadJson, at, "invalid JSON: " + message);
+    } catch (const Json::exception& e) {
+        // out_of_range.406 "number overflow parsing '1e999999'": no position but the number.
+        std::string message = e.what();
+        size_t detail = message.find("] ");
+        if (detail != std::string::npos) message = message.substr(detail + 2);
+        size_t quote = message.find('\'');
+        size_t end = quote == std::string::npos ? quote : message.find('\'', quote + 1);
+        size_t offset = end == std::string::npos
+                            ? std::string_view::npos
+                            : mText.find(message.substr(quote + 1, end - quote - 1));
+        error(DiagnosticCode::MaterialBadJson,
+              offset == std::string_view::npos ? Position{} : positionOf(offset),
+              "invalid JSON: " + message);
     }
+    return std::nullopt;
+}
+
+// A path written in the material, relative to it and inside the project; nullopt (reported
+// at `at`) when it reaches outside.
+std::optional<fs::path> MaterialReader::resolve(const std::string& target, Position at) {
+    ResolvedReference r = resolveReference(target, mPath);
+    if (!r.refused) return fs::path(r.path);
+    error(*r.refused, at, r.why);
     return std::nullopt;
 }
 
@@ -206,8 +236,10 @@ std::shared_ptr<EffectAsset> MaterialReader::resolveEffect(const Json& root) {
     }
     std::string name = root["shader"].get<std::string>();
     bool builtin = name.rfind("builtin:", 0) == 0;
+    std::optional<fs::path> project = builtin ? std::nullopt : resolve(name, at);
+    if (!builtin && !project) return nullptr;
     fs::path file = builtin ? fs::path(LOOM_ENGINE_DIR) / "shaders" / (name.substr(8) + ".shader")
-                            : (mDir / name).lexically_normal();
+                            : *project;
     std::shared_ptr<EffectAsset> asset =
         builtin ? mAssets.builtinEffect(name.substr(8)) : mAssets.effect(file.string());
     std::error_code ec;
@@ -332,19 +364,27 @@ void MaterialReader::readTexture2D(const std::string& name, const Json& value) {
               name + " is a 2D property: expected a path or {\"path\": ..., \"linear\": true}");
         return;
     }
-    fs::path path = (mDir / file->get<std::string>()).lexically_normal();
+    std::optional<fs::path> resolved = resolve(file->get<std::string>(), locate(name, mSection));
+    if (!resolved) return;
+    fs::path path = *resolved;
     ColorSpace space = linear ? ColorSpace::Linear : ColorSpace::Srgb;
     setTexture(name, mAssets.texture(path.string(), space), {path});
 }
 
 void MaterialReader::readCube(const std::string& name, const Json& value) {
-    std::vector<fs::path> files;
+    std::vector<std::string> targets;
     if (value.is_object() && value.contains("cube") && value["cube"].is_string())
-        files.push_back(mDir / value["cube"].get<std::string>());
+        targets.push_back(value["cube"].get<std::string>());
     const Json* faces = value.is_object() && value.contains("faces") ? &value["faces"] : nullptr;
     if (faces && faces->is_array() && faces->size() == 6)
         for (const Json& face : *faces)
-            if (face.is_string()) files.push_back(mDir / face.get<std::string>());
+            if (face.is_string()) targets.push_back(face.get<std::string>());
+    std::vector<fs::path> files;
+    for (const std::string& target : targets) {
+        std::optional<fs::path> file = resolve(target, locate(name, mSection));
+        if (!file) return;
+        files.push_back(*file);
+    }
     if (files.size() != 1 && files.size() != 6) {
         error(DiagnosticCode::MaterialBadValue, locate(name, mSection),
               name + " is a Cube property: expected {\"cube\": file} or {\"faces\": [six files]}");

@@ -126,6 +126,11 @@ glm::mat4 Transform::matrix() const {
 }
 
 // [SECTION] Scene
+size_t shadowMapBytes(const Light& light) {
+    size_t side = size_t(std::clamp(light.shadowResolution, 16, 8192));
+    return side * side * 2 * (light.type == LightType::Point ? 6 : 1);
+}
+
 NodeId Scene::add(Node node, NodeId parent) {
     assert(parent == kNoNode || parent < nodes.size());
     if (parent != kNoNode && parent >= nodes.size()) parent = kNoNode;

@@ -5,6 +5,7 @@
 
 #include <cstring>
 
+#include "engine/limits.h"
 #include "renderer_internal.h"
 
 namespace loom {
@@ -131,9 +132,11 @@ void renderShadowMaps(FrameContext& f, const std::vector<DrawItem>& items,
     Renderer::Impl& impl = f.impl;
     impl.shadowFallback.create();
     Bounds bounds = sceneBounds(f.scene);
+    size_t budget = limits::kShadowMapBytes;  // past it, lights draw unshadowed
     for (LightInfo& light : lights) {
         light.shadow = nullptr;
-        if (!light.light->castShadows) continue;
+        if (!light.light->castShadows || shadowMapBytes(*light.light) > budget) continue;
+        budget -= shadowMapBytes(*light.light);
         auto& map = impl.shadowMaps[light.node];
         if (!map) map = std::make_unique<ShadowMap>();
         map->allocate(light.light->type == LightType::Point,

@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include <engine/assets.h>
+#include <engine/project.h>
 
 namespace loom::plugin {
 namespace fs = std::filesystem;
@@ -14,15 +15,12 @@ namespace {
 
 std::mutex gLibraryMutex;
 
-// The nearest folder at or above `folder` that holds a "nodes" folder.
+// The project root of the files in `folder` (docs/project.md), when it has a "nodes" folder
+// inside it (not a symlink out of it).
 std::optional<fs::path> projectWithNodes(const fs::path& folder) {
+    fs::path root = projectRootFor(folder);
     std::error_code ec;
-    fs::path at = fs::absolute(folder, ec).lexically_normal();
-    for (int depth = 0; depth < 64 && !at.empty(); ++depth) {
-        if (fs::is_directory(at / "nodes", ec)) return at;
-        if (at == at.parent_path()) break;
-        at = at.parent_path();
-    }
+    if (fs::is_directory(root / "nodes", ec) && insideRoot(root / "nodes", root)) return root;
     return std::nullopt;
 }
 
@@ -76,10 +74,17 @@ void registerGraphMaterials() {
     registerEffectImporter("graph", importGraph);
 }
 
+std::vector<Diagnostic> checkNodeFile(const fs::path& file) {
+    std::vector<Diagnostic> problems;
+    if (!checkOpenedFile(file.string(), problems)) return problems;
+    sg::NodeLibrary library = sg::NodeLibrary::builtIn();
+    for (const sg::Diagnostic& p : library.loadFile(file))
+        problems.push_back(toEngineDiagnostic(p, file.string()));
+    return problems;
+}
+
 fs::path projectRootFor(const fs::path& folder) {
-    if (auto project = projectWithNodes(folder)) return *project;
-    std::error_code ec;
-    return fs::absolute(folder, ec).lexically_normal();
+    return projectRootOf(folder / kProjectMarker);  // the root of a file in `folder`
 }
 
 const sg::NodeLibrary& libraryFor(const fs::path& folder, sg::Diagnostics* problems) {

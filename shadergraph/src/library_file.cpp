@@ -284,8 +284,15 @@ Diagnostics NodeLibrary::addFromJson(std::string_view text, const std::string& s
 }
 
 Diagnostics NodeLibrary::loadFile(const std::filesystem::path& file) {
+    std::error_code ec;
+    auto size = std::filesystem::file_size(file, ec);
+    if (!ec && size > LoadLimits{}.maxBytes) {
+        return {{Code::FileTooLarge, Severity::Error, kNoNode, {},
+                 file.filename().string() + " is larger than " +
+                     std::to_string(LoadLimits{}.maxBytes) + " bytes"}};
+    }
     std::ifstream in(file, std::ios::binary);
-    if (!in) {
+    if (ec || !in) {
         return {{Code::FileNotFound, Severity::Error, kNoNode, {}, "cannot read " + file.string()}};
     }
     std::stringstream text;
@@ -305,7 +312,17 @@ Diagnostics NodeLibrary::loadDirectory(const std::filesystem::path& folder) {
     }
     std::sort(files.begin(), files.end());
     Diagnostics problems;
+    // A node file is read only where it lies in the folder once symlinks are followed.
+    namespace fs = std::filesystem;
+    fs::path inside = fs::weakly_canonical(folder, ec);
     for (const auto& file : files) {
+        fs::path relative = fs::weakly_canonical(file, ec).lexically_relative(inside);
+        if (ec || relative.empty() || *relative.begin() == "..") {
+            problems.push_back({Code::PathOutsideProject, Severity::Error, kNoNode, {},
+                                file.filename().string() + " is a symlink out of " +
+                                    folder.string() + " (not read)"});
+            continue;
+        }
         Diagnostics found = loadFile(file);
         problems.insert(problems.end(), found.begin(), found.end());
     }

@@ -18,6 +18,9 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 namespace fs = std::filesystem;
+// JSON nesting a material may have (the engine's limits::kJsonDepth): copying a parsed value
+// recurses, so a file nested 100,000 deep would overflow the stack.
+constexpr int kMaxJsonDepth = 64;
 
 // [SECTION] Values and JSON
 Json valueToJson(const Value& value) {
@@ -181,13 +184,15 @@ struct Reader {
             return false;
         }
         if (options.projectRoot.empty()) return true;
+        // Inside the root once symlinks are followed, as the engine resolves references.
         std::error_code ec;
-        fs::path root = fs::absolute(options.projectRoot, ec).lexically_normal();
+        fs::path root = fs::weakly_canonical(fs::absolute(options.projectRoot, ec), ec);
         fs::path base = options.file.empty() ? root : fs::absolute(options.file, ec).parent_path();
-        fs::path relative = (base / path).lexically_normal().lexically_relative(root);
-        if (relative.empty() || *relative.begin() == "..") {
+        fs::path target = fs::weakly_canonical((base / path).lexically_normal(), ec);
+        fs::path relative = target.lexically_relative(root);
+        if (ec || relative.empty() || *relative.begin() == "..") {
             error(Code::PathOutsideProject, node, slot,
-                  "'" + path.substr(0, 200) + "' leaves the project folder");
+                  "'" + path.substr(0, 200) + "' leaves the project root " + root.string());
             return false;
         }
         return true;
@@ -706,11 +711,21 @@ MaterialAsset parseMaterial(std::string_view text, const NodeLibrary& library,
         return asset;
     }
     Json json;
+    bool tooDeep = false;  // what nests deeper is dropped while parsing, never copied
+    auto depthGuard = [&tooDeep](int depth, Json::parse_event_t, Json&) {
+        tooDeep = tooDeep || depth > kMaxJsonDepth;
+        return !tooDeep;
+    };
     try {
-        json = Json::parse(text.begin(), text.end());
+        json = Json::parse(text.begin(), text.end(), depthGuard);
     } catch (const Json::exception& e) {
         problems.push_back(
             {Code::JsonSyntax, Severity::Error, kNoNode, {}, std::string("not JSON: ") + e.what()});
+        return asset;
+    }
+    if (tooDeep) {
+        problems.push_back({Code::LimitDepth, Severity::Error, kNoNode, {},
+                            "the JSON nests deeper than " + std::to_string(kMaxJsonDepth)});
         return asset;
     }
     if (!json.is_object()) {

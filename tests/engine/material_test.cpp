@@ -37,11 +37,7 @@ std::set<std::string> codes(const std::vector<Diagnostic>& problems) {
     return out;
 }
 
-std::string describe(const std::vector<Diagnostic>& problems) {
-    std::string out;
-    for (const auto& d : problems) out += d.format() + "\n";
-    return out;
-}
+using loom::test::describe;
 
 // Writes any pixel format with OpenImageIO directly, to test the conversions on reading.
 template <typename T>
@@ -381,8 +377,11 @@ Parsed parseIn(const std::string& name, const std::string& json, AssetCache& ass
     return out;
 }
 
+// The corpus effect, copied beside the test's materials: references stay inside the folder.
 std::string validShader() {
-    return fs::relative(kMaterialCorpus / "valid.shader", testDir()).string();
+    fs::copy_file(kMaterialCorpus / "valid.shader", testDir() / "valid.shader",
+                  fs::copy_options::skip_existing);
+    return "valid.shader";
 }
 
 template <typename T>

@@ -53,11 +53,7 @@ std::multiset<std::string> codes(const std::vector<Diagnostic>& problems) {
     return out;
 }
 
-std::string describe(const std::vector<Diagnostic>& problems) {
-    std::string out;
-    for (const auto& d : problems) out += d.format() + "\n";
-    return out;
-}
+using loom::test::describe;
 
 bool near(glm::vec3 a, glm::vec3 b, float eps = 1e-4f) {
     return glm::length(a - b) < eps;
@@ -93,8 +89,18 @@ public:
         if (normalized) a["normalized"] = true;
         return push("accessors", a);
     }
+    // With min and max, as a valid glTF has them (for POSITION it must: gltf.bounds).
     int floats(const std::vector<float>& v, const std::string& type, int width) {
-        return accessor(view(v.data(), v.size() * 4), 5126, type, v.size() / width);
+        int index = accessor(view(v.data(), v.size() * 4), 5126, type, v.size() / width);
+        Json& a = doc["accessors"][size_t(index)];
+        for (size_t c = 0; c < size_t(width); ++c) {
+            float lo = v[c], hi = v[c];
+            for (size_t i = c; i < v.size(); i += size_t(width))
+                lo = std::min(lo, v[i]), hi = std::max(hi, v[i]);
+            a["min"].push_back(lo);
+            a["max"].push_back(hi);
+        }
+        return index;
     }
     int indices(const std::vector<uint16_t>& v) {
         return accessor(view(v.data(), v.size() * 2), 5123, "SCALAR", v.size());
@@ -109,8 +115,15 @@ public:
         doc[key].push_back(std::move(value));
         return int(doc[key].size()) - 1;
     }
-    Json finished() const {
+    // The document without its empty lists (glTF allows none: gltf.required).
+    Json withoutEmptyLists() const {
         Json d = doc;
+        for (const char* key : {"nodes", "meshes", "accessors", "bufferViews"})
+            if (d[key].empty()) d.erase(key);
+        return d;
+    }
+    Json finished() const {
+        Json d = withoutEmptyLists();
         if (bin.empty()) return d;
         d["buffers"] =
             Json::array({{{"byteLength", bin.size()},
@@ -123,7 +136,7 @@ public:
         return path.string();
     }
     std::string writeGlb(const std::string& name) const {
-        Json d = doc;
+        Json d = withoutEmptyLists();
         d["buffers"] = Json::array({{{"byteLength", bin.size()}}});
         std::string json = d.dump();
         while (json.size() % 4) json += ' ';
@@ -387,6 +400,8 @@ TEST(GltfTest, InterleavedStridesAndNormalizedComponents) {
     Json attributes = {{"POSITION", g.accessor(view, 5122, "VEC3", 3, 0)},
                        {"TEXCOORD_0", g.accessor(view, 5121, "VEC2", 3, 8, true)},
                        {"NORMAL", g.accessor(view, 5120, "VEC3", 3, 12, true)}};
+    g.doc["accessors"][0]["min"] = {0, 0, 0};  // POSITION: stored shorts
+    g.doc["accessors"][0]["max"] = {4, 2, 0};
     g.node({{"name", "Packed"}, {"mesh", g.mesh({{"attributes", attributes}})}});
     AssetCache assets;
     auto [scene, problems] = load(g.write("interleaved.gltf"), assets);
@@ -495,6 +510,7 @@ TEST(GltfTest, SparseAccessorOverridesItsBase) {
         {"count", 1},
         {"indices", {{"bufferView", indexView}, {"componentType", 5123}}},
         {"values", {{"bufferView", valueView}}}};
+    g.doc["accessors"][base]["max"] = {5, 5, 0};  // with the override
     g.node({{"name", "Sparse"},
             {"mesh", g.mesh({{"attributes", {{"POSITION", base}}},
                              {"indices", g.indices(kQuadIndices)}})}});
@@ -727,7 +743,8 @@ TEST(GltfTest, UndecodableImageCostsOnlyItsTexture) {
     g.doc["textures"] = {{{"source", 0}}};
     g.doc["materials"] = {texturedMaterial()};
     g.node({{"name", "Painted"},
-            {"mesh", g.mesh({{"attributes", {{"POSITION", g.floats(kQuadPositions, "VEC3", 3)}}},
+            {"mesh", g.mesh({{"attributes", {{"POSITION", g.floats(kQuadPositions, "VEC3", 3)},
+                                             {"TEXCOORD_0", g.floats(kQuadUvs, "VEC2", 2)}}},
                              {"indices", g.indices(kQuadIndices)},
                              {"material", 0}})}});
     AssetCache assets;
@@ -778,10 +795,12 @@ TEST(GltfTest, BlendedMaterialsUseTheTransparentDefault) {
 }
 
 TEST(GltfTest, ExtrasMaterialLoadsALoomMaterial) {
-    fs::path corpus = fs::path(LOOM_TEST_DIR) / "corpus" / "materials" / "valid";
+    // The material corpus copied beside the scene: references stay inside its folder.
+    fs::copy(fs::path(LOOM_TEST_DIR) / "corpus" / "materials", testDir() / "materials",
+             fs::copy_options::recursive);
+    fs::path corpus = testDir() / "materials" / "valid";
     TestGltf g;
-    g.doc["materials"] = {
-        {{"extras", {{"material", fs::relative(corpus / "glossy.mat", testDir()).string()}}}}};
+    g.doc["materials"] = {{{"extras", {{"material", "materials/valid/glossy.mat"}}}}};
     g.node({{"name", "Linked"},
             {"mesh", g.mesh({{"attributes", {{"POSITION", g.floats(kQuadPositions, "VEC3", 3)}}},
                              {"indices", g.indices(kQuadIndices)},
@@ -892,7 +911,12 @@ TEST(ContentTest, LightsSceneHasOneLightOfEachTypeOverAFloor) {
 TEST(SceneSave, AnEditedSceneSavesAndOpensAgainIdentically) {
     AssetCache assets;
     std::vector<Diagnostic> problems;
-    std::string source = std::string(LOOM_SOURCE_DIR) + "/content/scenes/shadows.gltf";
+    // A copy of the content project: the scene is saved into another folder of it.
+    fs::copy(std::string(LOOM_SOURCE_DIR) + "/content", testDir() / "content",
+             fs::copy_options::recursive);
+    fs::copy(std::string(LOOM_TEST_DIR) + "/corpus/materials", testDir() / "content" / "corpus",
+             fs::copy_options::recursive);
+    std::string source = (testDir() / "content" / "scenes" / "shadows.gltf").string();
     auto scene = loadGltfScene(source, assets, problems);
     ASSERT_TRUE(scene);
     NodeId sphere = scene->find("Sphere"), spot = scene->find("Spot");
@@ -900,7 +924,7 @@ TEST(SceneSave, AnEditedSceneSavesAndOpensAgainIdentically) {
     scene->node(sphere).local.rotation = glm::angleAxis(0.3f, glm::vec3(0, 1, 0));
     scene->node(sphere).renderers[0].castShadows = false;
     scene->node(sphere).renderers[0].material =
-        assets.material(std::string(LOOM_TEST_DIR) + "/corpus/materials/valid/glossy.mat");
+        assets.material((testDir() / "content" / "corpus" / "valid" / "glossy.mat").string());
     Light& light = *scene->node(spot).light;
     light.intensity = 12.5f;
     light.outerConeAngle = 0.7f;
@@ -908,7 +932,7 @@ TEST(SceneSave, AnEditedSceneSavesAndOpensAgainIdentically) {
     light.shadowResolution = 512;
     scene->ambient = {0.1f, 0.2f, 0.3f};
 
-    fs::path saved = testDir() / "elsewhere" / "saved.gltf";  // another folder: URIs rebase
+    fs::path saved = testDir() / "content" / "elsewhere" / "saved.gltf";  // URIs rebase
     fs::create_directories(saved.parent_path());
     ASSERT_TRUE(saveGltfScene(*scene, saved.string(), problems));
     EXPECT_FALSE(fs::exists(saved.string() + ".saving"));

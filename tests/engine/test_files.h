@@ -10,8 +10,25 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include <engine/diagnostics.h>
 
 namespace loom::test {
+
+// The distinct codes of `problems`, by name.
+inline std::set<std::string> codeSet(const std::vector<Diagnostic>& problems) {
+    std::set<std::string> out;
+    for (const auto& d : problems) out.insert(std::string(codeName(d.code)));
+    return out;
+}
+
+// Every problem, formatted as `loom check` prints it: for failure messages.
+inline std::string describe(const std::vector<Diagnostic>& problems) {
+    std::string out;
+    for (const auto& d : problems) out += d.format() + "\n";
+    return out;
+}
 
 struct TempRoot {
     std::filesystem::path path = std::filesystem::temp_directory_path() /

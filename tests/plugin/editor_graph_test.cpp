@@ -10,6 +10,7 @@
 #include <deque>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <set>
 
 #include <engine/editor.h>
@@ -417,6 +418,52 @@ TEST(EditorGraph, AGraphChangedOnDiskIsReadAgain) {
     EXPECT_EQ(after.count("Ward"), 0u);
     EXPECT_EQ(after.count("Blinn-Phong"), 1u);
     EXPECT_EQ(read(file), other);  // and nothing was written over it
+}
+
+// A downloaded level whose references reach outside the project, with materials that do not
+// load (a number that overflows, a graph texture outside the project): the editor opens it,
+// selecting every object and saving the scene crashes nothing, no file that did not load is
+// written, and the refused references are still in the saved scene.
+TEST(EditorGraph, AHostileSceneOpensAndNothingThatDidNotLoadIsWritten) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path project = scratchDir("editor-hostile");
+    fs::copy(sourcePath("tests/corpus/hostile"), project,
+             fs::copy_options::recursive | fs::copy_options::copy_symlinks);
+    writeFile(project / "loom.project", "# a downloaded level\n");
+    const std::vector<std::string> untouched = {"mat_number_overflow_nodes.mat",
+                                                "graph_texture_escape.mat",
+                                                "mat_texture_escape.mat"};
+    std::map<std::string, std::string> before;
+    for (const std::string& name : untouched) before[name] = read(project / name);
+    std::vector<std::string> selected;
+    Script s;
+    s.wait(2);
+    for (const char* name : {"Escaping", "Overflow", "GraphEscape", "TextureEscape", "ImageEscape"}) {
+        s.then([&selected, name](EditorContext& e, EditorInput&) {
+            e.selection = e.scene.find(name);
+            plugin::GraphEditorPlugin::instance()->onSelect(e, e.selection);  // as a click does
+            if (e.selection != kNoNode) selected.push_back(name);
+            return true;
+        });
+        s.wait(3);
+    }
+    s.keys({'S'}, true);  // Ctrl+S saves the scene
+    s.wait(3);
+    EditorOptions o;
+    o.scene = (project / "editor_scene.gltf").string();
+    o.width = 960;
+    o.height = 540;
+    o.script = [&s](EditorContext& e, EditorInput& in, int) { return s.run(e, in); };
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.steps.empty());
+    EXPECT_EQ(selected.size(), 5u);
+    for (const std::string& name : untouched) EXPECT_EQ(read(project / name), before[name]) << name;
+    EXPECT_FALSE(fs::exists(project / "mat_number_overflow_nodes.mat.saving"));
+    std::string saved = read(project / "editor_scene.gltf");
+    EXPECT_NE(saved.find("\"../../../../../../../../../../etc/passwd\""), std::string::npos);
+    EXPECT_NE(saved.find("\"graph_texture_escape.mat\""), std::string::npos);
+    EXPECT_NE(saved.find("\"mat_number_overflow_nodes.mat\""), std::string::npos);
 }
 
 }  // namespace

@@ -50,11 +50,6 @@ std::vector<Diagnostic> variantProblems(const std::string& text, const std::stri
     return problems;
 }
 
-std::string describe(const std::vector<Diagnostic>& problems) {
-    std::string out;
-    for (const auto& d : problems) out += d.format() + "\n";
-    return out;
-}
 
 // [SECTION] Every node, every stage
 TEST(GraphNodes, EveryNodeCompilesWithGlslangInEachStageItCanRunIn) {
@@ -380,9 +375,10 @@ TEST(GraphRender, AGlslErrorLandsOnItsNodeAndTheLastGoodShaderKeepsDrawing) {
 }
 
 TEST(GraphRender, AGraphMaterialFileRendersWithItsTextures) {
-    // A graph material on disk: the importer compiles it, texture paths reach the material.
+    // A graph material on disk: the importer compiles it, texture paths reach the material
+    // (from materials/ to textures/, inside the project that loom.project marks).
     fs::path dir = scratchDir("graph-material");
-    fs::create_directories(dir / "nodes");
+    writeFile(dir / "loom.project", "");
     Image red{2, 2, std::vector<uint8_t>(16, 0)};
     for (int i = 0; i < 4; ++i) red.rgba[i * 4] = 255, red.rgba[i * 4 + 3] = 255;
     fs::create_directories(dir / "textures");

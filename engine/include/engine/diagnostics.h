@@ -17,6 +17,16 @@ namespace loom {
     /* files */                                                                          \
     X(FileNotFound, "file.not_found")                                                    \
     X(FileUnreadable, "file.unreadable")                                                 \
+    /* the project's boundary (docs/project.md): the target is never opened */           \
+    X(PathAbsolute, "path.absolute")               /* a reference as an absolute path */ \
+    X(PathOutsideProject, "path.outside_project")  /* climbs or links out of the root */ \
+    X(PathInvalid, "path.invalid")                 /* a control character in a path */   \
+    /* limits (docs/project.md, "Limits"): content past them is refused, not loaded */   \
+    X(LimitFileSize, "limit.file_size")                                                  \
+    X(LimitDepth, "limit.depth")                   /* JSON nested too deep */            \
+    X(LimitImageSize, "limit.image_size")          /* width x height, before decoding */ \
+    X(LimitTriangles, "limit.triangles")                                                 \
+    X(LimitShadowLights, "limit.shadow_lights")    /* shadow maps past the budget */     \
     /* effect files: structure */                                                        \
     X(EffectSyntax, "effect.syntax")               /* unexpected token */                \
     X(EffectUnclosedBlock, "effect.unclosed_block") /* '{' without '}' */                \
@@ -67,6 +77,17 @@ namespace loom {
     X(GltfUnsupported, "gltf.unsupported")         /* e.g. points/lines primitives */    \
     X(GltfMissingMaterial, "gltf.missing_material") /* extras.material file not found */ \
     X(GltfBadExtras, "gltf.bad_extras")                                                  \
+    /* glTF validation (Khronos validator classes) */                                    \
+    X(GltfType, "gltf.type")                       /* a JSON value of the wrong type */  \
+    X(GltfRequired, "gltf.required")     /* a required property missing, or empty */     \
+    X(GltfEnum, "gltf.enum")             /* not one of the allowed values */             \
+    X(GltfRange, "gltf.range")           /* a number outside its allowed range */        \
+    X(GltfReference, "gltf.reference")   /* an index into a missing array element */     \
+    X(GltfScene, "gltf.scene")           /* `scene` names no scene */                    \
+    X(GltfTexcoord, "gltf.texcoord")     /* a texture's TEXCOORD_n is missing */        \
+    X(GltfNonFinite, "gltf.non_finite")  /* NaN or infinity in an accessor */            \
+    X(GltfBounds, "gltf.bounds")         /* accessor min/max missing or wrong */         \
+    X(GltfNonUnit, "gltf.non_unit")      /* a normal, tangent or rotation not unit */    \
     /* the editor */                                                                     \
     X(EditorMessage, "editor.message")             /* "saved ...", notes to the user */
 

@@ -119,10 +119,14 @@ struct Effect {
 
 // [SECTION] Parsing
 // Finds an `#include "name"` made from `includingFile`: the engine's GLSL library folder
-// first, then the including file's folder. Returns the resolved path and text.
+// first, then the including file's folder. Returns the resolved path and text; or, for a
+// name that reaches outside the project (docs/project.md), only `refused` and `why`, which
+// the parser reports at the #include line. nullopt: not found.
 struct IncludedFile {
     std::string path;
     std::string text;
+    std::optional<DiagnosticCode> refused;
+    std::string why;
 };
 using IncludeResolver =
     std::function<std::optional<IncludedFile>(std::string_view name, std::string_view includingFile)>;

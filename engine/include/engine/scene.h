@@ -78,6 +78,10 @@ struct Light {
     float shadowBias = 1.0f;          // scale on the engine's default bias
 };
 
+// The shadow map's memory (16-bit depth; a point light's is a cube of six faces): what
+// limits::kShadowMapBytes budgets per scene.
+size_t shadowMapBytes(const Light& light);
+
 struct Camera {
     bool perspective = true;
     float yfov = 0.8f;        // radians

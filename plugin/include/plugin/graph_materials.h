@@ -20,12 +20,15 @@ namespace loom::plugin {
 void registerGraphMaterials();
 
 // The node library for graphs under `folder`: the built-in nodes plus the data-file nodes of
-// the nearest "nodes" folder above it (content/nodes for content/materials). Cached.
+// the "nodes" folder at their project root (content/nodes for content/materials). Cached.
 const sg::NodeLibrary& libraryFor(const std::filesystem::path& folder, sg::Diagnostics* problems = nullptr);
 
-// The folder graph materials under `folder` may read from (textures may not leave it): the
-// one that holds the nearest "nodes" folder, else `folder` itself.
+// The project root of the files in `folder` (docs/project.md): graph texture paths may not
+// leave it.
 std::filesystem::path projectRootFor(const std::filesystem::path& folder);
+
+// `loom check` of a data-file node (docs/nodes.md): its problems as engine diagnostics.
+std::vector<Diagnostic> checkNodeFile(const std::filesystem::path& file);
 
 struct GraphMaterial {
     sg::MaterialAsset asset;

@@ -1,0 +1,247 @@
+// glTF validation in the Khronos validator's classes (engine/src/gltf_validate.cpp), through
+// `loom check` (checkFile): the corpus of files the Khronos validator rejects
+// (tests/corpus/gltf-invalid), the validator-clean ones, the content scenes, and small
+// documents for the rules the corpus does not pin down (severity, what the loader reports).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/check.h"
+#include "plugin/graph_materials.h"
+#include "test_files.h"
+
+// The content has graph materials: load them as `loom` does.
+static const bool kGraphMaterials = (loom::plugin::registerGraphMaterials(), true);
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+using namespace loom;
+using loom::test::codeSet;
+using loom::test::describe;
+
+namespace {
+
+// [SECTION] Helpers
+const fs::path kCorpus = fs::path(LOOM_TEST_DIR) / "corpus" / "gltf-invalid";
+
+// What `loom check FILE` prints.
+std::vector<Diagnostic> load(const fs::path& file) {
+    return checkFile(file.string());
+}
+
+std::vector<fs::path> gltfFiles(const fs::path& folder) {
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(folder))
+        if (entry.path().extension() == ".gltf" || entry.path().extension() == ".glb")
+            files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+// The problems `code` gave, with their severities.
+std::vector<Severity> severities(const std::vector<Diagnostic>& problems, DiagnosticCode code) {
+    std::vector<Severity> out;
+    for (const auto& d : problems)
+        if (d.code == code) out.push_back(d.severity);
+    return out;
+}
+
+// The corpus's lit triangle (make.py), to break in one way per test.
+Json triangle() {
+    std::ifstream in(kCorpus / "valid" / "triangle_lit.gltf");
+    return Json::parse(in);
+}
+
+std::vector<Diagnostic> loadJson(const Json& document, const std::string& name = "doc.gltf") {
+    fs::path path = loom::test::testDir() / name;
+    std::ofstream(path) << document.dump(1);
+    return load(path);
+}
+
+}  // namespace
+
+// [SECTION] The corpus
+TEST(GltfInvalidCorpus, EveryFileGivesExactlyItsListedCodes) {
+    auto expected = loom::test::expectedCodes(kCorpus);
+    ASSERT_GE(expected.size(), 30u);
+    for (const auto& [file, want] : expected) {
+        ASSERT_TRUE(fs::exists(kCorpus / file)) << file;
+        auto problems = load(kCorpus / file);
+        EXPECT_EQ(codeSet(problems), want) << file << ":\n" << describe(problems);
+    }
+}
+
+TEST(GltfInvalidCorpus, EveryFileIsListed) {
+    auto expected = loom::test::expectedCodes(kCorpus);
+    for (const fs::path& file : gltfFiles(kCorpus))
+        EXPECT_TRUE(expected.count(file.filename().string())) << file << " is not in expected.txt";
+}
+
+// The done-when bar of issue 12: at least 90 % of the files the Khronos validator rejects
+// give an error or a warning. All of them do.
+TEST(GltfInvalidCorpus, EveryFileIsFlagged) {
+    auto files = gltfFiles(kCorpus);
+    ASSERT_GE(files.size(), 30u);
+    size_t flagged = 0;
+    for (const fs::path& file : files) {
+        auto problems = load(file);
+        bool any = std::any_of(problems.begin(), problems.end(),
+                               [](const Diagnostic& d) { return d.severity != Severity::Note; });
+        flagged += any;
+        EXPECT_TRUE(any) << file << " passes without an error or warning";
+    }
+    EXPECT_GE(double(flagged) / double(files.size()), 0.9);
+}
+
+TEST(GltfInvalidCorpus, ValidatorCleanFilesHaveNoProblems) {
+    auto files = gltfFiles(kCorpus / "valid");
+    ASSERT_GE(files.size(), 5u);
+    for (const fs::path& file : files) {
+        auto problems = load(file);
+        EXPECT_TRUE(problems.empty()) << file << ":\n" << describe(problems);
+    }
+}
+
+TEST(GltfInvalidCorpus, ContentScenesHaveNoErrors) {
+    auto files = gltfFiles(fs::path(LOOM_SOURCE_DIR) / "content" / "scenes");
+    ASSERT_FALSE(files.empty());
+    for (const fs::path& file : files) {
+        auto problems = load(file);
+        EXPECT_FALSE(hasErrors(problems)) << file << ":\n" << describe(problems);
+    }
+}
+
+// [SECTION] Rules the corpus does not pin down
+TEST(GltfValidate, ProblemsNameTheirPlaceByJsonPointer) {
+    Json doc = triangle();
+    doc["nodes"][0]["translation"] = "up";
+    auto problems = loadJson(doc);
+    ASSERT_EQ(codeSet(problems), std::set<std::string>{"gltf.type"}) << describe(problems);
+    EXPECT_EQ(problems[0].message.rfind("/nodes/0/translation: ", 0), 0u) << problems[0].message;
+}
+
+TEST(GltfValidate, WhatLoomNeverReadsIsAWarning) {
+    Json doc = triangle();
+    doc["samplers"] = {{{"magFilter", 1}, {"wrapS", "REPEAT"}}};
+    doc["textures"] = {{{"sampler", 3}}};
+    doc["bufferViews"][0]["target"] = 1;
+    auto problems = loadJson(doc);
+    EXPECT_EQ(codeSet(problems), (std::set<std::string>{"gltf.enum", "gltf.type", "gltf.reference"}))
+        << describe(problems);
+    EXPECT_FALSE(hasErrors(problems)) << describe(problems);
+}
+
+TEST(GltfValidate, ADrawnTextureWithoutItsTexcoordsIsAnErrorAnUnusedOneAWarning) {
+    Json doc = triangle();
+    doc["images"] = {{{"uri",
+                       "data:image/png;base64,iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAYAAAAfFcSJ"
+                       "AAAADUlEQVR42mP8z8DwHwAFBQIAX8jx0gAAAABJRU5ErkJggg=="}}};
+    doc["textures"] = {{{"source", 0}}};
+    doc["materials"][0]["occlusionTexture"] = {{"index", 0}};
+    auto problems = loadJson(doc);
+    EXPECT_EQ(severities(problems, DiagnosticCode::GltfTexcoord),
+              std::vector<Severity>{Severity::Warning})
+        << describe(problems);
+    doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
+    problems = loadJson(doc);
+    auto found = severities(problems, DiagnosticCode::GltfTexcoord);
+    EXPECT_EQ(std::count(found.begin(), found.end(), Severity::Error), 1) << describe(problems);
+}
+
+// A dangling index in what the loader reads is the loader's to report (gltf.bad_mesh); in a
+// node no scene reaches, the validator's (gltf.reference). Never both.
+TEST(GltfValidate, ADanglingIndexIsReportedOnce) {
+    Json doc = triangle();
+    doc["nodes"][0]["mesh"] = 4;
+    EXPECT_EQ(codeSet(loadJson(doc)), std::set<std::string>{"gltf.bad_mesh"});
+    doc = triangle();
+    doc["nodes"].push_back({{"mesh", 4}});
+    EXPECT_EQ(codeSet(loadJson(doc)), std::set<std::string>{"gltf.reference"});
+}
+
+TEST(GltfValidate, DataProblemsInWhatAMeshDrawsAreErrorsElsewhereWarnings) {
+    auto problems = load(kCorpus / "non_finite_position.gltf");
+    EXPECT_EQ(severities(problems, DiagnosticCode::GltfNonFinite),
+              std::vector<Severity>{Severity::Error})
+        << describe(problems);
+    // A NaN in an accessor no mesh uses (as an animation's would be).
+    Json doc = triangle();
+    doc["buffers"].push_back(
+        {{"byteLength", 4}, {"uri", "data:application/gltf-buffer;base64,AADAfw=="}});
+    doc["bufferViews"].push_back({{"buffer", 1}, {"byteLength", 4}});
+    doc["accessors"].push_back(
+        {{"bufferView", 5}, {"componentType", 5126}, {"count", 1}, {"type", "SCALAR"}});
+    problems = loadJson(doc);
+    EXPECT_EQ(severities(problems, DiagnosticCode::GltfNonFinite),
+              std::vector<Severity>{Severity::Warning})
+        << describe(problems);
+    // Bounds Loom computes itself.
+    doc = triangle();
+    doc["accessors"][0].erase("max");
+    problems = loadJson(doc);
+    EXPECT_EQ(severities(problems, DiagnosticCode::GltfBounds),
+              std::vector<Severity>{Severity::Warning})
+        << describe(problems);
+}
+
+TEST(GltfValidate, ATinygltfRefusalStillSaysWhatIsWrong) {
+    Json doc = triangle();
+    doc["accessors"][0].erase("count");
+    auto found = codeSet(loadJson(doc));
+    EXPECT_TRUE(found.count("gltf.parse"));
+    EXPECT_TRUE(found.count("gltf.required"));
+}
+
+TEST(GltfValidate, AHugeNumberIsAParseErrorNotAnException) {
+    std::string text = triangle().dump(1);
+    text.replace(text.find("\"max\": ["), 8, "\"max\": [1e999999,");
+    fs::path path = loom::test::testDir() / "overflow.gltf";
+    std::ofstream(path) << text;
+    EXPECT_EQ(codeSet(load(path)), std::set<std::string>{"gltf.parse"});
+}
+
+TEST(GltfValidate, OnlyExtensionsLoomDrawsMayBeRequired) {
+    Json doc = triangle();
+    doc["extensionsUsed"] = {"KHR_texture_transform", "KHR_mesh_quantization"};
+    doc["extensionsRequired"] = {"KHR_texture_transform", "KHR_mesh_quantization"};
+    auto problems = loadJson(doc);
+    EXPECT_EQ(codeSet(problems), std::set<std::string>{"gltf.unsupported"}) << describe(problems);
+    EXPECT_EQ(problems.size(), 1u);
+}
+
+// [SECTION] The Khronos validator as the oracle
+// With LOOM_GLTF_VALIDATOR set to the npm package's folder (`npm install gltf-validator` in
+// a scratch folder: .../node_modules/gltf-validator) and node on the PATH: every corpus file
+// has an error by Khronos, every file in valid/ none. Skipped otherwise.
+TEST(KhronosValidator, RejectsEveryCorpusFileAndPassesTheValidOnes) {
+    const char* package = std::getenv("LOOM_GLTF_VALIDATOR");
+    if (!package || !fs::exists(fs::path(package) / "package.json") ||
+        std::system("node --version > /dev/null 2>&1") != 0)
+        GTEST_SKIP() << "set LOOM_GLTF_VALIDATOR to the gltf-validator npm package, with node";
+    std::string command = "node " +
+                          (fs::path(LOOM_TEST_DIR) / "engine" / "khronos_validate.js").string() +
+                          " " + kCorpus.string() + "/*.gl* " + kCorpus.string() + "/valid/*.gl*";
+    std::map<std::string, int> errors;  // file -> the Khronos validator's error count
+    FILE* out = popen(command.c_str(), "r");
+    ASSERT_TRUE(out);
+    char line[4096];
+    while (std::fgets(line, sizeof line, out)) {
+        std::istringstream words(line);
+        std::string file;
+        int count = -1;
+        if (words >> file >> count) errors[file] = count;
+    }
+    pclose(out);
+    for (const fs::path& file : gltfFiles(kCorpus)) EXPECT_GT(errors[file.string()], 0) << file;
+    for (const fs::path& file : gltfFiles(kCorpus / "valid"))
+        EXPECT_EQ(errors.count(file.string()) ? errors[file.string()] : -1, 0) << file;
+}
