@@ -92,6 +92,14 @@ add_test(NAME hostile.every_file_is_listed
 add_test(NAME hostile.file_size_limit
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_big_file.sh $<TARGET_FILE:loom>
                  ${CMAKE_CURRENT_BINARY_DIR}/hostile-big)
+loom_cli_test(root_refuses_a_file_outside_it 1
+    "lights\\.gltf: error: the file lies outside the project root .*\\[path\\.outside_project\\]"
+    --root ${HOSTILE} check content/scenes/lights.gltf)
+loom_cli_test(root_after_the_command 0 "1 file checked: 0 errors"
+    check content/scenes/lights.gltf --root content)
+loom_cli_test(check_refuses_a_symlink_out_of_the_project 1
+    "passwd\\.shader: error: the file lies outside the project root .*\\[path\\.outside_project\\]"
+    check ${HOSTILE}/links/passwd.shader)
 # The real editor window driven with xdotool: key taps shorter than a frame still count.
 add_test(NAME editor.quick_key_taps
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/quick_key_taps.sh $<TARGET_FILE:loom>)

@@ -26,12 +26,25 @@ float floatParam(const nlohmann::json& p, const char* name, float fallback) {
     return it != p.end() && it->is_number() ? it->get<float>() : fallback;
 }
 
+// Parameters come from a stranger's scene: a value of another type is the default, never an
+// exception in the middle of Play.
+std::string stringParam(const nlohmann::json& p, const char* name, const std::string& fallback) {
+    auto it = p.find(name);
+    return it != p.end() && it->is_string() ? it->get<std::string>() : fallback;
+}
+
+glm::vec3 directionParam(const nlohmann::json& p, const char* name, glm::vec3 fallback) {
+    glm::vec3 v = vec3Param(p, name, fallback);
+    float length = glm::length(v);
+    return std::isfinite(length) && length > 1e-6f ? v / length : fallback;
+}
+
 // Spins its node about a local axis.
 struct Rotate : Behaviour {
     glm::vec3 axis;
     float degreesPerSecond;
     explicit Rotate(const nlohmann::json& p)
-        : axis(glm::normalize(vec3Param(p, "axis", {0, 1, 0}))),
+        : axis(directionParam(p, "axis", {0, 1, 0})),
           degreesPerSecond(floatParam(p, "degreesPerSecond", 45.0f)) {}
     void update(Scene& scene, NodeId self, float dt) override {
         Transform& t = scene.node(self).local;
@@ -46,7 +59,7 @@ struct ToggleKeyword : Behaviour {
     float period;
     float elapsed = 0.0f;
     explicit ToggleKeyword(const nlohmann::json& p)
-        : keyword(p.value("keyword", std::string("SHADOW"))),
+        : keyword(stringParam(p, "keyword", "SHADOW")),
           period(std::max(floatParam(p, "period", 1.0f), 0.01f)) {}
     void update(Scene&, NodeId, float dt) override {
         elapsed += dt;

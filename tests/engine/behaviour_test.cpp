@@ -3,6 +3,9 @@
 #include <engine/behaviour.h>
 #include <gtest/gtest.h>
 
+#include <glm/gtc/quaternion.hpp>
+
+#include <cmath>
 #include <cstdlib>
 
 #include "render_support.h"
@@ -40,6 +43,27 @@ TEST(Behaviours, UnknownTypeIsReportedAndSkipped) {
     EXPECT_EQ(problems[0].severity, Severity::Warning);
     EXPECT_NE(problems[0].message.find("Flicker9000"), std::string::npos);
     runner.update(0.1f);
+}
+
+// Parameters from a stranger's scene: values of other types, a zero axis. Play runs with the
+// defaults instead of throwing (nlohmann's type_error) or spinning about a NaN axis.
+TEST(Behaviours, ParametersOfTheWrongTypeFallBackToTheirDefaults) {
+    Scene scene;
+    Node spinner, toggler;
+    spinner.name = "Spinner";
+    spinner.behaviours.push_back({"Rotate", {{"axis", {0, 0, 0}}, {"degreesPerSecond", "fast"}}});
+    toggler.name = "Toggler";
+    toggler.behaviours.push_back({"ToggleKeyword", {{"keyword", 5}, {"period", {1}}}});
+    NodeId id = scene.add(spinner);
+    scene.add(toggler);
+    std::vector<Diagnostic> problems;
+    BehaviourRunner runner(scene, problems);
+    EXPECT_TRUE(problems.empty());
+    for (int i = 0; i < 20; ++i) runner.update(0.1f);  // two seconds at 45 degrees a second
+    glm::quat r = scene.node(id).local.rotation;
+    EXPECT_TRUE(std::isfinite(r.w) && std::isfinite(r.y));
+    EXPECT_NEAR(glm::degrees(glm::angle(r)), 90.0f, 1e-2f);  // about the default axis, +Y
+    EXPECT_NEAR(glm::axis(r).y, 1.0f, 1e-4f);
 }
 
 struct Counter : Behaviour {
