@@ -53,10 +53,17 @@ std::shared_ptr<EffectAsset> AssetCache::effect(const std::string& path) {
     mEffects[k] = asset;
     // The engine's own effects live outside every project; any other must lie inside its own.
     static const std::string kBuiltins = key(std::string(LOOM_ENGINE_DIR) + "/shaders") + "/";
-    if (k.rfind(kBuiltins, 0) != 0 && !checkOpenedFile(path, asset->problems)) return asset;
+    bool builtin = k.rfind(kBuiltins, 0) == 0;
+    if (!builtin && !checkOpenedFile(path, asset->problems)) return asset;
     reloadEffect(*asset);
     EffectAsset* raw = asset.get();
-    watch(k, [raw] { return reloadEffect(*raw); }, &raw->problems);
+    // A file replaced by a symlink out of the project since is not read again.
+    watch(k, [raw, builtin] {
+        std::vector<Diagnostic> refused;
+        if (builtin || checkOpenedFile(raw->path, refused)) return reloadEffect(*raw);
+        raw->problems = std::move(refused);
+        return false;
+    }, &raw->problems);
     return asset;
 }
 
@@ -144,7 +151,11 @@ std::shared_ptr<Material> AssetCache::material(const std::string& path) {
     if (!checkOpenedFile(path, problems)) return material;
     reloadMaterial(k, *this, *material, problems);
     Material* raw = material.get();
-    watch(k, [this, k, raw] { return reloadMaterial(k, *this, *raw, mMaterialProblems[k]); },
+    watch(k, [this, k, raw] {
+        std::vector<Diagnostic>& problems = mMaterialProblems[k];
+        problems.clear();
+        return checkOpenedFile(k, problems) && reloadMaterial(k, *this, *raw, problems);
+    },
           &problems);
     return material;
 }
@@ -174,6 +185,7 @@ std::shared_ptr<Texture> AssetCache::texture(const std::string& path, ColorSpace
     watch(file, [this, k, file, raw, colorSpace] {
         auto& p = mTextureProblems[k];
         p.clear();
+        if (!checkOpenedFile(file, p)) return false;
         auto fresh = loadTexture(file, colorSpace, p);
         replacePixels(*raw, fresh);
         return fresh != nullptr;
@@ -197,6 +209,8 @@ std::shared_ptr<Texture> AssetCache::cubeTexture(const std::vector<std::string>&
     auto reload = [this, k, files, raw] {
         auto& p = mTextureProblems[k];
         p.clear();
+        for (const auto& f : files)
+            if (!checkOpenedFile(f, p)) return false;
         auto fresh = loadCubeTexture(files, p);
         replacePixels(*raw, fresh);
         return fresh != nullptr;

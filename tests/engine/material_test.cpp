@@ -18,6 +18,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <thread>
 #include <sstream>
 
 #include "engine/assets.h"
@@ -461,6 +462,27 @@ TEST(MaterialTest, BrokenJsonKeepsTheLastGoodContents) {
     EXPECT_EQ(codes(parsed.problems), std::set<std::string>{"material.bad_json"});
     EXPECT_EQ(m.effect, effect);
     EXPECT_TRUE(m.values.count("_Scale"));
+}
+
+// Hot reload asks again: a material replaced by a symlink out of the project after it loaded
+// (a `git pull` of a hostile change) is not read; the problem quotes none of the target.
+TEST(MaterialTest, AFileReplacedByASymlinkOutOfTheProjectIsNotReloaded) {
+    AssetCache assets;
+    std::string path = (testDir() / "m.mat").string();
+    std::ofstream(path) << Json{{"shader", validShader()}}.dump();
+    auto material = assets.material(path);
+    ASSERT_TRUE(material->effect && material->effect->effect) << describe(assets.problems());
+    fs::remove(path);
+    fs::create_symlink("/etc/passwd", path);
+    std::vector<std::string> reloaded;
+    for (int i = 0; i < 50 && reloaded.empty(); ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        reloaded = assets.poll(std::chrono::milliseconds(0));
+    }
+    ASSERT_FALSE(reloaded.empty());
+    EXPECT_EQ(codes(assets.problems()), std::set<std::string>{"path.outside_project"});
+    for (const Diagnostic& d : assets.problems()) EXPECT_EQ(d.format().find("root:"), std::string::npos);
+    EXPECT_TRUE(material->effect && material->effect->effect);  // the last good one draws on
 }
 
 TEST(MaterialTest, BadJsonNamesLineAndColumn) {
