@@ -86,6 +86,10 @@ foreach(line IN LISTS hostile_lines)
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(hostile.${file} PROPERTIES TIMEOUT 30)
 endforeach()
+# `loom compile` reads a graph file itself: a symlink out of the project is not read either.
+add_test(NAME hostile.compile_refuses_a_symlink_out
+         COMMAND env LOOM_COMMAND=compile ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile.sh
+                 $<TARGET_FILE:loom> ${HOSTILE}/links/passwd.mat path.outside_project)
 add_test(NAME hostile.every_file_is_listed
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_listed.sh ${HOSTILE})
 # limit.file_size: a 17 MiB material, made sparse at test time rather than committed.

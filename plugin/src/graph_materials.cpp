@@ -105,14 +105,29 @@ std::string effectNameFor(const fs::path& file) {
     return file.stem().string();
 }
 
+sg::MaterialAsset loadGraphFile(const fs::path& file, const sg::NodeLibrary& library,
+                                sg::Diagnostics& problems) {
+    sg::LoadOptions load;
+    load.file = file;
+    load.projectRoot = projectRootFor(file.parent_path());
+    if (!insideRoot(file, load.projectRoot)) {
+        problems.push_back({sg::Code::PathOutsideProject, sg::Severity::Error, sg::kNoNode, {},
+                            file.string() + " lies outside the project root " +
+                                load.projectRoot.string() + " (a symlink out of it); not read"});
+        return {};
+    }
+    return sg::loadMaterial(file, library, load, problems);
+}
+
 GraphMaterial compileMaterialFile(const fs::path& file, sg::Diagnostics& problems,
                                   sg::CompilerOptions options) {
     GraphMaterial material;
     const sg::NodeLibrary& library = libraryFor(file.parent_path(), &problems);
-    sg::LoadOptions load;
-    load.file = file;
-    load.projectRoot = projectRootFor(file.parent_path());
-    material.asset = sg::loadMaterial(file, library, load, problems);
+    size_t before = problems.size();
+    material.asset = loadGraphFile(file, library, problems);
+    for (size_t i = before; i < problems.size(); ++i)
+        if (problems[i].code == sg::Code::PathOutsideProject && problems[i].node == sg::kNoNode)
+            return material;  // the file itself was not read: nothing to compile
     if (options.name == "Graph") options.name = effectNameFor(file);
     material.effect = sg::compileGraph(material.asset.document.graph, library, options);
     problems.insert(problems.end(), material.effect.diagnostics.begin(),

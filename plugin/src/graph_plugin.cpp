@@ -252,10 +252,7 @@ bool GraphEditorPlugin::open(EditorContext& e, const std::shared_ptr<Material>& 
     if (mSession && mSession->modified()) save(e);  // the last edit of the graph left behind
     sg::Diagnostics problems;
     const sg::NodeLibrary& library = libraryFor(file.parent_path(), &problems);
-    sg::LoadOptions load;
-    load.file = file;
-    load.projectRoot = projectRootFor(file.parent_path());
-    sg::MaterialAsset asset = sg::loadMaterial(file, library, load, problems);
+    sg::MaterialAsset asset = loadGraphFile(file, library, problems);
     mMaterial = material;
     mFileStamp = stamp;
     mUnopenedProblems.clear();

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# hostile.sh LOOM FILE CODE...: `loom check FILE` on a hostile file (tests/corpus/hostile) must
-# end as a check does (status 0 or 1: never a crash, never killed by ctest's timeout), report
-# exactly the codes CODE... (each at least once, no others), and quote no byte of the files its
-# references aimed at outside the project (their first lines are looked for in the output).
+# hostile.sh LOOM FILE CODE...: `loom check FILE` (or `loom $LOOM_COMMAND FILE`) on a hostile
+# file (tests/corpus/hostile) must end as a check does (status 0 or 1: never a crash, never
+# killed by ctest's timeout), report exactly the codes CODE... (each at least once, no others:
+# a file that should not have been read gives no parse codes), and quote no byte of the files
+# its references aimed at outside the project (their first lines are looked for in the output).
 set -u
 loom=$1 file=$2
 shift 2
-output=$("$loom" check "$file" 2>&1)
+output=$("$loom" "${LOOM_COMMAND:-check}" "$file" 2>&1)
 status=$?
 echo "$output" | head -30 | cut -c1-300
 if [ "$status" -gt 1 ]; then

@@ -30,6 +30,11 @@ std::filesystem::path projectRootFor(const std::filesystem::path& folder);
 // `loom check` of a data-file node (docs/nodes.md): its problems as engine diagnostics.
 std::vector<Diagnostic> checkNodeFile(const std::filesystem::path& file);
 
+// A graph material file, read only when it lies inside its project root once symlinks are
+// followed (else path.outside_project, and nothing of it is read).
+sg::MaterialAsset loadGraphFile(const std::filesystem::path& file, const sg::NodeLibrary& library,
+                                sg::Diagnostics& problems);
+
 struct GraphMaterial {
     sg::MaterialAsset asset;
     sg::CompiledEffect effect;
