@@ -7,9 +7,3 @@ loom_test(sg_library_test SOURCES sg_library_test.cpp DEPS shadergraph)
 loom_test(sg_material_file_test SOURCES sg_material_file_test.cpp DEPS shadergraph)
 loom_test(sg_compile_graph_test SOURCES sg_compile_graph_test.cpp DEPS shadergraph)
 loom_test(sg_compiler_test SOURCES sg_compiler_test.cpp DEPS shadergraph)
-
-# The loader fuzz target: -DLOOM_FUZZ=ON with clang only.
-option(LOOM_FUZZ "Build the libFuzzer targets (clang only)" OFF)
-if(LOOM_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    add_subdirectory(fuzz)
-endif()

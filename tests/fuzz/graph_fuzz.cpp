@@ -1,7 +1,8 @@
-// libFuzzer target for the graph loaders: any bytes, as a graph material and as a node
-// library data file. Loading must never crash (ASan, UBSan), what it keeps must satisfy the
-// model's invariants, and saving it then loading that must give the same document and bytes.
-// Build and run: docs/shadergraph.md, "Fuzzing the loaders".
+// libFuzzer target for the shader graph's own loaders (no engine): any bytes, as a graph
+// material (sg::parseMaterial) and as a node library data file. Loading must never crash
+// (ASan, UBSan), what it keeps must satisfy the model's invariants, and saving it then loading
+// that must give the same document and bytes. Run: tools/fuzz.sh graph SECONDS
+// (docs/fuzzing.md).
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -23,7 +24,7 @@ const NodeLibrary& library() {
 }
 
 [[noreturn]] void fail(const char* what) {
-    std::fprintf(stderr, "sg_load_fuzz: %s\n", what);
+    std::fprintf(stderr, "graph_fuzz: %s\n", what);
     std::abort();
 }
 
