@@ -3,8 +3,8 @@
 # (mmdebstrap --variant=apt, nothing of Loom's preinstalled), clones the committed HEAD into
 # /root/loom there and runs tools/test.sh in it as root, in a chroot inside its own mount and
 # PID namespaces. Prints each phase's wall time and ctest's summary; exits with test.sh's
-# status. As root, on a Debian host (installs mmdebstrap if missing). Takes 18-37 minutes on
-# 2 cores, by load: mmdebstrap under 1, apt-get and the build 13-29, ctest 4-7; too slow for CI.
+# status. As root, on a Debian host (installs mmdebstrap if missing). Takes 14-37 minutes on
+# 2 cores, by load: mmdebstrap under 1, apt-get and the build 11-29, ctest 2-7; too slow for CI.
 #
 #   tools/fresh-check.sh [--keep] [--root DIR] [--base TARBALL] [-- CTEST-ARGS...]
 #     --keep          leave the root in place at the end (its path is printed)
