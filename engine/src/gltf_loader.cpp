@@ -36,7 +36,10 @@ struct LoadContext {
     std::string file;
     std::string_view text;  // the JSON, for the line of a reference
     std::vector<Diagnostic>* problems = nullptr;
-    std::set<std::string> allowed;  // paths as tinygltf joins them: base dir + '/' + URI
+    // The files tinygltf may open: the path it joins (base dir + '/' + URI) -> the checked
+    // path, lexically normal, which is the one opened (the system would take a `..` after a
+    // symlink from where the symlink leads).
+    std::map<std::string, std::string> allowed;
     std::set<std::string> refused;  // URIs as tinygltf decodes them
 };
 
@@ -57,21 +60,28 @@ bool decodeGltfImage(tinygltf::Image* image, const int index, std::string*, std:
     return true;
 }
 
-// tinygltf's file system: only files that checkReferences allowed exist; nothing is
-// written; no `~` or `$VAR` expansion.
-bool allowedFileExists(const std::string& path, void* user) {
-    std::error_code ec;
-    return static_cast<LoadContext*>(user)->allowed.count(path) && fs::is_regular_file(path, ec);
+// tinygltf's file system: only files that checkReferences allowed exist, under the path it
+// checked; nothing is written; no `~` or `$VAR` expansion.
+bool isAllowed(const LoadContext& state, const std::string& path) {
+    return std::any_of(state.allowed.begin(), state.allowed.end(),
+                       [&](const auto& entry) { return entry.second == path; });
 }
 
-std::string keepFilePath(const std::string& path, void*) {
-    return path;
+bool allowedFileExists(const std::string& path, void* user) {
+    std::error_code ec;
+    return isAllowed(*static_cast<LoadContext*>(user), path) && fs::is_regular_file(path, ec);
+}
+
+std::string checkedFilePath(const std::string& path, void* user) {
+    const auto& allowed = static_cast<LoadContext*>(user)->allowed;
+    auto it = allowed.find(path);
+    return it == allowed.end() ? std::string() : it->second;
 }
 
 bool readAllowedFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
                      void* user) {
     auto& state = *static_cast<LoadContext*>(user);
-    if (!state.allowed.count(path)) return false;
+    if (!isAllowed(state, path)) return false;
     std::optional<std::string> bytes =
         readContentFile(path, limits::kSceneFileBytes, "file", *state.problems);
     if (!bytes) {
@@ -123,7 +133,7 @@ void checkReferences(const nlohmann::json& document, LoadContext& state) {
             std::string decoded = decodeUri(text);
             ResolvedReference r = resolveReference(decoded, state.file);
             if (!r.refused) {
-                state.allowed.insert(base.empty() ? decoded : base + "/" + decoded);
+                state.allowed[base.empty() ? decoded : base + "/" + decoded] = r.path;
                 continue;
             }
             state.refused.insert(decoded);
@@ -1056,7 +1066,8 @@ bool parseModel(const std::string& path, const std::string& bytes, tinygltf::Mod
     if (!checkDocument(state, document)) return false;
     tinygltf::TinyGLTF parser;
     parser.SetImageLoader(&decodeGltfImage, &state);
-    parser.SetFsCallbacks({&allowedFileExists, &keepFilePath, &readAllowedFile, &writeNothing, &state});
+    parser.SetFsCallbacks(
+        {&allowedFileExists, &checkedFilePath, &readAllowedFile, &writeNothing, &state});
     std::string err, warn, base = fs::path(path).parent_path().string();
     auto data = reinterpret_cast<const unsigned char*>(bytes.data());
     bool ok = false;

@@ -11,11 +11,13 @@ namespace {
 std::mutex gRootMutex;
 fs::path gRootOverride;
 
+// Where the system takes `path`: symlinks followed before any `..` after them is applied
+// (`links/etc/../x` is `/x` when `links/etc` leads to /etc, not `links/x`).
 fs::path resolved(const fs::path& path) {
     std::error_code ec;
-    fs::path absolute = fs::absolute(path, ec).lexically_normal();
+    fs::path absolute = fs::absolute(path, ec);
     fs::path canonical = fs::weakly_canonical(absolute, ec);
-    return ec ? absolute : canonical;
+    return ec ? absolute.lexically_normal() : canonical;
 }
 
 bool within(const fs::path& path, const fs::path& root) {
