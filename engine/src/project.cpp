@@ -39,6 +39,18 @@ std::string quoted(std::string_view target) {
     return "'" + text + (target.size() > 200 ? "...'" : "'");
 }
 
+// For a root that is only the referring file's folder: how to make a bigger project.
+std::string markerHint(const fs::path& root) {
+    std::error_code ec;
+    {
+        std::lock_guard<std::mutex> lock(gRootMutex);
+        if (!gRootOverride.empty()) return "";
+    }
+    if (fs::exists(root / kProjectMarker, ec)) return "";
+    return " (no " + std::string(kProjectMarker) +
+           " above the file, so its folder is the root: put one in the project's top folder)";
+}
+
 ResolvedReference refuse(DiagnosticCode code, std::string why) {
     return {{}, code, std::move(why)};
 }
@@ -85,7 +97,7 @@ ResolvedReference resolveReference(std::string_view target, const fs::path& refe
     bool symlink = within(fs::absolute(path, ec).lexically_normal(), root);
     return refuse(DiagnosticCode::PathOutsideProject,
                   quoted(target) + (symlink ? " is a symlink that leads out of" : " leaves") +
-                      " the project root " + root.string());
+                      " the project root " + root.string() + markerHint(root));
 }
 
 bool checkOpenedFile(const std::string& path, std::vector<Diagnostic>& problems) {
