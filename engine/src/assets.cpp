@@ -6,8 +6,6 @@
 #include "engine/variants.h"
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 #include <system_error>
 
 namespace loom {

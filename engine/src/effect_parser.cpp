@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <deque>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "effect_lexer.h"
 #include "effect_program.h"

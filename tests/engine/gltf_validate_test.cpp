@@ -38,14 +38,7 @@ std::vector<Diagnostic> load(const fs::path& file) {
     return checkFile(file.string());
 }
 
-std::vector<fs::path> gltfFiles(const fs::path& folder) {
-    std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(folder))
-        if (entry.path().extension() == ".gltf" || entry.path().extension() == ".glb")
-            files.push_back(entry.path());
-    std::sort(files.begin(), files.end());
-    return files;
-}
+using loom::test::gltfFiles;
 
 // The problems `code` gave, with their severities.
 std::vector<Severity> severities(const std::vector<Diagnostic>& problems, DiagnosticCode code) {

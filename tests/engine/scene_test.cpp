@@ -826,14 +826,7 @@ namespace {
 
 using loom::test::expectedCodes;
 
-std::vector<fs::path> gltfFiles(const fs::path& folder) {
-    std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(folder))
-        if (entry.path().extension() == ".gltf" || entry.path().extension() == ".glb")
-            files.push_back(entry.path());
-    std::sort(files.begin(), files.end());
-    return files;
-}
+using loom::test::gltfFiles;
 
 const fs::path kGltfCorpus = fs::path(LOOM_TEST_DIR) / "corpus" / "gltf";
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -47,6 +48,16 @@ inline std::filesystem::path testDir() {
         root.path / (std::string(info->test_suite_name()) + "." + info->name());
     std::filesystem::create_directories(dir);
     return dir;
+}
+
+// The .gltf and .glb files of `folder`, sorted.
+inline std::vector<std::filesystem::path> gltfFiles(const std::filesystem::path& folder) {
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(folder))
+        if (entry.path().extension() == ".gltf" || entry.path().extension() == ".glb")
+            files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
+    return files;
 }
 
 // A corpus folder's expected.txt: `<file> <code> [<code>...]` a line, `#` comments.
