@@ -4,6 +4,9 @@
 
 #include <GLFW/glfw3.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdlib>
 
@@ -96,8 +99,39 @@ TEST(EditorWindow, OpensTheSceneWithPanelsAndPlugins) {
 
 // On a screen smaller than the default 1600x900 (CI's Xvfb is 1280x800) the window shrinks to
 // the screen's work area, so the inspector on the right is not off the screen.
+// The primary monitor's work area, asked in a child process: GLFW initialised a second time in
+// one process after glfwTerminate fails now and then on X11 (glfw/glfw#2134), and the editor
+// must be the process's first and only GLFW.
+static bool screenWorkArea(int& width, int& height) {
+    int fds[2];
+    if (pipe(fds) != 0) return false;
+    pid_t child = fork();
+    if (child == 0) {
+        close(fds[0]);
+        int area[4] = {0, 0, 0, 0};
+        if (glfwInit()) {
+            glfwGetMonitorWorkarea(glfwGetPrimaryMonitor(), &area[0], &area[1], &area[2], &area[3]);
+            glfwTerminate();
+        }
+        ssize_t written = write(fds[1], area, sizeof(area));
+        _exit(written == ssize_t(sizeof(area)) ? 0 : 1);
+    }
+    close(fds[1]);
+    int area[4] = {0, 0, 0, 0};
+    bool read_all = child > 0 && read(fds[0], area, sizeof(area)) == ssize_t(sizeof(area));
+    close(fds[0]);
+    int status = 0;
+    if (child > 0) waitpid(child, &status, 0);
+    width = area[2];
+    height = area[3];
+    return read_all && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
 TEST(EditorWindow, TheDefaultSizeFitsTheScreen) {
     if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    int areaW = 0, areaH = 0;
+    ASSERT_TRUE(screenWorkArea(areaW, areaH));
+    ASSERT_GT(areaW, 0);
     auto shot = scratchDir("editor") / "default-size.png";
     EditorOptions o;
     o.scene = sourcePath("content/scenes/shadows.gltf");
@@ -106,11 +140,6 @@ TEST(EditorWindow, TheDefaultSizeFitsTheScreen) {
     ASSERT_EQ(o.width, 1600);
     ASSERT_EQ(o.height, 900);
     ASSERT_EQ(runEditor(o), 0);
-    ASSERT_TRUE(glfwInit());
-    int x = 0, y = 0, areaW = 0, areaH = 0;
-    glfwGetMonitorWorkarea(glfwGetPrimaryMonitor(), &x, &y, &areaW, &areaH);
-    glfwTerminate();
-    ASSERT_GT(areaW, 0);
     std::vector<Diagnostic> problems;
     auto image = loadImage(shot.string(), problems);
     ASSERT_TRUE(image);
