@@ -3,6 +3,7 @@
 // frame (so it saves all the time), and is killed with SIGKILL at a random moment, many times.
 #include <gtest/gtest.h>
 
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -22,19 +23,21 @@ using namespace loom::test;
 namespace fs = std::filesystem;
 
 // The child: the editor on `scene` with its floor selected, moving a node of the floor's
-// graph every frame; every move is saved (at most every 100 ms, as the editor does).
-[[noreturn]] void editForever(const fs::path& scene) {
+// graph every frame; every move is saved (at most every 100 ms, as the editor does). It writes
+// one byte to `started` when its first edit is made.
+[[noreturn]] void editForever(const fs::path& scene, int started) {
     plugin::registerGraphEditor();
     EditorOptions o;
     o.scene = scene.string();
     o.width = 640;
     o.height = 360;
     o.select = "Floor";
-    o.script = [](EditorContext&, EditorInput&, int frame) {
+    o.script = [started, told = false](EditorContext&, EditorInput&, int frame) mutable {
         auto* plugin = plugin::GraphEditorPlugin::instance();
         if (!plugin || !plugin->session()) return true;
         const auto& nodes = plugin->session()->document().graph.nodes;
         if (nodes.empty()) return true;
+        if (!told) told = write(started, "1", 1) == 1;
         const sg::Node& node = nodes[size_t(frame) % nodes.size()];
         plugin->session()->apply(sg::op::Move{node.id, {double(frame % 97) * 3.0, double(frame % 89) * 5.0}});
         // A long name every other frame: the file grows to ~20 kB and shrinks again, so a kill
@@ -61,13 +64,26 @@ TEST(EditorKill, AMaterialSavedWhileTheEditorIsKilledAlwaysLoads) {
     library.loadDirectory(dir / "content" / "nodes");
 
     std::mt19937 random(12345);
-    std::uniform_int_distribution<int> delayMs(1500, 4000);
+    // The kill lands at a random moment after the editor has started editing: how long it takes
+    // to get there depends on the machine's load, not on the test.
+    std::uniform_int_distribution<int> delayMs(200, 2500);
     const int kRounds = 12;
     int changed = 0;
     for (int round = 0; round < kRounds; ++round) {
+        int started[2];
+        ASSERT_EQ(pipe(started), 0);
         pid_t child = fork();
         ASSERT_GE(child, 0);
-        if (child == 0) editForever(scene);
+        if (child == 0) {
+            close(started[0]);
+            editForever(scene, started[1]);
+        }
+        close(started[1]);
+        pollfd ready{started[0], POLLIN, 0};
+        char byte = 0;
+        bool editing = poll(&ready, 1, 120000) == 1 && read(started[0], &byte, 1) == 1;
+        close(started[0]);
+        EXPECT_TRUE(editing) << "round " << round << ": the editor did not start editing in 120 s";
         std::this_thread::sleep_for(std::chrono::milliseconds(delayMs(random)));
         ASSERT_EQ(kill(child, SIGKILL), 0);
         int status = 0;
