@@ -23,7 +23,7 @@ find_package(SPIRV-Tools-opt REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 # Debian 12's OpenImageIO CMake config references files of packages we may not have;
-# its pkg-config file works (DESIGN.md §2).
+# its pkg-config file works (docs/architecture.md).
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)

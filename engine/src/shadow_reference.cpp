@@ -1,4 +1,4 @@
-// The Embree reference for shadows (DESIGN.md §5): world-space caster triangles in one Embree
+// The Embree reference for shadows (docs/shadows.md): world-space caster triangles in one Embree
 // scene, occlusion rays in packets on all cores, and the pixel-by-pixel comparison with the
 // GPU's shadow mask.
 #include "engine/shadow_reference.h"

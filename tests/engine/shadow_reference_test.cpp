@@ -592,7 +592,7 @@ TEST(CompareShadows, DifferenceImageColors) {
 
 // [SECTION] A full frame
 // 1280×720 floor points under a row of boxes and a ball: checks the mask and prints the time
-// (DESIGN.md §9's bar is a benchmark, not this test).
+// (docs/benchmarks.md: the bar is a benchmark, not this test).
 TEST(CompareShadows, FullFrameMatchesClosedFormAndPrintsTime) {
     const Grid grid{1280, 720, -6.4f, -3.6f, 0.01f};
     Scene scene;

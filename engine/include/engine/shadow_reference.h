@@ -1,5 +1,5 @@
 #pragma once
-// The Embree reference for shadows (DESIGN.md §5): an Embree 3 scene built from the engine
+// The Embree reference for shadows (docs/shadows.md): an Embree 3 scene built from the engine
 // scene, shadow rays cast from the exact surface points the GPU shaded, and the comparison of
 // the two shadow masks that `loom shadowcheck` prints.
 //
