@@ -8,7 +8,7 @@ PACKAGES=(
     libglfw3-dev libglm-dev libtinygltf-dev libstb-dev nlohmann-json3-dev
     libopenimageio-dev glslang-dev glslang-tools spirv-tools libembree-dev libimgui-dev libcli11-dev
     libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgtest-dev
-    xvfb xauth xdotool
+    xvfb xauth xdotool clang-format
 )
 
 missing=()
