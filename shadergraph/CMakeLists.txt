@@ -1,9 +1,13 @@
-# The shader graph library: plain C++, no GL, no ImGui, no engine (DESIGN.md §2).
+# The shader graph library: plain C++, no GL, no ImGui, no engine (docs/architecture.md).
 loom_library(shadergraph
     SOURCES
         src/builtins.cpp
+        src/compile_effect_writer.cpp
+        src/compile_glsl_text.cpp
         src/compile_graph.cpp
-        src/compiler.cpp
+        src/compile_interpolators.cpp
+        src/compile_passes.cpp
+        src/compile_placement.cpp
         src/diagnostics.cpp
         src/flat_view.cpp
         src/graph.cpp
@@ -12,6 +16,9 @@ loom_library(shadergraph
         src/library.cpp
         src/library_file.cpp
         src/material_file.cpp
+        src/material_graph_reader.cpp
+        src/material_graph_writer.cpp
+        src/node_operations.cpp
         src/nodes_channel.cpp
         src/nodes_input.cpp
         src/nodes_lighting.cpp
@@ -25,6 +32,7 @@ loom_library(shadergraph
         src/resolve.cpp
         src/rules.cpp
         src/snippets.cpp
+        src/wire_operations.cpp
     PUBLIC_DEPS
         nlohmann_json::nlohmann_json
 )

@@ -63,6 +63,16 @@ loom_cli_test(compile_broken_graph_exits_1 1 "error: node [0-9]+.*\\[graph\\.cyc
 loom_cli_test(check_graph_glsl_error_names_node 1
     "custom_typo\\.mat#graph:[0-9]+:[0-9]+: error: node 1 'Custom GLSL': 'brightnes' : undeclared identifier"
     check ${CORPUS}/compile/custom_typo.mat)
+# A graph material's problem keeps the graph's own code and node as data (Diagnostic::origin).
+loom_cli_test(check_json_names_the_graph_code_and_node 1
+    "\"code\":\"material\\.import\",.*\"origin\":\\{\"code\":\"graph\\.cycle\",\"node\":2,\"node_title\":\"Negate\",\"slot\":\"In\"\\}"
+    check --json ${CORPUS}/graphs/cycle.mat)
+loom_cli_test(check_json_names_the_node_of_a_glsl_error 1
+    "\"code\":\"glsl\\.error\",.*\"origin\":\\{\"code\":\"\",\"node\":1,\"node_title\":\"Custom GLSL\",\"slot\":\"\"\\}"
+    check --json ${CORPUS}/compile/custom_typo.mat)
+loom_cli_test(check_names_the_graph_node_and_its_title 1
+    "cycle\\.mat: error: node 2 'Negate' slot 'In': .* \\[graph\\.cycle\\] \\[material\\.import\\]"
+    check ${CORPUS}/graphs/cycle.mat)
 loom_cli_test(variants_graph_material 0 "custom_ok\\.mat: 7 variants"
     variants ${CORPUS}/compile/custom_ok.mat)
 loom_cli_test(bench_frame_keeps_only_the_named_light 0
@@ -112,6 +122,8 @@ set_tests_properties(editor.quick_key_taps PROPERTIES SKIP_RETURN_CODE 77 TIMEOU
 add_subdirectory(shadergraph)
 target_include_directories(shadow_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 loom_test(graph_materials_test SOURCES plugin/graph_materials_test.cpp DEPS shadergraph_plugin)
+# It drives the plugin's private build worker (plugin/src/graph_compiler.h).
+target_include_directories(graph_materials_test PRIVATE ${PROJECT_SOURCE_DIR}/plugin/src)
 loom_test(graph_session_test SOURCES plugin/graph_session_test.cpp DEPS shadergraph_plugin)
 loom_test(editor_graph_test SOURCES plugin/editor_graph_test.cpp DEPS shadergraph_plugin glfw)
 loom_test(editor_kill_test SOURCES plugin/editor_kill_test.cpp DEPS shadergraph_plugin)

@@ -35,7 +35,8 @@ int benchEdit(const EditBench& options);
 std::string contentPath(const std::string& relative);
 // An effect file, or the effect of a material (a graph material's generated effect, with
 // `explain` set to say GLSL problems in terms of its nodes).
-std::optional<Effect> loadEffectOrMaterial(const std::string& file, std::vector<Diagnostic>& problems,
+std::optional<Effect> loadEffectOrMaterial(const std::string& file,
+                                           std::vector<Diagnostic>& problems,
                                            std::function<void(Diagnostic&)>& explain);
 // Prints problems to stderr; returns true when there was an error among them.
 bool printProblems(const std::vector<Diagnostic>& problems);

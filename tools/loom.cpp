@@ -15,7 +15,8 @@ std::string contentPath(const std::string& relative) {
     return std::string(LOOM_SOURCE_DIR) + "/content/" + relative;
 }
 
-std::optional<Effect> loadEffectOrMaterial(const std::string& file, std::vector<Diagnostic>& problems,
+std::optional<Effect> loadEffectOrMaterial(const std::string& file,
+                                           std::vector<Diagnostic>& problems,
                                            std::function<void(Diagnostic&)>& explain) {
     if (!checkOpenedFile(file, problems)) return std::nullopt;
     if (std::filesystem::path(file).extension() != ".mat") return loadEffectFile(file, problems);
@@ -39,8 +40,9 @@ int main(int argc, char** argv) {
     // Graph materials load wherever a material does (render, check, variants, play, edit).
     loom::plugin::registerGraphMaterials();
     loom::plugin::registerGraphEditor();  // the graph editor panel in `loom edit`
-    CLI::App app{"loom: a forward-rendering engine with keyword variants and a shader graph.\n"
-                 "Exit status: 0 success, 1 a failed check or bad input, 2 bad usage."};
+    CLI::App app{
+        "loom: a forward-rendering engine with keyword variants and a shader graph.\n"
+        "Exit status: 0 success, 1 a failed check or bad input, 2 bad usage."};
     app.require_subcommand(1);
     app.fallthrough();  // --root may follow the command
     std::string root;

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "open_scene.h"
 
 namespace loom::tools {
 
@@ -51,11 +52,12 @@ int benchVariants(const VariantBench& o) {
                               {"deduplicated", !o.noDedup}};
         std::cout << out.dump() << '\n';
     } else {
-        std::printf("%s: %llu variants validated to SPIR-V with %llu stage compiles on %u "
-                    "threads: median %.3f s (min %.3f, max %.3f, %zu runs)\n",
-                    o.file.c_str(), (unsigned long long)median.variants,
-                    (unsigned long long)median.stageCompiles, threads, median.seconds,
-                    runs.front().seconds, runs.back().seconds, runs.size());
+        std::printf(
+            "%s: %llu variants validated to SPIR-V with %llu stage compiles on %u "
+            "threads: median %.3f s (min %.3f, max %.3f, %zu runs)\n",
+            o.file.c_str(), (unsigned long long)median.variants,
+            (unsigned long long)median.stageCompiles, threads, median.seconds, runs.front().seconds,
+            runs.back().seconds, runs.size());
     }
     return 0;
 }
@@ -67,9 +69,9 @@ struct FrameBench {
     bool json = false;
     bool noShadowCache = false;
     bool noLightVolumes = false;
-    bool flat = false;                // every object with the built-in Flat material
-    bool noShadows = false;           // no light casts shadows
-    std::vector<std::string> only;    // keep only the lights of these nodes
+    bool flat = false;              // every object with the built-in Flat material
+    bool noShadows = false;         // no light casts shadows
+    std::vector<std::string> only;  // keep only the lights of these nodes
 };
 
 // Turns the loaded scene into the variant `o` asks for; false (with a message) for a light
@@ -101,84 +103,100 @@ bool adaptScene(const FrameBench& o, Scene& scene, AssetCache& assets) {
     return true;
 }
 
+// What a frame benchmark measured.
+struct FrameTimes {
+    std::vector<double> ms;    // the timed frames, sorted
+    FrameStats stats;          // of the last timed frame
+    int64_t lightSamples = 0;  // pixels the Light passes shade
+};
+
 // Renders the scene offscreen `frames` times after two warm-up frames (which build the
 // programs), each frame finished on the GPU before the clock stops.
-int benchFrame(const FrameBench& o) {
-    std::string error;
-    auto gpu = GpuContext::createOffscreen(error);
-    if (!gpu) {
-        std::cerr << "loom bench frame: " << error << '\n';
-        return 1;
-    }
-    AssetCache assets;
-    std::vector<Diagnostic> problems;
-    auto scene = loadGltfScene(o.scene, assets, problems);
-    if (printProblems(problems) || !scene || !adaptScene(o, *scene, assets)) return 1;
-    Renderer renderer(assets);
-    renderer.cacheShadowMaps = !o.noShadowCache;
-    renderer.stencilLights = !o.noLightVolumes;
+FrameTimes timeFrames(const FrameBench& o, const Scene& scene, Renderer& renderer) {
     RenderTarget target(o.width, o.height);
-    View view = sceneCameraView(*scene, scene->firstCamera(), float(o.width) / float(o.height));
-    FrameStats stats;
-    std::vector<double> ms;
+    View view = sceneCameraView(scene, scene.firstCamera(), float(o.width) / float(o.height));
+    FrameTimes times;
     for (int i = 0; i < o.frames + 2; ++i) {
         auto start = std::chrono::steady_clock::now();
-        stats = renderer.render(*scene, view, target);
+        times.stats = renderer.render(scene, view, target);
         glFinish();
-        double t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                              start).count();
-        if (i >= 2) ms.push_back(t);
+        double t =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
+        if (i >= 2) times.ms.push_back(t);
     }
     // One more, untimed frame counts the pixels the Light passes shade (its queries wait).
     renderer.countLightSamples = true;
-    int64_t lightSamples = renderer.render(*scene, view, target).lightSamples;
-    std::sort(ms.begin(), ms.end());
-    double p50 = ms[ms.size() / 2];
-    double screens = double(lightSamples) / (double(o.width) * double(o.height));
+    times.lightSamples = renderer.render(scene, view, target).lightSamples;
+    std::sort(times.ms.begin(), times.ms.end());
+    return times;
+}
+
+void printFrameTimes(const FrameBench& o, const Scene& scene, const FrameTimes& t,
+                     const std::string& gpu) {
+    double p50 = t.ms[t.ms.size() / 2];
+    double screens = double(t.lightSamples) / (double(o.width) * double(o.height));
+    const FrameStats& stats = t.stats;
     int lights = 0;
-    for (const Node& n : scene->nodes) lights += n.light.has_value();
+    for (const Node& n : scene.nodes) lights += n.light.has_value();
     if (o.json) {
-        std::cout << nlohmann::json{{"scene", o.scene}, {"width", o.width}, {"height", o.height},
-                                    {"lights", lights}, {"flat", o.flat},
-                                    {"shadows", !o.noShadows}, {"fps", 1000.0 / p50},
-                                    {"frame_ms_p50", p50}, {"frame_ms_min", ms.front()},
-                                    {"frame_ms_max", ms.back()}, {"draw_calls", stats.drawCalls},
+        std::cout << nlohmann::json{{"scene", o.scene},
+                                    {"width", o.width},
+                                    {"height", o.height},
+                                    {"lights", lights},
+                                    {"flat", o.flat},
+                                    {"shadows", !o.noShadows},
+                                    {"fps", 1000.0 / p50},
+                                    {"frame_ms_p50", p50},
+                                    {"frame_ms_min", t.ms.front()},
+                                    {"frame_ms_max", t.ms.back()},
+                                    {"draw_calls", stats.drawCalls},
                                     {"base_passes", stats.basePasses},
                                     {"light_passes", stats.lightPasses},
                                     {"shadow_maps", stats.shadowMaps},
                                     {"shadow_maps_reused", stats.shadowMapsReused},
                                     {"shadow_caster_draws", stats.shadowCasterDraws},
                                     {"light_volumes", stats.lightVolumes},
-                                    {"light_pixels", lightSamples},
+                                    {"light_pixels", t.lightSamples},
                                     {"light_screens", screens},
-                                    {"renderer", gpu->renderer()}}
+                                    {"renderer", gpu}}
                          .dump()
                   << '\n';
     } else {
-        std::printf("%s at %dx%d, %d lights%s: %.1f fps (frame p50 %.1f ms, min %.1f, max %.1f; "
-                    "%d draws: %d base, %d light, %d into %d shadow maps; %d light volumes; "
-                    "light passes shade %.2f screens) on %s\n",
-                    o.scene.c_str(), o.width, o.height, lights,
-                    o.flat ? (o.noShadows ? ", flat, no shadows" : ", flat")
-                           : (o.noShadows ? ", no shadows" : ""),
-                    1000.0 / p50, p50, ms.front(),
-                    ms.back(), stats.drawCalls, stats.basePasses, stats.lightPasses,
-                    stats.shadowCasterDraws, stats.shadowMaps, stats.lightVolumes, screens,
-                    gpu->renderer().c_str());
+        std::printf(
+            "%s at %dx%d, %d lights%s: %.1f fps (frame p50 %.1f ms, min %.1f, max %.1f; "
+            "%d draws: %d base, %d light, %d into %d shadow maps; %d light volumes; "
+            "light passes shade %.2f screens) on %s\n",
+            o.scene.c_str(), o.width, o.height, lights,
+            o.flat ? (o.noShadows ? ", flat, no shadows" : ", flat")
+                   : (o.noShadows ? ", no shadows" : ""),
+            1000.0 / p50, p50, t.ms.front(), t.ms.back(), stats.drawCalls, stats.basePasses,
+            stats.lightPasses, stats.shadowCasterDraws, stats.shadowMaps, stats.lightVolumes,
+            screens, gpu.c_str());
     }
+}
+
+int benchFrame(const FrameBench& o) {
+    auto opened = openScene({"loom bench frame", o.scene});
+    if (!opened || !adaptScene(o, *opened->scene, opened->assets)) return 1;
+    Renderer renderer(opened->assets);
+    renderer.cacheShadowMaps = !o.noShadowCache;
+    renderer.stencilLights = !o.noLightVolumes;
+    FrameTimes times = timeFrames(o, *opened->scene, renderer);
+    printFrameTimes(o, *opened->scene, times, opened->gpu->renderer());
     return 0;
 }
 
-}  // namespace
+// A `loom bench` subcommand and what runs it when it was parsed.
+using Bench = std::pair<CLI::App*, Run>;
 
-Run addBench(CLI::App& app) {
-    auto* cmd = app.add_subcommand("bench", "Benchmarks that print figures (DESIGN.md §9).");
-    cmd->require_subcommand(1);
+Bench addVariantsBench(CLI::App& cmd) {
     auto v = std::make_shared<VariantBench>();
     v->file = contentPath("shaders/table91.shader");
-    auto* variants = cmd->add_subcommand(
-        "variants", "Time to validate every variant of an effect to SPIR-V (default: the "
-                    "thesis's table 9.1 Ward shader, 768 variants).");
+    auto* variants =
+        cmd.add_subcommand("variants",
+                           "Time to validate every variant of an effect to SPIR-V (default: the "
+                           "thesis's table 9.1 Ward shader, 768 variants).");
     variants->add_option("file", v->file, ".shader file")->check(CLI::ExistingFile);
     variants->add_flag("--json", v->json, "one JSON object on standard output");
     variants->add_flag("--no-dedup", v->noDedup,
@@ -186,11 +204,16 @@ Run addBench(CLI::App& app) {
     variants->add_option("--repeat", v->repeat, "timed runs (median reported)")
         ->check(CLI::Range(1, 100));
     variants->add_option("--threads", v->threads, "worker threads (default: all cores)");
+    return {variants, [v] { return benchVariants(*v); }};
+}
+
+Bench addFrameBench(CLI::App& cmd) {
     auto f = std::make_shared<FrameBench>();
     f->scene = contentPath("scenes/entrance.gltf");
-    auto* frame = cmd->add_subcommand(
-        "frame", "Frame time of a scene rendered offscreen (default: content/scenes/entrance.gltf, "
-                 "three lights with shadows, 1280x720).");
+    auto* frame = cmd.add_subcommand(
+        "frame",
+        "Frame time of a scene rendered offscreen (default: content/scenes/entrance.gltf, "
+        "three lights with shadows, 1280x720).");
     frame->add_option("scene", f->scene, ".gltf or .glb file")->check(CLI::ExistingFile);
     frame->add_option("--width", f->width)->check(CLI::Range(16, 8192));
     frame->add_option("--height", f->height)->check(CLI::Range(16, 8192));
@@ -211,12 +234,17 @@ Run addBench(CLI::App& app) {
     frame->add_option("--light", f->only,
                       "keep only the light of this node (repeat for several); the others are "
                       "removed");
+    return {frame, [f] { return benchFrame(*f); }};
+}
+
+Bench addEditBench(CLI::App& cmd) {
     auto ed = std::make_shared<EditBench>();
     ed->scene = contentPath("scenes/entrance.gltf");
-    auto* editCmd = cmd->add_subcommand(
-        "edit", "In the running editor (a window: use Xvfb without a display), the time from a "
-                "graph edit (alternately a connection change and a published constant) to the "
-                "first frame drawn with the edited shader.");
+    auto* editCmd = cmd.add_subcommand(
+        "edit",
+        "In the running editor (a window: use Xvfb without a display), the time from a "
+        "graph edit (alternately a connection change and a published constant) to the "
+        "first frame drawn with the edited shader.");
     editCmd->add_option("scene", ed->scene, ".gltf or .glb file (default: the entrance scene)")
         ->check(CLI::ExistingFile);
     editCmd->add_option("--node", ed->node, "the node whose graph material is edited");
@@ -224,10 +252,18 @@ Run addBench(CLI::App& app) {
     editCmd->add_option("--width", ed->width)->check(CLI::Range(320, 8192));
     editCmd->add_option("--height", ed->height)->check(CLI::Range(240, 8192));
     editCmd->add_flag("--json", ed->json, "one JSON object on standard output");
-    return [variants, v, frame, f, editCmd, ed] {
-        if (variants->parsed()) return benchVariants(*v);
-        if (frame->parsed()) return benchFrame(*f);
-        if (editCmd->parsed()) return benchEdit(*ed);
+    return {editCmd, [ed] { return benchEdit(*ed); }};
+}
+
+}  // namespace
+
+Run addBench(CLI::App& app) {
+    auto* cmd = app.add_subcommand("bench", "Benchmarks that print figures (docs/benchmarks.md).");
+    cmd->require_subcommand(1);
+    std::vector<Bench> benches{addVariantsBench(*cmd), addFrameBench(*cmd), addEditBench(*cmd)};
+    return [benches] {
+        for (const auto& [bench, run] : benches)
+            if (bench->parsed()) return run();
         return 2;
     };
 }

@@ -19,7 +19,9 @@ Run addCompile(CLI::App& app) {
         "compile",
         "Compile a graph material (.mat with a \"graph\") to an effect file: the .shader text "
         "the engine draws it with. Prints every problem with the node it is on.");
-    cmd->add_option("material", o->file, "graph material (.mat)")->required()->check(CLI::ExistingFile);
+    cmd->add_option("material", o->file, "graph material (.mat)")
+        ->required()
+        ->check(CLI::ExistingFile);
     cmd->add_option("-o,--output", o->out, "the effect file to write (default: standard output)");
     cmd->add_option("--placement", o->placement,
                     "stage placement: exact (vertex only where interpolation is exact) or thesis "

@@ -8,13 +8,17 @@ Run addEdit(CLI::App& app) {
     auto o = std::make_shared<EditorOptions>();
     o->scene = contentPath("scenes/entrance.gltf");
     auto* cmd = app.add_subcommand(
-        "edit", "Open the editor on a scene: scene view (right-drag orbits, middle-drag pans, "
-                "wheel zooms, click selects), hierarchy, inspector, problems, Play / Stop.");
+        "edit",
+        "Open the editor on a scene: scene view (right-drag orbits, middle-drag pans, "
+        "wheel zooms, click selects), hierarchy, inspector, problems, Play / Stop. A "
+        "scene with errors opens all the same, its problems in the Problems panel, so "
+        "that they can be fixed there; exit status 1 only when it cannot be read.");
     cmd->add_option("scene", o->scene, ".gltf or .glb file (default: the demo scene)")
         ->check(CLI::ExistingFile);
     cmd->add_option("--width", o->width, "window width (default 1600, or the screen's if smaller)")
         ->check(CLI::Range(320, 8192));
-    cmd->add_option("--height", o->height, "window height (default 900, or the screen's if smaller)")
+    cmd->add_option("--height", o->height,
+                    "window height (default 900, or the screen's if smaller)")
         ->check(CLI::Range(240, 8192));
     cmd->add_option("--frames", o->frames, "stop after N frames (for scripts)");
     cmd->add_option("--screenshot", o->screenshot, "write the last frame to this PNG");

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "open_scene.h"
 
 namespace loom::tools {
 
@@ -41,61 +42,88 @@ std::string diffPath(const std::string& out, const std::string& light, bool seve
     return (p.parent_path() / (p.stem().string() + "-" + light + p.extension().string())).string();
 }
 
-int shadowcheck(const ShadowCheckOptions& o) {
-    std::string error;
-    auto gpu = GpuContext::createOffscreen(error);
-    if (!gpu) {
-        std::cerr << "loom shadowcheck: " << error << '\n';
-        return 1;
-    }
-    AssetCache assets;
-    std::vector<Diagnostic> problems;
-    std::unique_ptr<Scene> scene = loadGltfScene(o.scene, assets, problems);
-    if (printProblems(problems) || !scene) return 1;
+// The lights to check: every shadow-casting one, or the one named `name`.
+std::vector<NodeId> shadowLights(const Scene& scene, const std::string& name) {
     std::vector<NodeId> lights;
-    for (NodeId id = 0; id < scene->nodes.size(); ++id)
-        if (scene->node(id).light && scene->node(id).light->castShadows &&
-            (o.light.empty() || scene->node(id).name == o.light))
+    for (NodeId id = 0; id < scene.nodes.size(); ++id)
+        if (scene.node(id).light && scene.node(id).light->castShadows &&
+            (name.empty() || scene.node(id).name == name))
             lights.push_back(id);
+    return lights;
+}
+
+// What the check of every light shares.
+struct SceneCheck {
+    const ShadowCheckOptions& options;
+    const Scene& scene;
+    Renderer& renderer;
+    View view;
+    const ShadowReference& reference;
+    bool severalLights;
+};
+
+// Compares the GPU's shadows of one light with the reference's; prints the line for it
+// (unless --json) and gives its JSON result, whose "pass" says whether it held.
+nlohmann::json checkLight(const SceneCheck& check, NodeId id) {
+    const ShadowCheckOptions& o = check.options;
+    const Scene& scene = check.scene;
+    const Node& node = scene.node(id);
+    glm::mat4 world = scene.worldMatrix(id);
+    ShadowLight light{node.light->type, glm::vec3(world[3]),
+                      glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)))};
+    SurfaceBuffer surfaces =
+        check.renderer.renderShadowDebug(scene, check.view, id, o.width, o.height);
+    ShadowComparison c = compareShadows(surfaces, light, check.reference, o.band);
+    bool pass =
+        c.outsideBandPixels == 0 && c.mismatchPercent <= o.maxMismatchPercent && c.iou >= o.minIou;
+    if (!o.out.empty()) writePng(diffPath(o.out, node.name, check.severalLights), c.difference);
+    if (!o.json)
+        std::printf(
+            "%-12s %-11s covered %7ld px  wrong %5.3f %% (%ld false shadow, %ld false "
+            "lit)  IoU %.4f  outside %d-px band %ld  reference %.1f ms  %s\n",
+            node.name.c_str(), typeName(light.type), c.coveredPixels, c.mismatchPercent,
+            c.falseShadow, c.falseLit, c.iou, c.bandPixels, c.outsideBandPixels, c.referenceMs,
+            pass ? "ok" : "FAILED");
+    return {{"light", node.name},
+            {"type", typeName(light.type)},
+            {"covered_px", c.coveredPixels},
+            {"mismatch_pct", c.mismatchPercent},
+            {"false_shadow_px", c.falseShadow},
+            {"false_lit_px", c.falseLit},
+            {"iou", c.iou},
+            {"outside_band_px", c.outsideBandPixels},
+            {"band_px", c.bandPixels},
+            {"reference_ms", c.referenceMs},
+            {"pass", pass}};
+}
+
+int shadowcheck(const ShadowCheckOptions& o) {
+    auto opened = openScene({"loom shadowcheck", o.scene});
+    if (!opened) return 1;
+    const Scene& scene = *opened->scene;
+    std::vector<NodeId> lights = shadowLights(scene, o.light);
     if (lights.empty()) {
         std::cerr << o.scene << ": no shadow-casting light"
                   << (o.light.empty() ? "" : " named '" + o.light + "'") << '\n';
         return 1;
     }
-    Renderer renderer(assets);
+    Renderer renderer(opened->assets);
     renderer.shadows = o.tuning;
     if (o.shift.size() == 2) renderer.shadows.shiftTexels = {o.shift[0], o.shift[1]};
-    View view = sceneCameraView(*scene, scene->firstCamera(), float(o.width) / float(o.height));
-    ShadowReference reference(*scene);
+    View view = sceneCameraView(scene, scene.firstCamera(), float(o.width) / float(o.height));
+    ShadowReference reference(scene);
+    SceneCheck check{o, scene, renderer, view, reference, lights.size() > 1};
     nlohmann::json results = nlohmann::json::array();
     bool failed = false;
     for (NodeId id : lights) {
-        const Node& node = scene->node(id);
-        glm::mat4 world = scene->worldMatrix(id);
-        ShadowLight light{node.light->type, glm::vec3(world[3]),
-                          glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)))};
-        SurfaceBuffer surfaces = renderer.renderShadowDebug(*scene, view, id, o.width, o.height);
-        ShadowComparison c = compareShadows(surfaces, light, reference, o.band);
-        bool pass = c.outsideBandPixels == 0 && c.mismatchPercent <= o.maxMismatchPercent &&
-                    c.iou >= o.minIou;
-        failed |= !pass;
-        if (!o.out.empty()) writePng(diffPath(o.out, node.name, lights.size() > 1), c.difference);
-        results.push_back({{"light", node.name}, {"type", typeName(light.type)},
-                           {"covered_px", c.coveredPixels}, {"mismatch_pct", c.mismatchPercent},
-                           {"false_shadow_px", c.falseShadow}, {"false_lit_px", c.falseLit},
-                           {"iou", c.iou}, {"outside_band_px", c.outsideBandPixels},
-                           {"band_px", c.bandPixels}, {"reference_ms", c.referenceMs},
-                           {"pass", pass}});
-        if (!o.json)
-            std::printf("%-12s %-11s covered %7ld px  wrong %5.3f %% (%ld false shadow, %ld false "
-                        "lit)  IoU %.4f  outside %d-px band %ld  reference %.1f ms  %s\n",
-                        node.name.c_str(), typeName(light.type), c.coveredPixels,
-                        c.mismatchPercent, c.falseShadow, c.falseLit, c.iou, c.bandPixels,
-                        c.outsideBandPixels, c.referenceMs, pass ? "ok" : "FAILED");
+        results.push_back(checkLight(check, id));
+        failed |= !results.back()["pass"].get<bool>();
     }
     printProblems(renderer.problems());
     if (o.json)
-        std::cout << nlohmann::json{{"scene", o.scene}, {"width", o.width}, {"height", o.height},
+        std::cout << nlohmann::json{{"scene", o.scene},
+                                    {"width", o.width},
+                                    {"height", o.height},
                                     {"lights", results}}
                          .dump()
                   << '\n';

@@ -47,8 +47,7 @@ std::optional<VariantReport> analyse(const std::string& file) {
             fragment.insert(v.fragment.get());
             report.rows.push_back({lightModeName(passes[p].lightMode), passes[p].name,
                                    variants.keywords(k), v.vertex->instructions,
-                                   v.fragment->instructions, v.vertex->interpolatorSlots,
-                                   v.ok()});
+                                   v.fragment->instructions, v.vertex->interpolatorSlots, v.ok()});
             if (!v.ok()) {
                 for (auto* stage : {v.vertex.get(), v.fragment.get()}) {
                     std::vector<Diagnostic> found = stage->problems;
@@ -67,12 +66,18 @@ std::optional<VariantReport> analyse(const std::string& file) {
 nlohmann::json toJson(const VariantReport& r) {
     nlohmann::json passes = nlohmann::json::array();
     for (const VariantRow& row : r.rows)
-        passes.push_back({{"pass", row.pass}, {"name", row.name}, {"keywords", row.keywords},
+        passes.push_back({{"pass", row.pass},
+                          {"name", row.name},
+                          {"keywords", row.keywords},
                           {"vertex_instructions", row.vertexInstructions},
                           {"fragment_instructions", row.fragmentInstructions},
-                          {"interpolator_slots", row.interpolatorSlots}, {"ok", row.ok}});
-    return {{"file", r.file}, {"variants", r.variants}, {"unique_vertex", r.uniqueVertex},
-            {"unique_fragment", r.uniqueFragment}, {"compile_ms", r.compileMs},
+                          {"interpolator_slots", row.interpolatorSlots},
+                          {"ok", row.ok}});
+    return {{"file", r.file},
+            {"variants", r.variants},
+            {"unique_vertex", r.uniqueVertex},
+            {"unique_fragment", r.uniqueFragment},
+            {"compile_ms", r.compileMs},
             {"passes", passes}};
 }
 
@@ -83,10 +88,11 @@ std::string joined(const std::vector<std::string>& words) {
 }
 
 void printText(const VariantReport& r) {
-    std::printf("%s: %llu variants; distinct stage programs: %llu vertex, %llu fragment; "
-                "compiled in %.1f ms\n",
-                r.file.c_str(), (unsigned long long)r.variants, (unsigned long long)r.uniqueVertex,
-                (unsigned long long)r.uniqueFragment, r.compileMs);
+    std::printf(
+        "%s: %llu variants; distinct stage programs: %llu vertex, %llu fragment; "
+        "compiled in %.1f ms\n",
+        r.file.c_str(), (unsigned long long)r.variants, (unsigned long long)r.uniqueVertex,
+        (unsigned long long)r.uniqueFragment, r.compileMs);
     std::printf("%-8s %6s %6s %5s  %s\n", "pass", "vert", "frag", "slots", "keywords");
     for (const VariantRow& row : r.rows)
         std::printf("%-8s %6d %6d %5d  %s%s\n", row.pass.c_str(), row.vertexInstructions,
@@ -110,15 +116,17 @@ int compare(const VariantReport& a, const VariantReport& b, bool json) {
         double rv = ratio(row.vertexInstructions, other.vertexInstructions);
         double rf = ratio(row.fragmentInstructions, other.fragmentInstructions);
         if (json)
-            rows.push_back({{"pass", row.pass}, {"keywords", row.keywords},
+            rows.push_back({{"pass", row.pass},
+                            {"keywords", row.keywords},
                             {"vertex", {row.vertexInstructions, other.vertexInstructions}},
                             {"fragment", {row.fragmentInstructions, other.fragmentInstructions}},
-                            {"vertex_ratio", rv}, {"fragment_ratio", rf}});
+                            {"vertex_ratio", rv},
+                            {"fragment_ratio", rf}});
         else
             std::printf("%-8s %6d/%-6d %6d/%-6d %7.2f %7.2f  %s%s\n", row.pass.c_str(),
-                        row.vertexInstructions, other.vertexInstructions,
-                        row.fragmentInstructions, other.fragmentInstructions, rv, rf,
-                        joined(row.keywords).c_str(), row.ok && other.ok ? "" : "  (FAILED)");
+                        row.vertexInstructions, other.vertexInstructions, row.fragmentInstructions,
+                        other.fragmentInstructions, rv, rf, joined(row.keywords).c_str(),
+                        row.ok && other.ok ? "" : "  (FAILED)");
     }
     if (json) {
         nlohmann::json out = toJson(a);
@@ -137,9 +145,10 @@ Run addVariants(CLI::App& app) {
     };
     auto o = std::make_shared<Options>();
     auto* cmd = app.add_subcommand(
-        "variants", "List every pass x keyword combination of an effect with its vertex and "
-                    "fragment SPIR-V instruction counts (after spirv-opt -O) and interpolator "
-                    "slots; the distinct stage programs compiled; the compile time.");
+        "variants",
+        "List every pass x keyword combination of an effect with its vertex and "
+        "fragment SPIR-V instruction counts (after spirv-opt -O) and interpolator "
+        "slots; the distinct stage programs compiled; the compile time.");
     cmd->add_option("file", o->file, ".shader file, or a graph .mat")
         ->required()
         ->check(CLI::ExistingFile);

@@ -18,4 +18,9 @@ for display in $(seq 91 120); do
 done
 for _ in $(seq 50); do [ -e "/tmp/.X11-unix/X${DISPLAY#:}" ] && break; sleep 0.1; done
 
+# The formatting check is fast and comes first; the tests run either way, and the command fails
+# if either does.
+format=0
+tools/format-check.sh || format=$?
 ctest --test-dir build --output-on-failure --timeout 300 -j "$(nproc)" "$@"
+exit "$format"

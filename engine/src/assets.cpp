@@ -56,20 +56,23 @@ std::shared_ptr<EffectAsset> AssetCache::effect(const std::string& path) {
     reloadEffect(*asset);
     EffectAsset* raw = asset.get();
     // A file replaced by a symlink out of the project since is not read again.
-    watch(k, [raw, builtin] {
-        std::vector<Diagnostic> refused;
-        if (builtin || checkOpenedFile(raw->path, refused)) return reloadEffect(*raw);
-        raw->problems = std::move(refused);
-        return false;
-    }, &raw->problems);
+    watch(
+        k,
+        [raw, builtin] {
+            std::vector<Diagnostic> refused;
+            if (builtin || checkOpenedFile(raw->path, refused)) return reloadEffect(*raw);
+            raw->problems = std::move(refused);
+            return false;
+        },
+        &raw->problems);
     return asset;
 }
 
 std::shared_ptr<EffectAsset> AssetCache::generatedEffect(const std::string& key,
-                                                        const std::string& text,
-                                                        std::function<void(Diagnostic&)> explain,
-                                                        std::shared_ptr<VariantCompiler> compiled,
-                                                        std::shared_ptr<const Effect> parsed) {
+                                                         const std::string& text,
+                                                         std::function<void(Diagnostic&)> explain,
+                                                         std::shared_ptr<VariantCompiler> compiled,
+                                                         std::shared_ptr<const Effect> parsed) {
     auto& asset = mEffects[key];
     if (!asset) {
         asset = std::make_shared<EffectAsset>();
@@ -149,12 +152,14 @@ std::shared_ptr<Material> AssetCache::material(const std::string& path) {
     if (!checkOpenedFile(path, problems)) return material;
     reloadMaterial(k, *this, *material, problems);
     Material* raw = material.get();
-    watch(k, [this, k, raw] {
-        std::vector<Diagnostic>& problems = mMaterialProblems[k];
-        problems.clear();
-        return checkOpenedFile(k, problems) && reloadMaterial(k, *this, *raw, problems);
-    },
-          &problems);
+    watch(
+        k,
+        [this, k, raw] {
+            std::vector<Diagnostic>& reloaded = mMaterialProblems[k];
+            reloaded.clear();
+            return checkOpenedFile(k, reloaded) && reloadMaterial(k, *this, *raw, reloaded);
+        },
+        &problems);
     return material;
 }
 
@@ -180,14 +185,17 @@ std::shared_ptr<Texture> AssetCache::texture(const std::string& path, ColorSpace
     mTextures[k] = texture;
     Texture* raw = texture.get();
     std::string file = key(path);
-    watch(file, [this, k, file, raw, colorSpace] {
-        auto& p = mTextureProblems[k];
-        p.clear();
-        if (!checkOpenedFile(file, p)) return false;
-        auto fresh = loadTexture(file, colorSpace, p);
-        replacePixels(*raw, fresh);
-        return fresh != nullptr;
-    }, &problems);
+    watch(
+        file,
+        [this, k, file, raw, colorSpace] {
+            auto& p = mTextureProblems[k];
+            p.clear();
+            if (!checkOpenedFile(file, p)) return false;
+            auto fresh = loadTexture(file, colorSpace, p);
+            replacePixels(*raw, fresh);
+            return fresh != nullptr;
+        },
+        &problems);
     return texture;
 }
 

@@ -48,7 +48,8 @@ struct Rotate : Behaviour {
           degreesPerSecond(floatParam(p, "degreesPerSecond", 45.0f)) {}
     void update(Scene& scene, NodeId self, float dt) override {
         Transform& t = scene.node(self).local;
-        t.rotation = glm::normalize(t.rotation * glm::angleAxis(glm::radians(degreesPerSecond * dt), axis));
+        t.rotation =
+            glm::normalize(t.rotation * glm::angleAxis(glm::radians(degreesPerSecond * dt), axis));
     }
 };
 
@@ -66,7 +67,8 @@ struct ToggleKeyword : Behaviour {
         while (elapsed >= period) {
             elapsed -= period;
             auto it = globalKeywords().find(keyword);
-            bool on = it == globalKeywords().end() || it->second;  // unset: the engine's default, on
+            bool on =
+                it == globalKeywords().end() || it->second;  // unset: the engine's default, on
             setGlobalKeyword(keyword, !on);
         }
     }
@@ -90,7 +92,8 @@ struct Flicker : Behaviour {
 std::map<std::string, BehaviourFactory>& registry() {
     static std::map<std::string, BehaviourFactory> types = {
         {"Rotate", [](const nlohmann::json& p) { return std::make_unique<Rotate>(p); }},
-        {"ToggleKeyword", [](const nlohmann::json& p) { return std::make_unique<ToggleKeyword>(p); }},
+        {"ToggleKeyword",
+         [](const nlohmann::json& p) { return std::make_unique<ToggleKeyword>(p); }},
         {"Flicker", [](const nlohmann::json& p) { return std::make_unique<Flicker>(p); }},
     };
     return types;
@@ -109,8 +112,7 @@ std::vector<std::string> behaviourTypes() {
 }
 
 // [SECTION] Runner
-BehaviourRunner::BehaviourRunner(Scene& scene, std::vector<Diagnostic>& problems)
-    : mScene(scene) {
+BehaviourRunner::BehaviourRunner(Scene& scene, std::vector<Diagnostic>& problems) : mScene(scene) {
     for (NodeId id = 0; id < scene.nodes.size(); ++id)
         for (const BehaviourSpec& spec : scene.node(id).behaviours) {
             auto it = registry().find(spec.type);

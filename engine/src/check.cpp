@@ -58,8 +58,8 @@ std::vector<Diagnostic> checkFile(const std::string& path) {
     } else if (ext == ".gltf" || ext == ".glb") {
         loadGltfScene(path, assets, problems);
     } else {
-        problems.push_back(makeDiagnostic(DiagnosticCode::FileUnreadable, Severity::Error, path,
-                                          "", 0, 0,
+        problems.push_back(makeDiagnostic(DiagnosticCode::FileUnreadable, Severity::Error, path, "",
+                                          0, 0,
                                           "unknown kind of file (expected .shader, .mat, .gltf "
                                           "or .glb)"));
         return problems;

@@ -9,12 +9,13 @@ std::optional<std::string> readContentFile(const fs::path& path, size_t maxBytes
                                            std::string_view what,
                                            std::vector<Diagnostic>& problems) {
     auto fail = [&](DiagnosticCode code, std::string message) {
-        problems.push_back(makeDiagnostic(code, Severity::Error, path.string(), {}, 0, 0,
-                                          std::move(message)));
+        problems.push_back(
+            makeDiagnostic(code, Severity::Error, path.string(), {}, 0, 0, std::move(message)));
         return std::nullopt;
     };
     std::error_code ec;
-    if (!fs::exists(path, ec)) return fail(DiagnosticCode::FileNotFound, "no such " + std::string(what));
+    if (!fs::exists(path, ec))
+        return fail(DiagnosticCode::FileNotFound, "no such " + std::string(what));
     if (!fs::is_regular_file(path, ec))
         return fail(DiagnosticCode::FileUnreadable, "the " + std::string(what) + " is not a file");
     uintmax_t size = fs::file_size(path, ec);
@@ -23,10 +24,12 @@ std::optional<std::string> readContentFile(const fs::path& path, size_t maxBytes
                     "the " + std::string(what) + " is " + std::to_string(size >> 20) +
                         " MiB; the limit is " + std::to_string(maxBytes >> 20) + " MiB");
     std::ifstream in(path, std::ios::binary);
-    if (ec || !in) return fail(DiagnosticCode::FileUnreadable, "cannot read the " + std::string(what));
+    if (ec || !in)
+        return fail(DiagnosticCode::FileUnreadable, "cannot read the " + std::string(what));
     std::string bytes(size_t(size), '\0');
     in.read(bytes.data(), std::streamsize(size));
-    if (in.bad()) return fail(DiagnosticCode::FileUnreadable, "cannot read the " + std::string(what));
+    if (in.bad())
+        return fail(DiagnosticCode::FileUnreadable, "cannot read the " + std::string(what));
     bytes.resize(size_t(in.gcount()));
     return bytes;
 }

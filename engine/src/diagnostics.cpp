@@ -19,13 +19,23 @@ bool hasErrors(const std::vector<Diagnostic>& diagnostics) {
                        [](const Diagnostic& d) { return d.severity == Severity::Error; });
 }
 
-static std::string_view severityName(Severity s) {
+std::string_view severityName(Severity s) {
     switch (s) {
         case Severity::Error: return "error";
         case Severity::Warning: return "warning";
         case Severity::Note: return "note";
     }
     return "error";
+}
+
+// "node 7 'Multiply' slot 'A': ", as the shader graph says it (its title added), or "".
+static std::string originPrefix(const DiagnosticOrigin& origin) {
+    std::string out;
+    if (origin.node != 0) out += "node " + std::to_string(origin.node) + " ";
+    if (origin.node != 0 && !origin.nodeTitle.empty()) out += "'" + origin.nodeTitle + "' ";
+    if (!origin.slot.empty()) out += "slot '" + origin.slot + "' ";
+    if (!out.empty()) out.replace(out.size() - 1, 1, ": ");
+    return out;
 }
 
 std::string Diagnostic::format() const {
@@ -35,7 +45,9 @@ std::string Diagnostic::format() const {
     if (where.line > 0 && where.column > 0) out.append(":").append(std::to_string(where.column));
     out += ": ";
     out += severityName(severity);
-    out += ": " + message + " [" + std::string(codeName(code)) + "]";
+    out += ": " + originPrefix(origin) + message;
+    if (!origin.code.empty()) out += " [" + origin.code + "]";
+    out += " [" + std::string(codeName(code)) + "]";
     if (!sourceLine.empty()) {
         std::string caret(where.column > 1 ? where.column - 1 : 0, ' ');
         // Keep tabs so the caret lines up under the quoted text.

@@ -4,9 +4,9 @@
 #include <epoxy/gl.h>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -21,7 +21,8 @@
 namespace loom {
 
 void EditorContext::message(const std::string& text) {
-    log.push_back(makeDiagnostic(DiagnosticCode::EditorMessage, Severity::Note, "", "", 0, 0, text));
+    log.push_back(
+        makeDiagnostic(DiagnosticCode::EditorMessage, Severity::Note, "", "", 0, 0, text));
 }
 
 glm::vec3 EulerAngles::degrees(NodeId node, const glm::quat& rotation) {
@@ -76,7 +77,8 @@ struct OrbitCamera {
         int count = 0;
         for (NodeId id = 0; id < scene.nodes.size(); ++id)
             for (const MeshRenderer& r : scene.node(id).renderers)
-                if (r.mesh) center += r.mesh->bounds.transformed(scene.worldMatrix(id)).center(), ++count;
+                if (r.mesh)
+                    center += r.mesh->bounds.transformed(scene.worldMatrix(id)).center(), ++count;
         if (count) center /= float(count);
         distance = std::max(0.5f, glm::dot(center - v.position, forward));
         target = v.position + forward * distance;
@@ -162,7 +164,8 @@ void drawLightInspector(Light& light) {
     ImGui::DragFloat("Intensity", &light.intensity, 0.1f, 0.0f, 1e5f);
     ImGui::DragFloat("Range (0: infinite)", &light.range, 0.05f, 0.0f, 1e4f);
     if (light.type == LightType::Spot) {
-        float inner = glm::degrees(light.innerConeAngle), outer = glm::degrees(light.outerConeAngle);
+        float inner = glm::degrees(light.innerConeAngle),
+              outer = glm::degrees(light.outerConeAngle);
         ImGui::DragFloat("Inner cone", &inner, 0.2f, 0.0f, outer);
         ImGui::DragFloat("Outer cone", &outer, 0.2f, inner, 90.0f);
         light.innerConeAngle = glm::radians(inner);
@@ -195,9 +198,9 @@ void drawInspector(EditorState& s) {
         MeshRenderer& r = node.renderers[i];
         ImGui::PushID(int(i));
         if (ImGui::CollapsingHeader("Renderer", ImGuiTreeNodeFlags_DefaultOpen)) {
-            std::string material = r.material ? (r.material->path.empty() ? r.material->name
-                                                                           : r.material->path)
-                                              : "(none)";
+            std::string material =
+                r.material ? (r.material->path.empty() ? r.material->name : r.material->path)
+                           : "(none)";
             ImGui::TextWrapped("Material: %s", material.c_str());
             if (r.material && r.material->effect && r.material->effect->effect)
                 ImGui::TextDisabled("Effect: %s", r.material->effect->effect->name.c_str());
@@ -242,9 +245,12 @@ void handleSceneInput(EditorState& s) {
         View v = c.view(1.0f);
         glm::mat4 toWorld = glm::inverse(v.view);
         float scale = c.distance * 0.0015f;
-        c.target += (-glm::vec3(toWorld[0]) * io.MouseDelta.x + glm::vec3(toWorld[1]) * io.MouseDelta.y) * scale;
+        c.target +=
+            (-glm::vec3(toWorld[0]) * io.MouseDelta.x + glm::vec3(toWorld[1]) * io.MouseDelta.y) *
+            scale;
     }
-    if (io.MouseWheel != 0.0f) c.distance = std::max(0.05f, c.distance * std::pow(0.9f, io.MouseWheel));
+    if (io.MouseWheel != 0.0f)
+        c.distance = std::max(0.05f, c.distance * std::pow(0.9f, io.MouseWheel));
     bool click = ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
                  io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < 16.0f;
     if (click) {
@@ -252,7 +258,8 @@ void handleSceneInput(EditorState& s) {
         glm::vec2 ndc(local.x * 2.0f - 1.0f, 1.0f - local.y * 2.0f);
         View v = c.view(s.viewSize.x / s.viewSize.y);
         glm::mat4 inverse = glm::inverse(v.projection * v.view);
-        glm::vec4 a = inverse * glm::vec4(ndc, -1.0f, 1.0f), b = inverse * glm::vec4(ndc, 1.0f, 1.0f);
+        glm::vec4 a = inverse * glm::vec4(ndc, -1.0f, 1.0f),
+                  b = inverse * glm::vec4(ndc, 1.0f, 1.0f);
         glm::vec3 from = glm::vec3(a) / a.w, to = glm::vec3(b) / b.w;
         select(s, pickNode(*s.scene, from, glm::normalize(to - from)));
     }
@@ -289,8 +296,8 @@ void drawLayout(EditorState& s, int width, int height) {
         ImGui::SetNextWindowPos(ImVec2(x, y));
         ImGui::SetNextWindowSize(ImVec2(std::max(w, 32.0f), std::max(h, 32.0f)));
     };
-    const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                   ImGuiWindowFlags_NoCollapse;
+    const ImGuiWindowFlags fixed =
+        ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
     float W = float(width), H = float(height);
     place(0, 0, W, toolbar);
     ImGui::Begin("Toolbar", nullptr, fixed | ImGuiWindowFlags_NoTitleBar);
@@ -380,85 +387,129 @@ static void applyInput(const EditorInput& input) {
     if (!input.text.empty()) io.AddInputCharactersUTF8(input.text.c_str());
 }
 
-int runEditor(const EditorOptions& o) {
-    std::string error;
-    auto gpu = GpuContext::createWindow(o.width, o.height, "Loom editor - " + o.scene, error,
-                                        o.fitScreen);
-    if (!gpu) {
-        std::cerr << "loom edit: " << error << '\n';
-        return 1;
-    }
-    EditorState s;
+// Loads the scene and makes what works on it: renderer, Play mode, the plugins and the
+// context they see, the orbit camera. A scene with errors opens all the same, its problems
+// in the Problems panel (as Unity and Godot open one); false when nothing could be read.
+static bool loadScene(EditorState& s, const std::string& path) {
     std::vector<Diagnostic> problems;
-    s.scene = loadGltfScene(o.scene, s.assets, problems);
+    s.scene = loadGltfScene(path, s.assets, problems);
     for (const Diagnostic& d : problems) std::cerr << d.format() << '\n';
-    if (!s.scene) return 1;
+    if (!s.scene) return false;
     s.renderer = std::make_unique<Renderer>(s.assets);
     s.play = std::make_unique<PlayMode>(*s.scene);
     s.context = std::make_unique<EditorContext>(EditorContext{*s.scene, s.assets, *s.renderer});
     s.context->log = problems;
     for (auto& make : pluginFactories()) s.plugins.push_back(make());
     s.camera.frame(*s.scene);
+    return true;
+}
 
+static void startImGui(GLFWwindow* window) {
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;
     ImGui::StyleColorsDark();
-    ImGui_ImplGlfw_InitForOpenGL(gpu->window(), true);
-    glfwSetKeyCallback(gpu->window(), keyCallback);  // in place of the backend's, which it calls
+    ImGui_ImplGlfw_InitForOpenGL(window, true);
+    glfwSetKeyCallback(window, keyCallback);  // in place of the backend's, which it calls
     gUnseenPress = false;
     gHeldReleases.clear();
     ImGui_ImplOpenGL3_Init("#version 450");
-    if (o.startPlaying) setPlaying(s, true);
-    if (!o.select.empty()) {
-        NodeId node = s.scene->find(o.select);
-        if (node == kNoNode) std::cerr << "loom edit: no node named '" << o.select << "'\n";
-        else select(s, node);
-    }
+}
 
-    EditorInput input;
-    auto last = std::chrono::steady_clock::now();
-    for (int frame = 0; !glfwWindowShouldClose(gpu->window()); ++frame) {
-        glfwPollEvents();
-        auto now = std::chrono::steady_clock::now();
-        float dt = std::chrono::duration<float>(now - last).count();
-        last = now;
-        s.play->update(dt);
-        for (auto& p : s.plugins) p->onFrame(*s.context, dt);
-        if (s.play->playing()) s.renderer->time = s.play->time();
-        int w = 0, h = 0;
-        gpu->framebufferSize(w, h);
-        ImGui_ImplOpenGL3_NewFrame();
-        ImGui_ImplGlfw_NewFrame();
-        bool scriptDone = false;
-        if (o.script) {
-            input.wheel = 0.0f;
-            input.text.clear();
-            scriptDone = !o.script(*s.context, input, frame);
-            applyInput(input);
-        }
-        ImGui::NewFrame();
-        drawLayout(s, w, h);
-        ImGui::Render();
-        releaseHeldKeys(gpu->window());
-        glBindFramebuffer(GL_FRAMEBUFFER, 0);
-        glDisable(GL_FRAMEBUFFER_SRGB);
-        glViewport(0, 0, w, h);
-        glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
-        glClear(GL_COLOR_BUFFER_BIT);
-        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-        bool lastFrame = (o.frames > 0 && frame + 1 >= o.frames) || scriptDone;
-        if (lastFrame && !o.screenshot.empty()) {
-            RenderTarget window;
-            window.resize(w, h);
-            writePng(o.screenshot, window.readPixels());
-        }
-        gpu->swapBuffers();
-        if (lastFrame) break;
-    }
+static void stopImGui() {
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();
+}
+
+// --play and --select: as if the user pressed Play and clicked the node.
+static void applyStartOptions(EditorState& s, const EditorOptions& o) {
+    if (o.startPlaying) setPlaying(s, true);
+    if (o.select.empty()) return;
+    NodeId node = s.scene->find(o.select);
+    if (node == kNoNode)
+        std::cerr << "loom edit: no node named '" << o.select << "'\n";
+    else
+        select(s, node);
+}
+
+// Time goes on for Play mode's behaviours, the plugins and the shaders' loom_Time.
+static void advanceTime(EditorState& s, float dt) {
+    s.play->update(dt);
+    for (auto& p : s.plugins) p->onFrame(*s.context, dt);
+    if (s.play->playing()) s.renderer->time = s.play->time();
+}
+
+// Builds this frame's UI, with the script's input in place of the user's when there is a
+// script; false when the script has finished.
+static bool buildUi(EditorState& s, const EditorOptions& o, EditorInput& input, int frame,
+                    int width, int height) {
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    bool scriptGoesOn = true;
+    if (o.script) {
+        input.wheel = 0.0f;
+        input.text.clear();
+        scriptGoesOn = o.script(*s.context, input, frame);
+        applyInput(input);
+    }
+    ImGui::NewFrame();
+    drawLayout(s, width, height);
+    ImGui::Render();
+    return scriptGoesOn;
+}
+
+// Draws the UI built into the window's back buffer.
+static void drawUi(int width, int height) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glDisable(GL_FRAMEBUFFER_SRGB);
+    glViewport(0, 0, width, height);
+    glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+}
+
+static void writeScreenshot(const std::string& path, int width, int height) {
+    RenderTarget window;
+    window.resize(width, height);
+    writePng(path, window.readPixels());
+}
+
+// Frame after frame until the window closes, `frames` are drawn or the script has finished.
+static void runFrames(GpuContext& gpu, EditorState& s, const EditorOptions& o) {
+    EditorInput input;
+    auto last = std::chrono::steady_clock::now();
+    for (int frame = 0; !glfwWindowShouldClose(gpu.window()); ++frame) {
+        glfwPollEvents();
+        auto now = std::chrono::steady_clock::now();
+        advanceTime(s, std::chrono::duration<float>(now - last).count());
+        last = now;
+        int w = 0, h = 0;
+        gpu.framebufferSize(w, h);
+        bool scriptGoesOn = buildUi(s, o, input, frame, w, h);
+        releaseHeldKeys(gpu.window());
+        drawUi(w, h);
+        bool lastFrame = (o.frames > 0 && frame + 1 >= o.frames) || !scriptGoesOn;
+        if (lastFrame && !o.screenshot.empty()) writeScreenshot(o.screenshot, w, h);
+        gpu.swapBuffers();
+        if (lastFrame) break;
+    }
+}
+
+int runEditor(const EditorOptions& o) {
+    std::string error;
+    auto gpu =
+        GpuContext::createWindow(o.width, o.height, "Loom editor - " + o.scene, error, o.fitScreen);
+    if (!gpu) {
+        std::cerr << "loom edit: " << error << '\n';
+        return 1;
+    }
+    EditorState s;
+    if (!loadScene(s, o.scene)) return 1;
+    startImGui(gpu->window());
+    applyStartOptions(s, o);
+    runFrames(*gpu, s, o);
+    stopImGui();
     return 0;
 }
 
@@ -474,7 +525,8 @@ NodeId pickNode(const Scene& scene, glm::vec3 origin, glm::vec3 direction) {
             const auto& v = r.mesh->vertices;
             const auto& idx = r.mesh->indices;
             for (size_t t = 0; t + 2 < idx.size(); t += 3) {
-                if (idx[t] >= v.size() || idx[t + 1] >= v.size() || idx[t + 2] >= v.size()) continue;
+                if (idx[t] >= v.size() || idx[t + 1] >= v.size() || idx[t + 2] >= v.size())
+                    continue;
                 glm::vec3 a = glm::vec3(world * glm::vec4(v[idx[t]].position, 1.0f));
                 glm::vec3 e1 = glm::vec3(world * glm::vec4(v[idx[t + 1]].position, 1.0f)) - a;
                 glm::vec3 e2 = glm::vec3(world * glm::vec4(v[idx[t + 2]].position, 1.0f)) - a;

@@ -5,10 +5,10 @@
 #include <deque>
 #include <filesystem>
 
+#include "content_file.h"
 #include "effect_lexer.h"
 #include "effect_program.h"
 #include "effect_vocabulary.h"
-#include "content_file.h"
 #include "engine/effect.h"
 #include "engine/limits.h"
 #include "engine/project.h"
@@ -43,18 +43,12 @@ enum class Scope { Shader, Properties, Category, SubShader, Pass, Tags };
 
 std::string_view scopeName(Scope scope) {
     switch (scope) {
-        case Scope::Shader:
-            return "Shader";
-        case Scope::Properties:
-            return "Properties";
-        case Scope::Category:
-            return "Category";
-        case Scope::SubShader:
-            return "SubShader";
-        case Scope::Pass:
-            return "Pass";
-        case Scope::Tags:
-            return "Tags";
+        case Scope::Shader: return "Shader";
+        case Scope::Properties: return "Properties";
+        case Scope::Category: return "Category";
+        case Scope::SubShader: return "SubShader";
+        case Scope::Pass: return "Pass";
+        case Scope::Tags: return "Tags";
     }
     return "block";
 }
@@ -69,15 +63,11 @@ bool holds(Scope scope, const Token& t) {
         case Scope::Shader:
             return isWord(t, "Properties") || isWord(t, "Category") || isWord(t, "SubShader") ||
                    isWord(t, "Fallback");
-        case Scope::Category:
-            return isWord(t, "SubShader") || isWord(t, "Tags") || state;
-        case Scope::SubShader:
-            return isWord(t, "Pass") || isWord(t, "Tags") || state;
-        case Scope::Pass:
-            return isWord(t, "Name") || isWord(t, "Tags") || state;
+        case Scope::Category: return isWord(t, "SubShader") || isWord(t, "Tags") || state;
+        case Scope::SubShader: return isWord(t, "Pass") || isWord(t, "Tags") || state;
+        case Scope::Pass: return isWord(t, "Name") || isWord(t, "Tags") || state;
         case Scope::Properties:
-        case Scope::Tags:
-            return false;
+        case Scope::Tags: return false;
     }
     return false;
 }
@@ -758,15 +748,11 @@ bool Parser::rangeArguments(Property& p, const Token& type, int line) {
 bool Parser::propertyDefault(Property& p, int line) {
     switch (p.type) {
         case PropertyType::Float:
-        case PropertyType::Range:
-            return numberDefault(p, line);
-        case PropertyType::Color:
-            return tupleDefault(p, line, 3, 4);
-        case PropertyType::Vector:
-            return tupleDefault(p, line, 2, 4);
+        case PropertyType::Range: return numberDefault(p, line);
+        case PropertyType::Color: return tupleDefault(p, line, 3, 4);
+        case PropertyType::Vector: return tupleDefault(p, line, 2, 4);
         case PropertyType::Texture2D:
-        case PropertyType::Cube:
-            return textureDefault(p, line);
+        case PropertyType::Cube: return textureDefault(p, line);
     }
     return false;
 }

@@ -19,8 +19,8 @@ static bool hasEglExtension(EGLDisplay display, const char* name) {
 std::unique_ptr<GpuContext> GpuContext::createOffscreen(std::string& error) {
     EGLDisplay display = EGL_NO_DISPLAY;
     if (hasEglExtension(EGL_NO_DISPLAY, "EGL_MESA_platform_surfaceless"))
-        display = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY,
-                                           nullptr);
+        display =
+            eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (display == EGL_NO_DISPLAY) display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
     EGLint major = 0, minor = 0;
     if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) {
@@ -28,9 +28,13 @@ std::unique_ptr<GpuContext> GpuContext::createOffscreen(std::string& error) {
         return nullptr;
     }
     eglBindAPI(EGL_OPENGL_API);
-    const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
+    const EGLint attributes[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                 4,
+                                 EGL_CONTEXT_MINOR_VERSION,
+                                 5,
                                  EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                 EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+                                 EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                 EGL_NONE};
     EGLContext context = eglCreateContext(display, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attributes);
     if (context == EGL_NO_CONTEXT ||
         !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
@@ -46,8 +50,8 @@ std::unique_ptr<GpuContext> GpuContext::createOffscreen(std::string& error) {
 }
 
 std::unique_ptr<GpuContext> GpuContext::createWindow(int width, int height,
-                                                     const std::string& title,
-                                                     std::string& error, bool fitScreen) {
+                                                     const std::string& title, std::string& error,
+                                                     bool fitScreen) {
     if (!glfwInit()) {
         error = "cannot initialise GLFW (no display? set DISPLAY or use `loom render`)";
         return nullptr;
@@ -107,8 +111,12 @@ void GpuContext::swapBuffers() {
 }
 
 // [SECTION] Render targets
-RenderTarget::RenderTarget(int width, int height) : mOffscreen(true) { resize(width, height); }
-RenderTarget::~RenderTarget() { release(); }
+RenderTarget::RenderTarget(int width, int height) : mOffscreen(true) {
+    resize(width, height);
+}
+RenderTarget::~RenderTarget() {
+    release();
+}
 
 void RenderTarget::release() {
     if (mFbo) glDeleteFramebuffers(1, &mFbo);

@@ -215,12 +215,10 @@ double readComponent(const uint8_t* p, int componentType, bool normalized) {
         }
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
             return normalized ? load(uint16_t{}) / 65535.0 : load(uint16_t{});
-        case TINYGLTF_COMPONENT_TYPE_INT:
-            return load(int32_t{});
+        case TINYGLTF_COMPONENT_TYPE_INT: return load(int32_t{});
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
             return normalized ? load(uint32_t{}) / 4294967295.0 : load(uint32_t{});
-        default:
-            return double(load(float{}));
+        default: return double(load(float{}));
     }
 }
 
@@ -243,11 +241,7 @@ class GltfReader {
 public:
     GltfReader(const std::string& path, std::string_view text, const tinygltf::Model& model,
                AssetCache& assets, std::vector<Diagnostic>& problems)
-        : mPath(path),
-          mText(text),
-          mModel(model),
-          mAssets(assets),
-          mProblems(problems) {}
+        : mPath(path), mText(text), mModel(model), mAssets(assets), mProblems(problems) {}
 
     std::unique_ptr<Scene> read();
 
@@ -264,8 +258,8 @@ private:
     // At the line of the first `"text"` in the file, quoting it.
     void errorAt(DiagnosticCode code, std::string_view text, std::string message) {
         TextSpot at = findString(mText, text);
-        mProblems.push_back(makeDiagnostic(code, Severity::Error, mPath, mText, at.line,
-                                           at.column, std::move(message)));
+        mProblems.push_back(makeDiagnostic(code, Severity::Error, mPath, mText, at.line, at.column,
+                                           std::move(message)));
     }
 
     // Accessors
@@ -534,7 +528,7 @@ size_t GltfReader::triangleCount(const tinygltf::Primitive& primitive, int mode)
                    : 0;
     };
     auto position = primitive.attributes.find("POSITION");
-    size_t elements = primitive.indices >= 0 ? count(primitive.indices)
+    size_t elements = primitive.indices >= 0                   ? count(primitive.indices)
                       : position != primitive.attributes.end() ? count(position->second)
                                                                : 0;
     if (mode == TINYGLTF_MODE_TRIANGLES) return elements / 3;
@@ -1012,7 +1006,8 @@ void reportTinyGltf(const std::string& text, Severity severity, const LoadContex
                lines[i].find("Failed to load external") != std::string::npos;
     };
     auto report = [&](DiagnosticCode code, Severity s, std::string message) {
-        state.problems->push_back(makeDiagnostic(code, s, state.file, {}, 0, 0, std::move(message)));
+        state.problems->push_back(
+            makeDiagnostic(code, s, state.file, {}, 0, 0, std::move(message)));
     };
     const std::string kNotFound = "File not found : ";
     for (size_t i = 0; i < lines.size(); ++i) {
@@ -1022,7 +1017,8 @@ void reportTinyGltf(const std::string& text, Severity severity, const LoadContex
         } else if (lines[i].find(" : see above") != std::string::npos) {
             i += missingImage(i + 1);
         } else if (notFound && missingImage(i + 1)) {
-            report(DiagnosticCode::TextureNotFound, Severity::Error, lines[i + 1] + ": " + lines[i]);
+            report(DiagnosticCode::TextureNotFound, Severity::Error,
+                   lines[i + 1] + ": " + lines[i]);
             ++i;
         } else if (missingImage(i)) {
             report(DiagnosticCode::TextureNotFound, Severity::Error, lines[i]);
@@ -1046,10 +1042,11 @@ std::string_view gltfJson(const std::string& path, const std::string& bytes) {
 // tinygltf, which says why.
 bool checkDocument(LoadContext& state, nlohmann::json& document) {
     if (std::optional<TextPosition> at = jsonTooDeep(state.text, limits::kJsonDepth)) {
-        state.problems->push_back(makeDiagnostic(
-            DiagnosticCode::LimitDepth, Severity::Error, state.file, state.text, at->line,
-            at->column, "arrays and objects nest deeper than " +
-                            std::to_string(limits::kJsonDepth) + " levels"));
+        state.problems->push_back(makeDiagnostic(DiagnosticCode::LimitDepth, Severity::Error,
+                                                 state.file, state.text, at->line, at->column,
+                                                 "arrays and objects nest deeper than " +
+                                                     std::to_string(limits::kJsonDepth) +
+                                                     " levels"));
         return false;
     }
     document = nlohmann::json::parse(state.text, nullptr, /*allow_exceptions=*/false);
@@ -1071,7 +1068,8 @@ bool parseModel(const std::string& path, const std::string& bytes, tinygltf::Mod
     bool ok = false;
     try {
         if (isBinaryGltf(path, bytes))
-            ok = parser.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(bytes.size()), base);
+            ok = parser.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(bytes.size()),
+                                             base);
         else
             ok = parser.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
                                             unsigned(bytes.size()), base);

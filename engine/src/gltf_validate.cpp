@@ -678,18 +678,12 @@ void SchemaCheck::check(const Rule& rule, const Json& value, const std::string& 
 
 bool SchemaCheck::hasType(const Rule& rule, const Json& value) const {
     switch (rule.type) {
-        case Type::Boolean:
-            return value.is_boolean();
-        case Type::Integer:
-            return value.is_number_integer();
-        case Type::Number:
-            return value.is_number();
-        case Type::String:
-            return value.is_string();
-        case Type::Object:
-            return value.is_object();
-        case Type::Array:
-            return value.is_array();
+        case Type::Boolean: return value.is_boolean();
+        case Type::Integer: return value.is_number_integer();
+        case Type::Number: return value.is_number();
+        case Type::String: return value.is_string();
+        case Type::Object: return value.is_object();
+        case Type::Array: return value.is_array();
     }
     return false;
 }
@@ -912,35 +906,23 @@ double readRaw(const uint8_t* p, int componentType) {
         return double(value);
     };
     switch (componentType) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE:
-            return load(int8_t{});
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-            return load(uint8_t{});
-        case TINYGLTF_COMPONENT_TYPE_SHORT:
-            return load(int16_t{});
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
-            return load(uint16_t{});
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-            return load(uint32_t{});
-        default:
-            return load(float{});
+        case TINYGLTF_COMPONENT_TYPE_BYTE: return load(int8_t{});
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return load(uint8_t{});
+        case TINYGLTF_COMPONENT_TYPE_SHORT: return load(int16_t{});
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return load(uint16_t{});
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return load(uint32_t{});
+        default: return load(float{});
     }
 }
 
 double normalize(double value, int componentType) {
     switch (componentType) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE:
-            return std::max(value / 127.0, -1.0);
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-            return value / 255.0;
-        case TINYGLTF_COMPONENT_TYPE_SHORT:
-            return std::max(value / 32767.0, -1.0);
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
-            return value / 65535.0;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-            return value / 4294967295.0;
-        default:
-            return value;
+        case TINYGLTF_COMPONENT_TYPE_BYTE: return std::max(value / 127.0, -1.0);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return value / 255.0;
+        case TINYGLTF_COMPONENT_TYPE_SHORT: return std::max(value / 32767.0, -1.0);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return value / 65535.0;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return value / 4294967295.0;
+        default: return value;
     }
 }
 

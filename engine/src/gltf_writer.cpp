@@ -31,10 +31,13 @@ void writeLight(Json& light, const Light& l) {
     light["type"] = kType[int(l.type)];
     light["color"] = {l.color.r, l.color.g, l.color.b};
     light["intensity"] = l.intensity;
-    if (l.range > 0.0f) light["range"] = l.range;
-    else light.erase("range");
+    if (l.range > 0.0f)
+        light["range"] = l.range;
+    else
+        light.erase("range");
     if (l.type == LightType::Spot)
-        light["spot"] = {{"innerConeAngle", l.innerConeAngle}, {"outerConeAngle", l.outerConeAngle}};
+        light["spot"] = {{"innerConeAngle", l.innerConeAngle},
+                         {"outerConeAngle", l.outerConeAngle}};
     else
         light.erase("spot");
     Json& extras = light["extras"];

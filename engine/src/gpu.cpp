@@ -9,8 +9,12 @@ GpuMesh::~GpuMesh() {
     glDeleteBuffers(1, &vbo);
     glDeleteBuffers(1, &ibo);
 }
-GpuTexture::~GpuTexture() { glDeleteTextures(1, &id); }
-GpuProgram::~GpuProgram() { glDeleteProgram(id); }
+GpuTexture::~GpuTexture() {
+    glDeleteTextures(1, &id);
+}
+GpuProgram::~GpuProgram() {
+    glDeleteProgram(id);
+}
 
 const GpuUniform* GpuProgram::find(std::string_view name) const {
     auto it = uniforms.find(name);
@@ -82,8 +86,8 @@ static void uploadTexture(const Texture& texture, GpuTexture& gpu) {
             glTextureSubImage3D(gpu.id, 0, 0, 0, GLint(face), img.width, img.height, 1, GL_RGBA,
                                 GL_UNSIGNED_BYTE, img.rgba.data());
         else
-            glTextureSubImage2D(gpu.id, 0, 0, 0, img.width, img.height, GL_RGBA,
-                                GL_UNSIGNED_BYTE, img.rgba.data());
+            glTextureSubImage2D(gpu.id, 0, 0, 0, img.width, img.height, GL_RGBA, GL_UNSIGNED_BYTE,
+                                img.rgba.data());
     }
     glGenerateTextureMipmap(gpu.id);
     glTextureParameteri(gpu.id, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
@@ -160,8 +164,8 @@ std::unique_ptr<GpuProgram> GpuCache::link(const CompiledVariant& variant,
         char buffer[4096] = {};
         glGetProgramInfoLog(program->id, sizeof(buffer), nullptr, buffer);
         log += buffer;
-        problems.push_back(makeDiagnostic(DiagnosticCode::GlslLinkError, Severity::Error, "", "",
-                                          0, 0, "the GL driver refused the program: " + log));
+        problems.push_back(makeDiagnostic(DiagnosticCode::GlslLinkError, Severity::Error, "", "", 0,
+                                          0, "the GL driver refused the program: " + log));
         return program;
     }
     readUniforms(*program);

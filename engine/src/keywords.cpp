@@ -21,9 +21,9 @@ bool isEngineOwnedKeyword(const std::string& keyword) {
 namespace {
 
 struct StageScope {
-    uint8_t visible;    // stages that see the lines of this branch
-    uint8_t ifBranch;   // what the #if branch restricted to
-    uint8_t elseBranch; // what #else restricts to
+    uint8_t visible;     // stages that see the lines of this branch
+    uint8_t ifBranch;    // what the #if branch restricted to
+    uint8_t elseBranch;  // what #else restricts to
 };
 
 uint8_t stageCondition(const std::string& directive, const std::string& rest) {
@@ -35,8 +35,7 @@ uint8_t stageCondition(const std::string& directive, const std::string& rest) {
     return negated ? uint8_t(kBothStages & ~named) : named;
 }
 
-void addIdentifiers(const std::string& line, uint8_t stages,
-                    std::map<std::string, uint8_t>& seen) {
+void addIdentifiers(const std::string& line, uint8_t stages, std::map<std::string, uint8_t>& seen) {
     for (size_t i = 0; i < line.size();) {
         if (std::isalpha(static_cast<unsigned char>(line[i])) || line[i] == '_') {
             size_t j = i;

@@ -24,18 +24,12 @@ namespace {
 
 const char* typeName(PropertyType type) {
     switch (type) {
-        case PropertyType::Float:
-            return "Float";
-        case PropertyType::Range:
-            return "Range";
-        case PropertyType::Color:
-            return "Color";
-        case PropertyType::Vector:
-            return "Vector";
-        case PropertyType::Texture2D:
-            return "2D";
-        case PropertyType::Cube:
-            return "Cube";
+        case PropertyType::Float: return "Float";
+        case PropertyType::Range: return "Range";
+        case PropertyType::Color: return "Color";
+        case PropertyType::Vector: return "Vector";
+        case PropertyType::Texture2D: return "2D";
+        case PropertyType::Cube: return "Cube";
     }
     return "?";
 }
@@ -84,15 +78,12 @@ class MaterialReader {
 public:
     MaterialReader(std::string_view text, const std::string& path, AssetCache& assets,
                    Material& into, std::vector<Diagnostic>& problems)
-        : mText(text),
-          mPath(path),
-          mAssets(assets),
-          mInto(into),
-          mProblems(problems) {}
+        : mText(text), mPath(path), mAssets(assets), mInto(into), mProblems(problems) {}
 
     bool read();
     void readValues(const Json& properties) {
-        const Effect* effect = mInto.effect && mInto.effect->effect ? &*mInto.effect->effect : nullptr;
+        const Effect* effect =
+            mInto.effect && mInto.effect->effect ? &*mInto.effect->effect : nullptr;
         readProperties(properties, effect);
     }
 
@@ -238,8 +229,8 @@ std::shared_ptr<EffectAsset> MaterialReader::resolveEffect(const Json& root) {
     bool builtin = name.rfind("builtin:", 0) == 0;
     std::optional<fs::path> project = builtin ? std::nullopt : resolve(name, at);
     if (!builtin && !project) return nullptr;
-    fs::path file = builtin ? fs::path(LOOM_ENGINE_DIR) / "shaders" / (name.substr(8) + ".shader")
-                            : *project;
+    fs::path file =
+        builtin ? fs::path(LOOM_ENGINE_DIR) / "shaders" / (name.substr(8) + ".shader") : *project;
     std::shared_ptr<EffectAsset> asset =
         builtin ? mAssets.builtinEffect(name.substr(8)) : mAssets.effect(file.string());
     std::error_code ec;
@@ -302,19 +293,11 @@ void MaterialReader::readProperty(const std::string& name, const Json& value,
     }
     switch (*type) {
         case PropertyType::Float:
-        case PropertyType::Range:
-            readNumber(name, value, declared);
-            break;
+        case PropertyType::Range: readNumber(name, value, declared); break;
         case PropertyType::Color:
-        case PropertyType::Vector:
-            readVector(name, value, *type);
-            break;
-        case PropertyType::Texture2D:
-            readTexture2D(name, value);
-            break;
-        case PropertyType::Cube:
-            readCube(name, value);
-            break;
+        case PropertyType::Vector: readVector(name, value, *type); break;
+        case PropertyType::Texture2D: readTexture2D(name, value); break;
+        case PropertyType::Cube: readCube(name, value); break;
     }
 }
 

@@ -173,8 +173,10 @@ std::shared_ptr<Mesh> makeSphere(float radius, int rings, int segments) {
     const float pi = 3.14159265358979f;
     for (int r = 0; r <= rings; ++r)
         for (int s = 0; s <= segments; ++s) {
-            float theta = pi * float(r) / float(rings), phi = 2.0f * pi * float(s) / float(segments);
-            glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+            float theta = pi * float(r) / float(rings),
+                  phi = 2.0f * pi * float(s) / float(segments);
+            glm::vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
+                        std::sin(theta) * std::sin(phi));
             Vertex v;
             v.position = radius * n;
             v.normal = n;

@@ -88,8 +88,9 @@ ResolvedReference resolveReference(std::string_view target, const fs::path& refe
                       quoted(target) + " has a control character in its path");
     if (isAbsolute(target))
         return refuse(DiagnosticCode::PathAbsolute,
-                      quoted(target) + " is an absolute path: references are relative to the "
-                                       "referring file, inside the project");
+                      quoted(target) +
+                          " is an absolute path: references are relative to the "
+                          "referring file, inside the project");
     fs::path root = projectRootOf(referrer);
     fs::path path = (referrer.parent_path() / fs::path(target)).lexically_normal();
     if (insideRoot(path, root)) return {path.string(), std::nullopt, {}};
@@ -103,15 +104,17 @@ ResolvedReference resolveReference(std::string_view target, const fs::path& refe
 bool checkOpenedFile(const std::string& path, std::vector<Diagnostic>& problems) {
     fs::path root = projectRootOf(path);
     if (insideRoot(path, root)) return true;
-    problems.push_back(makeDiagnostic(DiagnosticCode::PathOutsideProject, Severity::Error, path,
-                                      {}, 0, 0,
+    problems.push_back(makeDiagnostic(DiagnosticCode::PathOutsideProject, Severity::Error, path, {},
+                                      0, 0,
                                       "the file lies outside the project root " + root.string() +
                                           " (a symlink out of it, or --root elsewhere)"));
     return false;
 }
 
 TextSpot findString(std::string_view document, std::string_view text) {
-    std::string needle = "\"" + std::string(text) + "\"";
+    // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on `"\"" + std::string(text)`.
+    std::string needle = "\"";
+    needle.append(text).append("\"");
     size_t at = document.find(needle);
     if (at == std::string_view::npos) return {};
     size_t lineStart = document.rfind('\n', at);

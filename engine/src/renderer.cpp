@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <span>
 
 #include "renderer_internal.h"
 
@@ -17,9 +18,15 @@ static KeywordSwitches& globalSwitches() {
     static KeywordSwitches switches;
     return switches;
 }
-void setGlobalKeyword(const std::string& keyword, bool on) { globalSwitches()[keyword] = on; }
-void clearGlobalKeyword(const std::string& keyword) { globalSwitches().erase(keyword); }
-const KeywordSwitches& globalKeywords() { return globalSwitches(); }
+void setGlobalKeyword(const std::string& keyword, bool on) {
+    globalSwitches()[keyword] = on;
+}
+void clearGlobalKeyword(const std::string& keyword) {
+    globalSwitches().erase(keyword);
+}
+const KeywordSwitches& globalKeywords() {
+    return globalSwitches();
+}
 
 Bounds sceneBounds(const Scene& scene) {
     Bounds all{glm::vec3(1e30f), glm::vec3(-1e30f)};
@@ -137,8 +144,8 @@ static GLenum glCompare(CompareFunc f) {
 // Light passes add onto what is there, test depth less-or-equal, and write no depth.
 void applyState(const RenderState& s, LightMode mode) {
     bool light = mode == LightMode::Light;
-    BlendMode blend = s.blend.value_or(
-        light ? BlendMode{true, BlendFactor::One, BlendFactor::One} : BlendMode{});
+    BlendMode blend =
+        s.blend.value_or(light ? BlendMode{true, BlendFactor::One, BlendFactor::One} : BlendMode{});
     if (blend.enabled) {
         glEnable(GL_BLEND);
         glBlendFunc(glFactor(blend.src), glFactor(blend.dst));
@@ -206,7 +213,7 @@ static void bindTexture(GpuCache& gpu, const GpuProgram& p, const Property& prop
 }
 
 void applyMaterial(GpuCache& gpu, const GpuProgram& p, const Effect& effect,
-                          const Material& material) {
+                   const Material& material) {
     for (const Property& prop : effect.properties) {
         auto it = material.values.find(prop.name);
         bool isTexture = prop.type == PropertyType::Texture2D || prop.type == PropertyType::Cube;
@@ -229,8 +236,8 @@ void applyMaterial(GpuCache& gpu, const GpuProgram& p, const Effect& effect,
 void setLightUniforms(const GpuProgram& p, const LightInfo& l) {
     const Light& light = *l.light;
     bool directional = light.type == LightType::Directional;
-    setVec4(p, "loom_LightPos", directional ? glm::vec4(-l.direction, 0.0f)
-                                            : glm::vec4(l.position, 1.0f));
+    setVec4(p, "loom_LightPos",
+            directional ? glm::vec4(-l.direction, 0.0f) : glm::vec4(l.position, 1.0f));
     setVec4(p, "loom_LightDir", glm::vec4(l.direction, 0.0f));
     setVec4(p, "loom_LightColor", glm::vec4(light.color * light.intensity, 1.0f));
     setVec4(p, "loom_LightRange", glm::vec4(light.range));
@@ -272,24 +279,31 @@ static glm::ivec4 lightRect(const LightInfo& l, const View& view, int width, int
     glm::vec2 lo(1e9f), hi(-1e9f);
     float r = l.light->range;
     for (int i = 0; i < 8; ++i) {
-        glm::vec3 corner = l.position + r * glm::vec3(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1);
+        glm::vec3 corner =
+            l.position + r * glm::vec3(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1);
         glm::vec4 clip = viewProj * glm::vec4(corner, 1.0f);
         if (clip.w <= 1e-4f) return full;  // part of the sphere is behind the camera
         glm::vec2 ndc = glm::vec2(clip) / clip.w;
         lo = glm::min(lo, ndc);
         hi = glm::max(hi, ndc);
     }
-    lo = glm::clamp((lo * 0.5f + 0.5f) * glm::vec2(width, height), glm::vec2(0), glm::vec2(width, height));
-    hi = glm::clamp((hi * 0.5f + 0.5f) * glm::vec2(width, height), glm::vec2(0), glm::vec2(width, height));
+    lo = glm::clamp((lo * 0.5f + 0.5f) * glm::vec2(width, height), glm::vec2(0),
+                    glm::vec2(width, height));
+    hi = glm::clamp((hi * 0.5f + 0.5f) * glm::vec2(width, height), glm::vec2(0),
+                    glm::vec2(width, height));
     glm::ivec2 a(glm::floor(lo)), b(glm::ceil(hi));
     return glm::ivec4(a, b - a);
 }
 
-// [SECTION] Frame
+// [SECTION] Draw items and their passes
 Renderer::Renderer(AssetCache& assets) : mImpl(std::make_unique<Impl>(assets)) {}
 Renderer::~Renderer() = default;
-const std::vector<DrawRecord>& Renderer::draws() const { return mImpl->draws; }
-const std::vector<Diagnostic>& Renderer::problems() const { return mImpl->problems; }
+const std::vector<DrawRecord>& Renderer::draws() const {
+    return mImpl->draws;
+}
+const std::vector<Diagnostic>& Renderer::problems() const {
+    return mImpl->problems;
+}
 
 void collect(const Scene& scene, const View& view, std::vector<DrawItem>& items,
              std::vector<LightInfo>& lights, EffectAsset* error) {
@@ -310,8 +324,8 @@ void collect(const Scene& scene, const View& view, std::vector<DrawItem>& items,
             const Effect* effect = &*asset->effect;
             Bounds b = r.mesh->bounds.transformed(world);
             float depth = -(view.view * glm::vec4(b.center(), 1.0f)).z;
-            items.push_back({id, &r, world, b, effect, asset, depth,
-                             effect->subShaders.front().queue});
+            items.push_back(
+                {id, &r, world, b, effect, asset, depth, effect->subShaders.front().queue});
         }
     }
 }
@@ -353,7 +367,8 @@ static void drawPass(FrameContext& f, const DrawItem& item, size_t passIndex,
     EffectState& state = impl.stateFor(*item.asset);
     KeywordSwitches engine = engineKeywords(item, light);
     const Material& material = *item.renderer->material;
-    VariantKey key = state.passes[passIndex].select({&material.keywords, &globalKeywords(), &engine});
+    VariantKey key =
+        state.passes[passIndex].select({&material.keywords, &globalKeywords(), &engine});
     const GpuProgram* program = impl.program(*item.asset, passIndex, key);
     const Effect* effect = item.effect;
     LightMode mode = pass.lightMode;
@@ -462,45 +477,40 @@ static std::shared_ptr<Mesh> makeVolumeCone(int segments) {
     return mesh;
 }
 
-// Marks in the stencil buffer the pixels whose visible surface lies inside the light's
-// volume (its range sphere, or for a spot its cone cut at the range), so that its Light
-// passes shade only those: on llvmpipe the early stencil test skips the shading, and a
-// light whose range covers a corner of the screen costs that corner. Depth-fail counting
-// (faces behind the surface: back +1, front -1) is right with the camera inside the volume
-// too; depth clamping keeps faces beyond the far plane. False for a directional light or an
-// infinite range, whose light reaches everywhere.
-static bool markLightVolume(FrameContext& f, const LightInfo& l, glm::ivec4 rect) {
-    Renderer::Impl& impl = f.impl;
-    const Light& light = *l.light;
-    if (light.type == LightType::Directional || light.range <= 0.0f) return false;
-    if (!impl.volumeEffect->effect) return false;
-    const GpuProgram* program = impl.program(*impl.volumeEffect, 0, 0);
-    if (!program) return false;
-    float r = light.range;
+// A light's volume: a unit mesh and the transform that fits it around the light's reach.
+struct LightVolume {
     glm::mat4 world;
-    std::shared_ptr<Mesh>* mesh;
+    const Mesh* mesh;
+};
+
+static LightVolume lightVolume(Renderer::Impl& impl, const LightInfo& l) {
+    const Light& light = *l.light;
+    float r = light.range;
     if (light.type == LightType::Spot && light.outerConeAngle < 1.3f) {  // < 75°
         glm::vec3 axis = l.direction;
-        glm::vec3 u = glm::normalize(glm::cross(
-            axis, std::abs(axis.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)));
+        glm::vec3 u = glm::normalize(
+            glm::cross(axis, std::abs(axis.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0)));
         glm::vec3 v = glm::cross(axis, u);
         float radius = r * std::tan(light.outerConeAngle);
-        world = glm::mat4(glm::vec4(u * radius, 0), glm::vec4(v * radius, 0),
-                          glm::vec4(-axis * r, 0), glm::vec4(l.position, 1));
-        mesh = &impl.volumeCone;
-        if (!*mesh) *mesh = makeVolumeCone(24);
-    } else {
-        // A UV sphere's faces lie inside the sphere through its vertices, by at most the
-        // angle from a cell's corner to its centre: grow it by that, and a little more.
-        const int rings = 12, segments = 24;
-        const float pi = 3.14159265f;
-        float half = std::hypot(0.5f * pi / float(rings), pi / float(segments));
-        world = glm::translate(glm::mat4(1.0f), l.position) *
-                glm::scale(glm::mat4(1.0f), glm::vec3(1.01f * r / std::cos(half)));
-        mesh = &impl.volumeSphere;
-        if (!*mesh) *mesh = makeSphere(1.0f, rings, segments);
+        glm::mat4 world(glm::vec4(u * radius, 0), glm::vec4(v * radius, 0), glm::vec4(-axis * r, 0),
+                        glm::vec4(l.position, 1));
+        if (!impl.volumeCone) impl.volumeCone = makeVolumeCone(24);
+        return {world, impl.volumeCone.get()};
     }
-    if (rect.z <= 0 || rect.w <= 0) return false;
+    // A UV sphere's faces lie inside the sphere through its vertices, by at most the angle
+    // from a cell's corner to its centre: grow it by that, and a little more.
+    const int rings = 12, segments = 24;
+    const float pi = 3.14159265f;
+    float half = std::hypot(0.5f * pi / float(rings), pi / float(segments));
+    glm::mat4 world = glm::translate(glm::mat4(1.0f), l.position) *
+                      glm::scale(glm::mat4(1.0f), glm::vec3(1.01f * r / std::cos(half)));
+    if (!impl.volumeSphere) impl.volumeSphere = makeSphere(1.0f, rings, segments);
+    return {world, impl.volumeSphere.get()};
+}
+
+// Within `rect`: a cleared stencil that counts the volume's faces behind the visible
+// surface, nothing else written.
+static void beginVolumeMarking(glm::ivec4 rect) {
     glEnable(GL_SCISSOR_TEST);
     glScissor(rect.x, rect.y, rect.z, rect.w);
     glEnable(GL_STENCIL_TEST);
@@ -517,21 +527,46 @@ static bool markLightVolume(FrameContext& f, const LightInfo& l, glm::ivec4 rect
     glStencilFunc(GL_ALWAYS, 0, 0xFF);
     glStencilOpSeparate(GL_BACK, GL_KEEP, GL_INCR_WRAP, GL_KEEP);
     glStencilOpSeparate(GL_FRONT, GL_KEEP, GL_DECR_WRAP, GL_KEEP);
-    glUseProgram(program->id);
-    DrawItem item{kNoNode, nullptr, world, Bounds{}, nullptr, nullptr, 0, 0};
-    setObjectUniforms(f, *program, item, f.view.projection * f.view.view);
-    drawMesh(impl, **mesh);
-    ++impl.stats.lightVolumes;
+}
+
+// The stencil marked: from here on only the marked pixels are drawn (the Light passes).
+static void endVolumeMarking() {
     glDisable(GL_DEPTH_CLAMP);
     glDisable(GL_SCISSOR_TEST);
     glStencilMask(0);
     glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
-    glStencilFunc(GL_NOTEQUAL, 0, 0xFF);  // the Light passes: only the marked pixels
+    glStencilFunc(GL_NOTEQUAL, 0, 0xFF);
+}
+
+// Marks in the stencil buffer the pixels whose visible surface lies inside the light's
+// volume (its range sphere, or for a spot its cone cut at the range), so that its Light
+// passes shade only those: on llvmpipe the early stencil test skips the shading, and a
+// light whose range covers a corner of the screen costs that corner. Depth-fail counting
+// (faces behind the surface: back +1, front -1) is right with the camera inside the volume
+// too; depth clamping keeps faces beyond the far plane. False for a directional light or an
+// infinite range, whose light reaches everywhere.
+static bool markLightVolume(FrameContext& f, const LightInfo& l, glm::ivec4 rect) {
+    Renderer::Impl& impl = f.impl;
+    const Light& light = *l.light;
+    if (light.type == LightType::Directional || light.range <= 0.0f) return false;
+    if (!impl.volumeEffect->effect) return false;
+    const GpuProgram* program = impl.program(*impl.volumeEffect, 0, 0);
+    if (!program) return false;
+    LightVolume volume = lightVolume(impl, l);
+    if (rect.z <= 0 || rect.w <= 0) return false;
+    beginVolumeMarking(rect);
+    glUseProgram(program->id);
+    DrawItem item{kNoNode, nullptr, volume.world, Bounds{}, nullptr, nullptr, 0, 0};
+    setObjectUniforms(f, *program, item, f.view.projection * f.view.view);
+    drawMesh(impl, *volume.mesh);
+    ++impl.stats.lightVolumes;
+    endVolumeMarking();
     return true;
 }
 
-void Renderer::drawOutline(const Scene& scene, const View& view, RenderTarget& target,
-                           NodeId node, glm::vec4 color) {
+// [SECTION] Selection outline
+void Renderer::drawOutline(const Scene& scene, const View& view, RenderTarget& target, NodeId node,
+                           glm::vec4 color) {
     Impl& impl = *mImpl;
     auto outline = impl.assets.builtinEffect("Outline");
     if (!outline->effect || node >= scene.nodes.size()) return;
@@ -559,6 +594,91 @@ void Renderer::drawOutline(const Scene& scene, const View& view, RenderTarget& t
     glBindVertexArray(0);
 }
 
+// [SECTION] Frame
+// Opaque items by queue, front to back (what hides others draws first, and the depth test
+// skips what they hide); then transparent ones by queue, back to front (each blends over
+// what is behind it). Gives where the transparent ones begin.
+static std::vector<DrawItem>::iterator sortForDrawing(std::vector<DrawItem>& items) {
+    auto opaqueEnd = std::partition(items.begin(), items.end(), [](const DrawItem& d) {
+        return d.queue < kFirstTransparentQueue;
+    });
+    std::stable_sort(items.begin(), opaqueEnd, [](const DrawItem& a, const DrawItem& b) {
+        return a.queue != b.queue ? a.queue < b.queue : a.depth < b.depth;
+    });
+    std::stable_sort(opaqueEnd, items.end(), [](const DrawItem& a, const DrawItem& b) {
+        return a.queue != b.queue ? a.queue < b.queue : a.depth > b.depth;
+    });
+    return opaqueEnd;
+}
+
+static void clearTarget(const RenderTarget& target) {
+    glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer());
+    glViewport(0, 0, target.width(), target.height());
+    glEnable(GL_FRAMEBUFFER_SRGB);
+    glEnable(GL_DEPTH_TEST);
+    glDepthMask(GL_TRUE);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDisable(GL_SCISSOR_TEST);
+    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+}
+
+// The frame's lights, each with the pixels its passes may touch (lightScissor).
+struct FrameLights {
+    const std::vector<LightInfo>& lights;
+    std::vector<glm::ivec4> rects;
+};
+
+static FrameLights lightsInView(const FrameContext& f, const std::vector<LightInfo>& lights) {
+    FrameLights frame{lights, {}};
+    for (const LightInfo& light : lights) frame.rects.push_back(lightScissor(f, light));
+    return frame;
+}
+
+// An object drawn whole in its turn: its Base passes, then its Light passes light by light.
+static void drawWhole(FrameContext& f, const DrawItem& item, const FrameLights& l) {
+    drawBasePasses(f, item);
+    for (size_t i = 0; i < l.lights.size(); ++i) drawLightPasses(f, item, l.lights[i], l.rects[i]);
+}
+
+// Opaque objects: every Base pass first, laying down the depth of what is visible; then
+// light by light its volume and every Light pass, which shade only the visible pixels the
+// light can reach.
+// An object without such a Base pass is drawn whole in its turn, as transparent ones are.
+static void drawOpaque(FrameContext& f, std::span<const DrawItem> opaque, const FrameLights& l) {
+    for (const DrawItem& item : opaque) {
+        if (writesBaseDepth(item))
+            drawBasePasses(f, item);
+        else
+            drawWhole(f, item, l);
+    }
+    for (size_t i = 0; i < l.lights.size(); ++i) {
+        bool masked = f.stencil && markLightVolume(f, l.lights[i], l.rects[i]);
+        for (const DrawItem& item : opaque)
+            if (writesBaseDepth(item)) drawLightPasses(f, item, l.lights[i], l.rects[i]);
+        if (masked) glDisable(GL_STENCIL_TEST);
+    }
+}
+
+// Transparent objects, back to front, each with its own passes: they write no depth, so
+// the volumes (marked against the opaque depth) do not hold for them.
+static void drawTransparent(FrameContext& f, std::span<const DrawItem> transparent,
+                            const FrameLights& l) {
+    for (const DrawItem& item : transparent) drawWhole(f, item, l);
+}
+
+// Adds up the pixels this frame's Light passes shaded (Renderer::countLightSamples).
+static void addUpLightSamples(Renderer::Impl& impl) {
+    for (GLuint query : impl.sampleQueries) {
+        GLuint64 samples = 0;
+        glGetQueryObjectui64v(query, GL_QUERY_RESULT, &samples);
+        impl.stats.lightSamples += int64_t(samples);
+    }
+    if (!impl.sampleQueries.empty())
+        glDeleteQueries(GLsizei(impl.sampleQueries.size()), impl.sampleQueries.data());
+    impl.sampleQueries.clear();
+}
+
 FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& target) {
     Impl& impl = *mImpl;
     impl.stats = FrameStats{};
@@ -569,63 +689,28 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
     std::vector<LightInfo> lights;
     collect(scene, view, items, lights, impl.errorEffect.get());
     bool stencil = stencilLights && hasStencil(target);
-    FrameContext f{impl, scene, view, target, time, scissorLights, stencil, recordDraws,
-                   shadows, cacheShadowMaps, countLightSamples};
+    FrameContext f{impl,
+                   scene,
+                   view,
+                   target,
+                   time,
+                   scissorLights,
+                   stencil,
+                   recordDraws,
+                   shadows,
+                   cacheShadowMaps,
+                   countLightSamples};
     renderShadowMaps(f, items, lights);
-    auto opaqueEnd = std::partition(items.begin(), items.end(), [](const DrawItem& d) {
-        return d.queue < kFirstTransparentQueue;
-    });
-    std::stable_sort(items.begin(), opaqueEnd, [](const DrawItem& a, const DrawItem& b) {
-        return a.queue != b.queue ? a.queue < b.queue : a.depth < b.depth;
-    });
-    std::stable_sort(opaqueEnd, items.end(), [](const DrawItem& a, const DrawItem& b) {
-        return a.queue != b.queue ? a.queue < b.queue : a.depth > b.depth;
-    });
+    auto opaqueEnd = sortForDrawing(items);
 
-    glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer());
-    glViewport(0, 0, target.width(), target.height());
-    glEnable(GL_FRAMEBUFFER_SRGB);
-    glEnable(GL_DEPTH_TEST);
-    glDepthMask(GL_TRUE);
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    glDisable(GL_SCISSOR_TEST);
-    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-
-    // Opaque objects: every Base pass first, laying down the depth of what is visible; then
-    // light by light its volume and every Light pass, which shade only the visible pixels the
-    // light can reach.
-    // An object without such a Base pass is drawn whole in its turn, as transparent ones are.
-    std::vector<glm::ivec4> rects;
-    for (const LightInfo& light : lights) rects.push_back(lightScissor(f, light));
-    auto drawWhole = [&](const DrawItem& item) {
-        drawBasePasses(f, item);
-        for (size_t l = 0; l < lights.size(); ++l) drawLightPasses(f, item, lights[l], rects[l]);
-    };
-    for (auto it = items.begin(); it != opaqueEnd; ++it) {
-        if (writesBaseDepth(*it)) drawBasePasses(f, *it);
-        else drawWhole(*it);
-    }
-    for (size_t l = 0; l < lights.size(); ++l) {
-        bool masked = f.stencil && markLightVolume(f, lights[l], rects[l]);
-        for (auto it = items.begin(); it != opaqueEnd; ++it)
-            if (writesBaseDepth(*it)) drawLightPasses(f, *it, lights[l], rects[l]);
-        if (masked) glDisable(GL_STENCIL_TEST);
-    }
-    // Transparent objects, back to front, each with its own passes: they write no depth, so
-    // the volumes (marked against the opaque depth) do not hold for them.
-    for (auto it = opaqueEnd; it != items.end(); ++it) drawWhole(*it);
+    clearTarget(target);
+    FrameLights frameLights = lightsInView(f, lights);
+    drawOpaque(f, {items.begin(), opaqueEnd}, frameLights);
+    drawTransparent(f, {opaqueEnd, items.end()}, frameLights);
     glBindVertexArray(0);
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
-    for (GLuint query : impl.sampleQueries) {
-        GLuint64 samples = 0;
-        glGetQueryObjectui64v(query, GL_QUERY_RESULT, &samples);
-        impl.stats.lightSamples += int64_t(samples);
-    }
-    if (!impl.sampleQueries.empty())
-        glDeleteQueries(GLsizei(impl.sampleQueries.size()), impl.sampleQueries.data());
-    impl.sampleQueries.clear();
+    addUpLightSamples(impl);
     return impl.stats;
 }
 

@@ -11,7 +11,6 @@
 
 namespace loom {
 
-
 struct EffectState {
     uint64_t revision = ~0ull;
     std::shared_ptr<VariantCompiler> compiler;
@@ -83,8 +82,8 @@ struct FrameContext {
     bool stencil;  // mark each point and spot light's volume in the stencil buffer
     bool record;
     const ShadowTuning& tuning;
-    bool cacheShadows = true;  // Renderer::cacheShadowMaps
-    bool countSamples = false; // Renderer::countLightSamples
+    bool cacheShadows = true;   // Renderer::cacheShadowMaps
+    bool countSamples = false;  // Renderer::countLightSamples
 };
 
 // [SECTION] Shared helpers (renderer.cpp)

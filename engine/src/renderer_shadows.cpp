@@ -193,13 +193,15 @@ void bindShadow(Renderer::Impl& impl, const GpuProgram& p, const LightInfo& ligh
     float texelUv = 1.0f / float(map->resolution);
     glm::mat4 matrix = s.viewProj[0];
     if (tuning.shiftTexels != glm::vec2(0.0f))  // clip space spans 2: a texel is 2/resolution
-        matrix = glm::translate(glm::mat4(1.0f),
-                                glm::vec3(tuning.shiftTexels * 2.0f * texelUv, 0.0f)) * matrix;
+        matrix =
+            glm::translate(glm::mat4(1.0f), glm::vec3(tuning.shiftTexels * 2.0f * texelUv, 0.0f)) *
+            matrix;
     setMat4(p, "loom_ShadowMatrix", matrix);
     setVec4(p, "loom_ShadowParams", glm::vec4(s.texelWorld, texelUv, s.nearPlane, s.farPlane));
     float scale = light.light->shadowBias;
-    setVec4(p, "loom_ShadowBias", glm::vec4(tuning.normalOffsetTexels * scale,
-                                            tuning.depthBiasTexels * scale, 0.0f, 0.0f));
+    setVec4(
+        p, "loom_ShadowBias",
+        glm::vec4(tuning.normalOffsetTexels * scale, tuning.depthBiasTexels * scale, 0.0f, 0.0f));
 }
 
 // [SECTION] The shadow debug render

@@ -67,9 +67,9 @@ ShadowProjection fitDirectional(glm::vec3 direction, const View& camera, const B
     float texel = extent / float(resolution);
     glm::vec2 centre = glm::floor((lo + hi) * 0.5f / texel) * texel;
     float margin = diagonal * 0.01f;
-    glm::mat4 projection = glm::ortho(centre.x - extent / 2, centre.x + extent / 2,
-                                      centre.y - extent / 2, centre.y + extent / 2,
-                                      -all.max.z - margin, -all.min.z + margin);
+    glm::mat4 projection =
+        glm::ortho(centre.x - extent / 2, centre.x + extent / 2, centre.y - extent / 2,
+                   centre.y + extent / 2, -all.max.z - margin, -all.min.z + margin);
     ShadowProjection out;
     out.viewProj[0] = projection * view;
     out.texelWorld = texel;
@@ -102,8 +102,8 @@ ShadowProjection fitPoint(glm::vec3 position, float range, const Bounds& scene, 
     // GL cube face order +X -X +Y -Y +Z -Z, with the up vectors the cube map lookup expects.
     const glm::vec3 look[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     const glm::vec3 up[6] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
-    glm::mat4 projection = glm::perspective(glm::half_pi<float>(), 1.0f, out.nearPlane,
-                                            out.farPlane);
+    glm::mat4 projection =
+        glm::perspective(glm::half_pi<float>(), 1.0f, out.nearPlane, out.farPlane);
     for (int f = 0; f < 6; ++f)
         out.viewProj[f] = projection * glm::lookAt(position, position + look[f], up[f]);
     out.faces = 6;
@@ -136,8 +136,9 @@ void ShadowMap::allocate(bool wantCube, int wantResolution) {
     glCreateTextures(cube ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D, 1, &texture);
     // 16-bit depth, as Unity's URP: half the memory of 32-bit float (a 2048 cube map is 48 MiB
     // instead of 96) and on llvmpipe a cheaper lookup (`loom bench frame --flat` 35 -> 30 ms on
-    // entrance.gltf, alternated with the old build). The entrance image changes by at most 3/255 and the Embree checks
-    // give the same wrong pixels; glPolygonOffset's units follow the format's precision.
+    // entrance.gltf, alternated with the old build). The entrance image changes by at most 3/255
+    // and the Embree checks give the same wrong pixels; glPolygonOffset's units follow the format's
+    // precision.
     glTextureStorage2D(texture, 1, GL_DEPTH_COMPONENT16, resolution, resolution);
     compareParameters(texture);
     glCreateFramebuffers(1, &framebuffer);

@@ -38,7 +38,7 @@ struct ShadowMap {
     uint64_t signature = 0;  // of what was drawn into it (renderShadowMaps), 0: nothing yet
     ~ShadowMap();
     void allocate(bool cube, int resolution);  // no-op when already so
-    void bindFace(int face) const;              // as the draw framebuffer, viewport set
+    void bindFace(int face) const;             // as the draw framebuffer, viewport set
 };
 
 // 1x1 depth textures that compare as fully lit, bound when a light has no map.

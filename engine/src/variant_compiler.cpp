@@ -73,7 +73,7 @@ void mapMessages(const std::string& log, const Pass& pass, DiagnosticCode errorC
         d.code = warning ? DiagnosticCode::GlslWarning : errorCode;
         d.severity = warning ? Severity::Warning : Severity::Error;
         d.where.file = file < int(pass.program.files.size()) ? pass.program.files[file]
-                                                              : pass.program.where.file;
+                                                             : pass.program.where.file;
         d.where.line = number;
         d.message = text;
         if (auto it = lines.find({file, number}); it != lines.end()) {
@@ -98,8 +98,14 @@ void mapMessages(const std::string& log, const Pass& pass, DiagnosticCode errorC
 // structured-control-flow markers do not count.
 int countInstructions(const std::vector<uint32_t>& words) {
     enum : uint32_t {
-        OpLine = 8, OpFunction = 54, OpFunctionParameter = 55, OpFunctionEnd = 56,
-        OpVariable = 59, OpLoopMerge = 246, OpSelectionMerge = 247, OpLabel = 248,
+        OpLine = 8,
+        OpFunction = 54,
+        OpFunctionParameter = 55,
+        OpFunctionEnd = 56,
+        OpVariable = 59,
+        OpLoopMerge = 246,
+        OpSelectionMerge = 247,
+        OpLabel = 248,
         OpNoLine = 317
     };
     int count = 0;
@@ -107,8 +113,10 @@ int countInstructions(const std::vector<uint32_t>& words) {
     for (size_t i = 5; i < words.size();) {
         uint32_t length = words[i] >> 16, op = words[i] & 0xffff;
         if (length == 0) break;
-        if (op == OpFunction) inFunction = true;
-        else if (op == OpFunctionEnd) inFunction = false;
+        if (op == OpFunction)
+            inFunction = true;
+        else if (op == OpFunctionEnd)
+            inFunction = false;
         else if (inFunction && op != OpFunctionParameter && op != OpVariable && op != OpLabel &&
                  op != OpLine && op != OpNoLine && op != OpLoopMerge && op != OpSelectionMerge)
             ++count;
@@ -128,9 +136,15 @@ std::vector<uint32_t> optimize(const std::vector<uint32_t>& spirv) {
 // Locations a varying of this GL type takes: a matrix one per column, anything else one.
 int locationsOf(int glType) {
     switch (glType) {
-        case 0x8B5A: case 0x8B65: case 0x8B66: return 2;  // mat2, mat2x3, mat2x4
-        case 0x8B5B: case 0x8B67: case 0x8B68: return 3;  // mat3, mat3x2, mat3x4
-        case 0x8B5C: case 0x8B69: case 0x8B6A: return 4;  // mat4, mat4x2, mat4x3
+        case 0x8B5A:
+        case 0x8B65:
+        case 0x8B66: return 2;  // mat2, mat2x3, mat2x4
+        case 0x8B5B:
+        case 0x8B67:
+        case 0x8B68: return 3;  // mat3, mat3x2, mat3x4
+        case 0x8B5C:
+        case 0x8B69:
+        case 0x8B6A: return 4;  // mat4, mat4x2, mat4x3
         default: return 1;
     }
 }
@@ -205,9 +219,9 @@ std::shared_ptr<const StageProgram> VariantCompiler::stage(const Effect& effect,
         if (auto it = mStages.find(id); it != mStages.end()) return it->second;
     }
     // Compile outside the lock; two threads racing on one stage both compile, one wins.
-    std::shared_ptr<const StageProgram> compiled = compileStage(
-        effect.subShaders.front().passes[passIndex], stageBit,
-        variants.defines(id.stageKey), mOptimize);
+    std::shared_ptr<const StageProgram> compiled =
+        compileStage(effect.subShaders.front().passes[passIndex], stageBit,
+                     variants.defines(id.stageKey), mOptimize);
     std::lock_guard lock(mMutex);
     return mStages.emplace(id, std::move(compiled)).first->second;
 }
@@ -250,8 +264,7 @@ void VariantCompiler::clear() {
     mStages.clear();
 }
 
-CompileStats VariantCompiler::compileAll(const Effect& effect, unsigned threads,
-                                         bool deduplicate) {
+CompileStats VariantCompiler::compileAll(const Effect& effect, unsigned threads, bool deduplicate) {
     auto start = std::chrono::steady_clock::now();
     struct Job {
         size_t pass;

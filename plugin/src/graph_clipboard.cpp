@@ -83,14 +83,15 @@ std::optional<Clipboard> readClipboard(std::string_view text, const sg::NodeLibr
                                        sg::Diagnostics& problems) {
     Json json = Json::parse(text.begin(), text.end(), nullptr, false);
     if (json.is_discarded()) {
-        problems.push_back(clipboardError(sg::Code::JsonSyntax, "the clipboard holds no graph nodes"));
+        problems.push_back(
+            clipboardError(sg::Code::JsonSyntax, "the clipboard holds no graph nodes"));
         return std::nullopt;
     }
     bool shaped = json.is_object() && json.value("loom", std::string()) == kClipboardKind &&
                   json.value("version", 0) == kClipboardVersion && json.contains("graph");
     if (!shaped) {
-        problems.push_back(
-            clipboardError(sg::Code::JsonShape, "the clipboard holds JSON, but no Loom graph nodes"));
+        problems.push_back(clipboardError(sg::Code::JsonShape,
+                                          "the clipboard holds JSON, but no Loom graph nodes"));
         return std::nullopt;
     }
     Clipboard clip;
@@ -103,8 +104,8 @@ std::optional<Clipboard> readClipboard(std::string_view text, const sg::NodeLibr
         problems.push_back(std::move(d));
     }
     if (clip.document.graph.nodes.empty()) {
-        problems.push_back(
-            clipboardError(sg::Code::JsonShape, "the clipboard holds no nodes this library can make"));
+        problems.push_back(clipboardError(sg::Code::JsonShape,
+                                          "the clipboard holds no nodes this library can make"));
         return std::nullopt;
     }
     return clip;

@@ -79,12 +79,8 @@ void applyEdits(GraphEditorState& s, GraphSession& session) {
     for (auto& edit : edits) {
         sg::EditResult result;
         switch (edit.kind) {
-            case ui::Edit::Kind::Undo:
-                session.undo();
-                continue;
-            case ui::Edit::Kind::Redo:
-                session.redo();
-                continue;
+            case ui::Edit::Kind::Undo: session.undo(); continue;
+            case ui::Edit::Kind::Redo: session.redo(); continue;
             case ui::Edit::Kind::Paste:
                 result = session.paste(edit.clipboard, s.scope(), edit.at);
                 break;

@@ -16,28 +16,17 @@ namespace loom::plugin::ui {
 // colors"). One explicit table, every type listed.
 ImU32 slotTypeColor(sg::SlotType type) {
     switch (type) {
-        case sg::SlotType::Float:
-            return IM_COL32(190, 190, 190, 255);
-        case sg::SlotType::Vec2:
-            return IM_COL32(120, 210, 120, 255);
-        case sg::SlotType::Vec3:
-            return IM_COL32(235, 210, 80, 255);
-        case sg::SlotType::Vec4:
-            return IM_COL32(200, 120, 230, 255);
-        case sg::SlotType::Color:
-            return IM_COL32(235, 80, 80, 255);
-        case sg::SlotType::Mat3:
-            return IM_COL32(80, 200, 210, 255);
-        case sg::SlotType::Mat4:
-            return IM_COL32(60, 150, 230, 255);
-        case sg::SlotType::Int:
-            return IM_COL32(140, 180, 255, 255);
-        case sg::SlotType::Texture2D:
-            return IM_COL32(240, 150, 60, 255);
-        case sg::SlotType::Cube:
-            return IM_COL32(190, 110, 50, 255);
-        case sg::SlotType::Generic:
-            return IM_COL32(120, 120, 130, 255);
+        case sg::SlotType::Float: return IM_COL32(190, 190, 190, 255);
+        case sg::SlotType::Vec2: return IM_COL32(120, 210, 120, 255);
+        case sg::SlotType::Vec3: return IM_COL32(235, 210, 80, 255);
+        case sg::SlotType::Vec4: return IM_COL32(200, 120, 230, 255);
+        case sg::SlotType::Color: return IM_COL32(235, 80, 80, 255);
+        case sg::SlotType::Mat3: return IM_COL32(80, 200, 210, 255);
+        case sg::SlotType::Mat4: return IM_COL32(60, 150, 230, 255);
+        case sg::SlotType::Int: return IM_COL32(140, 180, 255, 255);
+        case sg::SlotType::Texture2D: return IM_COL32(240, 150, 60, 255);
+        case sg::SlotType::Cube: return IM_COL32(190, 110, 50, 255);
+        case sg::SlotType::Generic: return IM_COL32(120, 120, 130, 255);
     }
     return IM_COL32(120, 120, 130, 255);
 }
@@ -64,14 +53,10 @@ ImU32 categoryColor(const std::string& category) {
 
 ImU32 costColor(GraphView::Cost cost) {
     switch (cost) {
-        case GraphView::Cost::Low:
-            return IM_COL32(90, 210, 90, 255);
-        case GraphView::Cost::Medium:
-            return IM_COL32(235, 200, 60, 255);
-        case GraphView::Cost::High:
-            return IM_COL32(235, 70, 60, 255);
-        case GraphView::Cost::Unknown:
-            return IM_COL32(220, 220, 220, 255);
+        case GraphView::Cost::Low: return IM_COL32(90, 210, 90, 255);
+        case GraphView::Cost::Medium: return IM_COL32(235, 200, 60, 255);
+        case GraphView::Cost::High: return IM_COL32(235, 70, 60, 255);
+        case GraphView::Cost::Unknown: return IM_COL32(220, 220, 220, 255);
     }
     return IM_COL32(220, 220, 220, 255);
 }
@@ -251,8 +236,7 @@ void editValue(GraphEditorState& s, const SlotBox& slot, const sg::Slot& model) 
             if (auto typed = textField(s, "##value", textOf(model.value), slot.ref)) set(*typed);
             break;
         case EditorShape::Binding:
-        case EditorShape::None:
-            break;
+        case EditorShape::None: break;
     }
 }
 
@@ -536,26 +520,17 @@ ValueEditor valueEditorFor(const sg::Slot& slot) {
     if (!slot.binding.empty()) return {EditorShape::Binding};
     sg::SlotType type = slot.type != sg::SlotType::Generic ? slot.type : slot.declaredType;
     switch (type) {
-        case sg::SlotType::Float:
-            return {EditorShape::Number};
-        case sg::SlotType::Int:
-            return {EditorShape::Integer};
-        case sg::SlotType::Vec2:
-            return {EditorShape::Vector, 2};
-        case sg::SlotType::Vec3:
-            return {EditorShape::Vector, 3};
-        case sg::SlotType::Vec4:
-            return {EditorShape::Vector, 4};
-        case sg::SlotType::Color:
-            return {EditorShape::Color, 3};
+        case sg::SlotType::Float: return {EditorShape::Number};
+        case sg::SlotType::Int: return {EditorShape::Integer};
+        case sg::SlotType::Vec2: return {EditorShape::Vector, 2};
+        case sg::SlotType::Vec3: return {EditorShape::Vector, 3};
+        case sg::SlotType::Vec4: return {EditorShape::Vector, 4};
+        case sg::SlotType::Color: return {EditorShape::Color, 3};
         case sg::SlotType::Texture2D:
-        case sg::SlotType::Cube:
-            return {EditorShape::Texture};
+        case sg::SlotType::Cube: return {EditorShape::Texture};
         case sg::SlotType::Mat3:
-        case sg::SlotType::Mat4:
-            return {EditorShape::None};
-        case sg::SlotType::Generic:
-            break;
+        case sg::SlotType::Mat4: return {EditorShape::None};
+        case sg::SlotType::Generic: break;
     }
     if (std::holds_alternative<std::string>(slot.value)) return {EditorShape::Text};
     if (auto* many = std::get_if<std::vector<double>>(&slot.value); many && many->size() >= 2) {
@@ -567,20 +542,13 @@ ValueEditor valueEditorFor(const sg::Slot& slot) {
 float editorWidth(const ValueEditor& editor) {
     switch (editor.shape) {
         case EditorShape::Number:
-        case EditorShape::Integer:
-            return 56.0f;
-        case EditorShape::Vector:
-            return 42.0f * float(editor.components);
-        case EditorShape::Color:
-            return kRowHeight;
-        case EditorShape::Texture:
-            return 120.0f;
-        case EditorShape::Text:
-            return 100.0f;
-        case EditorShape::Binding:
-            return 90.0f;
-        case EditorShape::None:
-            return 0.0f;
+        case EditorShape::Integer: return 56.0f;
+        case EditorShape::Vector: return 42.0f * float(editor.components);
+        case EditorShape::Color: return kRowHeight;
+        case EditorShape::Texture: return 120.0f;
+        case EditorShape::Text: return 100.0f;
+        case EditorShape::Binding: return 90.0f;
+        case EditorShape::None: return 0.0f;
     }
     return 0.0f;
 }

@@ -294,9 +294,7 @@ void pressLeft(GraphEditorState& s, const sg::Document& document, const Hit& hit
     s.gesture.start = mousePos();
     s.gesture.hit = hit;
     switch (hit.kind) {
-        case HitKind::Slot:
-            pressSlot(s, document, hit);
-            break;
+        case HitKind::Slot: pressSlot(s, document, hit); break;
         case HitKind::ModeButton: {
             sg::NodeLayout layout = document.layout.nodes.at(box->id);
             layout.mode = layout.mode == sg::WindowMode::Minimized ? sg::WindowMode::Normal
@@ -309,8 +307,7 @@ void pressLeft(GraphEditorState& s, const sg::Document& document, const Hit& hit
         case HitKind::Body:
             if (box->kind == BoxKind::Node) pressNode(s, *box, hit.kind == HitKind::Title);
             break;
-        case HitKind::HiddenTransform:
-            break;
+        case HitKind::HiddenTransform: break;
         case HitKind::None:
             s.gesture.kind = GestureKind::Rectangle;
             s.gesture.additive = io.KeyShift || io.KeyCtrl;
@@ -423,26 +420,17 @@ void handleMouse(GraphEditorState& s, const GraphSession& session, const Hit& hi
         if (ImGui::GetIO().MouseWheel != 0.0f) zoomAt(s, mousePos(), ImGui::GetIO().MouseWheel);
     }
     switch (s.gesture.kind) {
-        case GestureKind::MoveNodes:
-            updateMove(s, document);
-            break;
-        case GestureKind::Wire:
-            updateWire(s, document, hit);
-            break;
+        case GestureKind::MoveNodes: updateMove(s, document); break;
+        case GestureKind::Wire: updateWire(s, document, hit); break;
         case GestureKind::Rectangle:
             if (ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
                 finishRectangle(s);
                 s.gesture = {};
             }
             break;
-        case GestureKind::Pan:
-            updatePan(s);
-            break;
-        case GestureKind::RightPress:
-            updateRightPress(s);
-            break;
-        case GestureKind::None:
-            break;
+        case GestureKind::Pan: updatePan(s); break;
+        case GestureKind::RightPress: updateRightPress(s); break;
+        case GestureKind::None: break;
     }
 }
 

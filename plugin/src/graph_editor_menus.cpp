@@ -234,17 +234,10 @@ void drawHiddenTransformMenu(GraphEditorState& s, const GraphSession& session) {
 void drawContextMenu(GraphEditorState& s, const GraphSession& session) {
     if (!ImGui::BeginPopup("##graph-menu")) return;
     switch (s.menu.kind) {
-        case MenuKind::Node:
-            drawNodeMenu(s, session);
-            break;
-        case MenuKind::Slot:
-            drawSlotMenu(s, session);
-            break;
-        case MenuKind::HiddenTransform:
-            drawHiddenTransformMenu(s, session);
-            break;
-        case MenuKind::None:
-            break;
+        case MenuKind::Node: drawNodeMenu(s, session); break;
+        case MenuKind::Slot: drawSlotMenu(s, session); break;
+        case MenuKind::HiddenTransform: drawHiddenTransformMenu(s, session); break;
+        case MenuKind::None: break;
     }
     ImGui::EndPopup();
 }

@@ -29,14 +29,32 @@ std::string title(const sg::Graph& graph, sg::NodeId id) {
     return node ? node->title() : std::string("?");
 }
 
+// The title of node `id` for a diagnostic's origin; empty when `graph` has no such node (one
+// the compiler added, or one of a file that did not load).
+std::string originTitle(const sg::Graph& graph, sg::NodeId id) {
+    const sg::Node* node = id != sg::kNoNode ? sg::findNode(graph, id) : nullptr;
+    return node ? node->title() : std::string();
+}
+
+void addNodeTitles(std::vector<Diagnostic>& problems, size_t from, const sg::Graph& graph) {
+    for (size_t i = from; i < problems.size(); ++i)
+        problems[i].origin.nodeTitle = originTitle(graph, problems[i].origin.node);
+}
+
+// A GLSL problem in the generated text, pinned on the node whose code it is. glslang found
+// it, not the graph: the origin names the node and no graph code.
+void pinOnNode(Diagnostic& problem, const sg::CompiledEffect& effect, const sg::Graph& graph) {
+    sg::Diagnostic onNode = nodeDiagnostic(problem, effect, graph);
+    if (onNode.node == sg::kNoNode) return;
+    problem.origin.node = onNode.node;
+    problem.origin.nodeTitle = originTitle(graph, onNode.node);
+}
+
 Severity engineSeverity(sg::Severity severity) {
     switch (severity) {
-        case sg::Severity::Error:
-            return Severity::Error;
-        case sg::Severity::Warning:
-            return Severity::Warning;
-        case sg::Severity::Note:
-            return Severity::Note;
+        case sg::Severity::Error: return Severity::Error;
+        case sg::Severity::Warning: return Severity::Warning;
+        case sg::Severity::Note: return Severity::Note;
     }
     return Severity::Error;
 }
@@ -51,19 +69,22 @@ std::optional<ImportedEffect> importGraph(const nlohmann::json& section, const s
     load.file = path;
     load.projectRoot = projectRootFor(folder);
     nlohmann::ordered_json graph = nlohmann::ordered_json::parse(section.dump());
-    auto document = std::make_shared<sg::Document>(sg::graphFromJson(graph, library, load, graphProblems));
+    auto document =
+        std::make_shared<sg::Document>(sg::graphFromJson(graph, library, load, graphProblems));
     sg::CompilerOptions options;
     options.name = effectNameFor(path);
-    auto effect = std::make_shared<sg::CompiledEffect>(sg::compileGraph(document->graph, library, options));
+    auto effect =
+        std::make_shared<sg::CompiledEffect>(sg::compileGraph(document->graph, library, options));
+    size_t before = problems.size();
     for (const auto& p : graphProblems) problems.push_back(toEngineDiagnostic(p, path));
     for (const auto& p : effect->diagnostics) problems.push_back(toEngineDiagnostic(p, path));
+    addNodeTitles(problems, before, document->graph);
     if (!effect->ok()) return std::nullopt;
     ImportedEffect imported;
     imported.text = effect->text;
     imported.properties = effect->textures;
     imported.explain = [effect, document](Diagnostic& d) {
-        sg::Diagnostic node = nodeDiagnostic(d, *effect, document->graph);
-        if (node.node != sg::kNoNode) d.message = node.message;
+        pinOnNode(d, *effect, document->graph);
     };
     return imported;
 }
@@ -111,7 +132,10 @@ sg::MaterialAsset loadGraphFile(const fs::path& file, const sg::NodeLibrary& lib
     load.file = file;
     load.projectRoot = projectRootFor(file.parent_path());
     if (!insideRoot(file, load.projectRoot)) {
-        problems.push_back({sg::Code::PathOutsideProject, sg::Severity::Error, sg::kNoNode, {},
+        problems.push_back({sg::Code::PathOutsideProject,
+                            sg::Severity::Error,
+                            sg::kNoNode,
+                            {},
                             file.string() + " lies outside the project root " +
                                 load.projectRoot.string() + " (a symlink out of it); not read"});
         return {};
@@ -136,13 +160,12 @@ GraphMaterial compileMaterialFile(const fs::path& file, sg::Diagnostics& problem
 }
 
 Diagnostic toEngineDiagnostic(const sg::Diagnostic& problem, const std::string& file) {
-    std::string message = problem.format();
-    // "error: node 12 ...: message [code]" -> the engine adds its own severity.
-    if (auto colon = message.find(": "); colon != std::string::npos && colon < 8) {
-        message = message.substr(colon + 2);
-    }
-    return makeDiagnostic(DiagnosticCode::MaterialImport, engineSeverity(problem.severity), file,
-                          "", 0, 0, message);
+    // The graph's code, node and slot stay data (the origin); the engine's code says only
+    // that an importer found the problem.
+    Diagnostic d = makeDiagnostic(DiagnosticCode::MaterialImport, engineSeverity(problem.severity),
+                                  file, "", 0, 0, problem.message);
+    d.origin = {std::string(sg::codeName(problem.code)), problem.node, {}, problem.slot};
+    return d;
 }
 
 sg::Diagnostic nodeDiagnostic(const Diagnostic& problem, const sg::CompiledEffect& effect,
@@ -153,7 +176,8 @@ sg::Diagnostic nodeDiagnostic(const Diagnostic& problem, const sg::CompiledEffec
     if (!generated || problem.where.line <= 0) return d;
     d.node = effect.sourceMap.nodeAt(problem.where.line);
     if (d.node == sg::kNoNode) return d;
-    d.message = "node " + std::to_string(d.node) + " '" + title(graph, d.node) + "': " + problem.message;
+    d.message =
+        "node " + std::to_string(d.node) + " '" + title(graph, d.node) + "': " + problem.message;
     return d;
 }
 

@@ -345,18 +345,12 @@ CompileGraph buildCompileGraph(const Graph& graph, const NodeLibrary& library,
 // [SECTION] Material properties
 std::string_view propertyKindName(PropertyKind kind) {
     switch (kind) {
-        case PropertyKind::Float:
-            return "Float";
-        case PropertyKind::Range:
-            return "Range";
-        case PropertyKind::Color:
-            return "Color";
-        case PropertyKind::Vector:
-            return "Vector";
-        case PropertyKind::Texture:
-            return "2D";
-        case PropertyKind::Cube:
-            return "Cube";
+        case PropertyKind::Float: return "Float";
+        case PropertyKind::Range: return "Range";
+        case PropertyKind::Color: return "Color";
+        case PropertyKind::Vector: return "Vector";
+        case PropertyKind::Texture: return "2D";
+        case PropertyKind::Cube: return "Cube";
     }
     return "Float";
 }
@@ -368,20 +362,11 @@ bool propertyKindFor(SlotType type, bool hasRange, PropertyKind& kind) {
             return true;
         case SlotType::Vec2:
         case SlotType::Vec3:
-        case SlotType::Vec4:
-            kind = PropertyKind::Vector;
-            return true;
-        case SlotType::Color:
-            kind = PropertyKind::Color;
-            return true;
-        case SlotType::Texture2D:
-            kind = PropertyKind::Texture;
-            return true;
-        case SlotType::Cube:
-            kind = PropertyKind::Cube;
-            return true;
-        default:
-            return false;
+        case SlotType::Vec4: kind = PropertyKind::Vector; return true;
+        case SlotType::Color: kind = PropertyKind::Color; return true;
+        case SlotType::Texture2D: kind = PropertyKind::Texture; return true;
+        case SlotType::Cube: kind = PropertyKind::Cube; return true;
+        default: return false;
     }
 }
 

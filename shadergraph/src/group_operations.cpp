@@ -10,11 +10,6 @@
 namespace loom::sg::detail {
 namespace {
 
-bool isInsertedTransform(const Node& node) {
-    const Value* inserted = node.setting("Inserted");
-    return node.type == "Transform" && inserted && *inserted == Value(true);
-}
-
 // Inserted Transforms sitting between selected nodes go into the group with them.
 void addInsertedTransforms(const std::vector<Node>& siblings, NodeId scope, std::set<NodeId>& ids) {
     for (const auto& node : siblings) {

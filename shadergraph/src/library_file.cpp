@@ -287,7 +287,10 @@ Diagnostics NodeLibrary::loadFile(const std::filesystem::path& file) {
     std::error_code ec;
     auto size = std::filesystem::file_size(file, ec);
     if (!ec && size > LoadLimits{}.maxBytes) {
-        return {{Code::FileTooLarge, Severity::Error, kNoNode, {},
+        return {{Code::FileTooLarge,
+                 Severity::Error,
+                 kNoNode,
+                 {},
                  file.filename().string() + " is larger than " +
                      std::to_string(LoadLimits{}.maxBytes) + " bytes"}};
     }
@@ -318,7 +321,10 @@ Diagnostics NodeLibrary::loadDirectory(const std::filesystem::path& folder) {
     for (const auto& file : files) {
         fs::path relative = fs::weakly_canonical(file, ec).lexically_relative(inside);
         if (ec || relative.empty() || *relative.begin() == "..") {
-            problems.push_back({Code::PathOutsideProject, Severity::Error, kNoNode, {},
+            problems.push_back({Code::PathOutsideProject,
+                                Severity::Error,
+                                kNoNode,
+                                {},
                                 file.filename().string() + " is a symlink out of " +
                                     folder.string() + " (not read)"});
             continue;

@@ -1,6 +1,8 @@
 #pragma once
 // Shared by the operations: each `mutate` changes a scratch document (or refuses before it
-// changes anything); apply() then validates the result as a whole.
+// changes anything); apply() then validates the result as a whole. The helpers are in
+// operations.cpp, each family of mutations in a file of its own (node_operations.cpp,
+// wire_operations.cpp, group_operations.cpp); mutate() dispatches to them.
 #include <string>
 
 #include "shadergraph/operations.h"
@@ -33,8 +35,30 @@ std::string uniqueSlotName(const Node& node, const std::string& base);
 // How deep a node sits (0 at the top level), and how deep its own groups go.
 int depthOf(const Graph& graph, NodeId id);
 int groupHeight(const Node& node);
+// A Transform the editor inserted between two spaces (its "Inserted" setting).
+bool isInsertedTransform(const Node& node);
 
 EditResult mutate(Document& document, const NodeLibrary& library, const Operation& operation);
+
+// node_operations.cpp
+EditResult mutateAddNode(Document& document, const NodeLibrary& library, const op::AddNode& add);
+EditResult mutateRemoveNodes(Document& document, const op::RemoveNodes& remove);
+EditResult mutateSetValue(Document& document, const op::SetValue& set);
+EditResult mutateSetSetting(Document& document, const NodeLibrary& library,
+                            const op::SetSetting& set);
+EditResult mutateReplaceNode(Document& document, const op::ReplaceNode& replace);
+EditResult mutateRename(Document& document, const op::Rename& rename);
+EditResult mutateSetStage(Document& document, const op::SetStage& set);
+EditResult mutateSetLayout(Document& document, const op::SetLayout& set);
+EditResult mutateMove(Document& document, const op::Move& move);
+
+// wire_operations.cpp
+EditResult mutateConnect(Document& document, const NodeLibrary& library,
+                         const op::Connect& connect);
+EditResult mutateSetConnection(Document& document, const op::SetConnection& set);
+EditResult mutateDisconnect(Document& document, const op::Disconnect& disconnect);
+
+// group_operations.cpp
 EditResult mutateGroup(Document& document, const op::Group& operation);
 EditResult mutateUngroup(Document& document, const op::Ungroup& operation);
 EditResult mutatePublish(Document& document, const op::Publish& operation);

@@ -14,7 +14,8 @@ namespace {
 
 using Vec = std::vector<double>;
 using Inputs = std::map<std::string, Vec>;
-using Fold = std::function<std::optional<Vec>(const Inputs&, const CompileNode&, const std::string&)>;
+using Fold =
+    std::function<std::optional<Vec>(const Inputs&, const CompileNode&, const std::string&)>;
 
 Vec fit(Vec v, int count) {
     if (count <= 0) return v;
@@ -72,12 +73,12 @@ Fold same(const char* input) {
 }
 
 Fold join(std::vector<const char*> inputs) {
-    return [inputs](const Inputs& in, const CompileNode&,
-                    const std::string&) -> std::optional<Vec> {
-        Vec r;
-        for (const char* name : inputs) r.push_back(in.at(name).at(0));
-        return r;
-    };
+    return
+        [inputs](const Inputs& in, const CompileNode&, const std::string&) -> std::optional<Vec> {
+            Vec r;
+            for (const char* name : inputs) r.push_back(in.at(name).at(0));
+            return r;
+        };
 }
 
 double glslMod(double a, double b) {
@@ -126,12 +127,14 @@ const std::map<std::string, Fold>& foldTable() {
          }},
         {"Clamp",
          [](const Inputs& in, const CompileNode&, const std::string&) -> std::optional<Vec> {
-             return each(in.at("In"), in.at("Min"), in.at("Max"),
-                         [](double x, double lo, double hi) { return std::min(std::max(x, lo), hi); });
+             return each(
+                 in.at("In"), in.at("Min"), in.at("Max"),
+                 [](double x, double lo, double hi) { return std::min(std::max(x, lo), hi); });
          }},
         {"Step",
          [](const Inputs& in, const CompileNode&, const std::string&) -> std::optional<Vec> {
-             return each(in.at("Edge"), in.at("In"), [](double e, double x) { return x < e ? 0.0 : 1.0; });
+             return each(in.at("Edge"), in.at("In"),
+                         [](double e, double x) { return x < e ? 0.0 : 1.0; });
          }},
         {"Smoothstep",
          [](const Inputs& in, const CompileNode&, const std::string&) -> std::optional<Vec> {
@@ -173,7 +176,8 @@ const std::map<std::string, Fold>& foldTable() {
         {"Swizzle",
          [](const Inputs& in, const CompileNode& node, const std::string&) -> std::optional<Vec> {
              auto it = node.settings.find("Mask");
-             auto* mask = it == node.settings.end() ? nullptr : std::get_if<std::string>(&it->second);
+             auto* mask =
+                 it == node.settings.end() ? nullptr : std::get_if<std::string>(&it->second);
              if (!mask) return std::nullopt;
              static const std::string kXyzw = "xyzw", kRgba = "rgba";
              const Vec& v = in.at("In");
@@ -285,7 +289,8 @@ OptimiseReport optimise(CompileGraph& graph) {
         CompileNode& node = graph.nodes[i];
         for (CompileInput& in : node.inputs) {
             if (in.source < 0) continue;
-            if (alias[static_cast<size_t>(in.source)] >= 0) in.source = alias[static_cast<size_t>(in.source)];
+            if (alias[static_cast<size_t>(in.source)] >= 0)
+                in.source = alias[static_cast<size_t>(in.source)];
             auto it = replaced.find({in.source, in.sourceSlot});
             if (it == replaced.end()) continue;
             CompileInput with = it->second;

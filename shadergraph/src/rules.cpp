@@ -65,12 +65,9 @@ std::string_view refusalReason(char cell) {
         case 'C':
             return "a color and a vector do not connect directly: use a Swizzle with mask "
                    "'rgb' (gives a color) or 'xyz' (gives a vec3), or Combine";
-        case 'M':
-            return "matrices connect only to matrices of the same size";
-        case 'I':
-            return "an int does not convert to or from other types";
-        case 'S':
-            return "textures connect only to texture inputs of the same kind";
+        case 'M': return "matrices connect only to matrices of the same size";
+        case 'I': return "an int does not convert to or from other types";
+        case 'S': return "textures connect only to texture inputs of the same kind";
     }
     return "these types do not connect";
 }
@@ -168,14 +165,10 @@ Compatibility compatibility(SlotType from, SlotType to) {
 
 SpaceRule spaceRule(Space source, Space target) {
     switch (kSpaceRules[static_cast<size_t>(source)][static_cast<size_t>(target)]) {
-        case 's':
-            return SpaceRule::TakeSource;
-        case 't':
-            return SpaceRule::TakeTarget;
-        case 'T':
-            return SpaceRule::InsertTransform;
-        default:
-            return SpaceRule::Same;
+        case 's': return SpaceRule::TakeSource;
+        case 't': return SpaceRule::TakeTarget;
+        case 'T': return SpaceRule::InsertTransform;
+        default: return SpaceRule::Same;
     }
 }
 
@@ -188,21 +181,18 @@ std::string valueProblem(SlotType type, const Value& value) {
     auto* numbers = std::get_if<std::vector<double>>(&value);
     switch (type) {
         case SlotType::Texture2D:
-        case SlotType::Cube:
-            return isText ? "" : "a texture takes a path or a built-in name";
+        case SlotType::Cube: return isText ? "" : "a texture takes a path or a built-in name";
         case SlotType::Int:
             if (isNumber && std::floor(std::get<double>(value)) == std::get<double>(value)) {
                 return "";
             }
             return "an int takes a whole number";
-        case SlotType::Float:
-            return isNumber ? "" : "a float takes one number";
+        case SlotType::Float: return isNumber ? "" : "a float takes one number";
         case SlotType::Generic:  // what it forwards or becomes is only known later
             if (isNumber || isText) return "";
             if (numbers && numbers->size() >= 2 && numbers->size() <= 16) return "";
             return "a generic slot takes numbers or text";
-        default:
-            break;
+        default: break;
     }
     if (isNumber) return "";
     if (!numbers) return std::string(typeName(type)) + " takes numbers";
@@ -232,12 +222,9 @@ std::string formatValue(const Value& value) {
 // [SECTION] Editor-only names
 std::string_view windowModeName(WindowMode mode) {
     switch (mode) {
-        case WindowMode::Minimized:
-            return "minimized";
-        case WindowMode::Maximized:
-            return "maximized";
-        default:
-            return "normal";
+        case WindowMode::Minimized: return "minimized";
+        case WindowMode::Maximized: return "maximized";
+        default: return "normal";
     }
 }
 

@@ -77,9 +77,8 @@ struct Counter : Behaviour {
 
 TEST(Behaviours, GameCodeRegistersItsOwnTypes) {
     static int updates = 0;
-    registerBehaviour("Counter", [](const nlohmann::json&) {
-        return std::make_unique<Counter>(&updates);
-    });
+    registerBehaviour("Counter",
+                      [](const nlohmann::json&) { return std::make_unique<Counter>(&updates); });
     Scene scene;
     Node node;
     node.behaviours.push_back({"Counter", {}});

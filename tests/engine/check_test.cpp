@@ -5,11 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include <plugin/graph_materials.h>
+
+#include "../test_support.h"
 
 // The content has graph materials: load them as `loom` does.
 static const bool kGraphMaterials = (loom::plugin::registerGraphMaterials(), true);
@@ -27,26 +27,20 @@ fs::path corpus(const std::string& folder) {
 
 struct Expectation {
     std::string folder, file;
-    std::vector<std::string> codes;  // "glsl.error" or "glsl.error:11"
+    std::set<std::string> codes;  // "glsl.error" or "glsl.error:11"
 };
 
 std::vector<Expectation> readExpectations() {
     std::vector<Expectation> all;
-    for (const char* folder : kFolders) {
-        std::ifstream in(corpus(folder) / "expected.txt");
-        std::string line;
-        while (std::getline(in, line)) {
-            std::istringstream words(line);
-            Expectation e{folder, {}, {}};
-            if (!(words >> e.file) || e.file[0] == '#') continue;
-            for (std::string code; words >> code;) e.codes.push_back(code);
-            all.push_back(e);
-        }
-    }
+    for (const char* folder : kFolders)
+        for (const test::CorpusEntry& entry : test::corpusEntries(corpus(folder)))
+            all.push_back({folder, entry.file, entry.codes});
     return all;
 }
 
-void PrintTo(const Expectation& e, std::ostream* os) { *os << e.folder << "/" << e.file; }
+void PrintTo(const Expectation& e, std::ostream* os) {
+    *os << e.folder << "/" << e.file;
+}
 
 bool isCorpusInput(const std::string& folder, const fs::path& file) {
     std::string ext = file.extension().string();
@@ -71,11 +65,7 @@ TEST_P(BrokenFile, ReportsTheListedCodes) {
         bool hasLine = code.find(':') != std::string::npos;
         EXPECT_TRUE(hasLine ? codesAtLines.count(code) : codes.count(code))
             << e.folder << "/" << e.file << " should report " << code << "; got:\n"
-            << [&] {
-                   std::string all;
-                   for (const Diagnostic& d : problems) all += d.format() + "\n";
-                   return all;
-               }();
+            << test::describe(problems);
     }
 }
 
@@ -107,8 +97,8 @@ TEST(Corpus, ValidFilesAndTheContentCheckClean) {
         if (fs::exists(corpus(folder) / "valid"))
             for (const auto& entry : fs::directory_iterator(corpus(folder) / "valid"))
                 if (isCorpusInput(folder, entry.path())) files.push_back(entry.path());
-    for (const char* dir : {"content/shaders", "content/materials", "content/scenes",
-                            "engine/shaders"})
+    for (const char* dir :
+         {"content/shaders", "content/materials", "content/scenes", "engine/shaders"})
         if (fs::exists(fs::path(LOOM_SOURCE_DIR) / dir))
             for (const auto& entry : fs::directory_iterator(fs::path(LOOM_SOURCE_DIR) / dir)) {
                 std::string ext = entry.path().extension().string();
@@ -118,8 +108,7 @@ TEST(Corpus, ValidFilesAndTheContentCheckClean) {
     EXPECT_GE(files.size(), 8u);
     for (const fs::path& file : files) {
         std::vector<Diagnostic> problems = checkFile(file.string());
-        for (const Diagnostic& d : problems)
-            EXPECT_NE(d.severity, Severity::Error) << d.format();
+        for (const Diagnostic& d : problems) EXPECT_NE(d.severity, Severity::Error) << d.format();
     }
 }
 

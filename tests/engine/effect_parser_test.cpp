@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "../test_support.h"
 #include "engine/effect.h"
 
 namespace loom {
@@ -41,12 +42,9 @@ Parsed parse(std::string_view text, const IncludeResolver& includes = mapResolve
     return p;
 }
 
-std::set<std::string> errorCodes(const std::vector<Diagnostic>& problems) {
-    std::set<std::string> codes;
-    for (const Diagnostic& d : problems)
-        if (d.severity == Severity::Error) codes.insert(std::string(codeName(d.code)));
-    return codes;
-}
+using test::CorpusEntry;
+using test::errorCodeSet;
+using test::readText;
 
 std::vector<const Diagnostic*> withCode(const std::vector<Diagnostic>& problems,
                                         DiagnosticCode code) {
@@ -54,13 +52,6 @@ std::vector<const Diagnostic*> withCode(const std::vector<Diagnostic>& problems,
     for (const Diagnostic& d : problems)
         if (d.code == code) found.push_back(&d);
     return found;
-}
-
-std::string readText(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
 }
 
 // A program with both stages, `extra` lines first.
@@ -480,7 +471,7 @@ TEST(EffectParser, UnclosedBlockIsReportedAtItsOpeningBrace) {
     EXPECT_EQ(unclosed[0]->where.column, 6);
     ASSERT_TRUE(p.effect);
     EXPECT_EQ(p.effect->subShaders.at(0).passes.size(), 2u);  // both passes are still read
-    EXPECT_EQ(errorCodes(p.problems), std::set<std::string>{"effect.unclosed_block"});
+    EXPECT_EQ(errorCodeSet(p.problems), std::set<std::string>{"effect.unclosed_block"});
 }
 
 TEST(EffectParser, CollectsEveryErrorAndKeepsReading) {
@@ -527,7 +518,7 @@ TEST(EffectParser, StatesAndTagsNeedKnownValues) {
     for (auto [line, code] : cases) {
         auto p = parse(shaderWithPass(std::string(line) + "\n"));
         ASSERT_TRUE(p.effect) << line;
-        EXPECT_EQ(errorCodes(p.problems), std::set<std::string>{std::string(codeName(code))})
+        EXPECT_EQ(errorCodeSet(p.problems), std::set<std::string>{std::string(codeName(code))})
             << line;
         ASSERT_FALSE(p.problems.empty()) << line;
         EXPECT_EQ(p.problems[0].where.line, 4) << line;
@@ -562,7 +553,7 @@ TEST(EffectParser, PropertyLinesNeedTheirParts) {
         auto p = parse("Shader \"T\" {\nProperties {\n" + std::string(line) +
                        "\n}\nSubShader {\nPass {\n" + program() + "}\n}\n}\n");
         ASSERT_TRUE(p.effect) << line;
-        EXPECT_EQ(errorCodes(p.problems), std::set<std::string>{std::string(codeName(code))})
+        EXPECT_EQ(errorCodeSet(p.problems), std::set<std::string>{std::string(codeName(code))})
             << line;
         ASSERT_FALSE(p.problems.empty()) << line;
         EXPECT_EQ(p.problems[0].where.line, 3) << line;
@@ -587,7 +578,7 @@ TEST(EffectParser, ReturnsAnEffectOnceTheHeaderIsRead) {
     auto noSub = parse("Shader \"Only/Header\" {\n}\n");
     ASSERT_TRUE(noSub.effect);
     EXPECT_EQ(noSub.effect->name, "Only/Header");
-    EXPECT_EQ(errorCodes(noSub.problems), std::set<std::string>{"effect.no_subshader"});
+    EXPECT_EQ(errorCodeSet(noSub.problems), std::set<std::string>{"effect.no_subshader"});
     EXPECT_EQ(noSub.problems[0].where.line, 1);
 
     auto noName = parse("Shader {\n}\n");
@@ -597,7 +588,7 @@ TEST(EffectParser, ReturnsAnEffectOnceTheHeaderIsRead) {
     for (const char* text : {"", "   \n// only a comment\n", "Material \"X\" {}", "Shader \"X\""}) {
         auto p = parse(text);
         EXPECT_FALSE(p.effect) << text;
-        EXPECT_EQ(errorCodes(p.problems), std::set<std::string>{"effect.syntax"}) << text;
+        EXPECT_EQ(errorCodeSet(p.problems), std::set<std::string>{"effect.syntax"}) << text;
         EXPECT_GT(p.problems.at(0).where.line, 0) << text;
     }
 }
@@ -605,29 +596,14 @@ TEST(EffectParser, ReturnsAnEffectOnceTheHeaderIsRead) {
 TEST(EffectParser, UnclosedProgramIsOneError) {
     auto p = parse("Shader \"T\" {\nSubShader {\nPass {\n    GLSLPROGRAM\n#ifdef VERTEX\n");
     ASSERT_TRUE(p.effect);
-    EXPECT_EQ(errorCodes(p.problems), std::set<std::string>{"effect.unclosed_program"});
+    EXPECT_EQ(errorCodeSet(p.problems), std::set<std::string>{"effect.unclosed_program"});
     EXPECT_EQ(p.problems.at(0).where.line, 4);
     EXPECT_EQ(p.problems.at(0).where.column, 5);
 }
 
 // [SECTION] Corpus
-struct CorpusEntry {
-    std::string file;
-    std::set<std::string> codes;
-};
-
 std::vector<CorpusEntry> readExpected() {
-    std::vector<CorpusEntry> entries;
-    std::ifstream in(kCorpus + "/expected.txt");
-    std::string line;
-    while (std::getline(in, line)) {
-        std::istringstream words(line);
-        CorpusEntry e;
-        if (!(words >> e.file)) continue;
-        for (std::string code; words >> code;) e.codes.insert(code);
-        entries.push_back(e);
-    }
-    return entries;
+    return test::corpusEntries(kCorpus);
 }
 
 TEST(EffectCorpus, EveryBrokenFileYieldsExactlyItsListedCodes) {
@@ -637,7 +613,7 @@ TEST(EffectCorpus, EveryBrokenFileYieldsExactlyItsListedCodes) {
         ASSERT_FALSE(e.codes.empty()) << e.file;
         std::vector<Diagnostic> problems;
         loadEffectFile(kCorpus + "/" + e.file, problems);
-        EXPECT_EQ(errorCodes(problems), e.codes) << e.file;
+        EXPECT_EQ(errorCodeSet(problems), e.codes) << e.file;
         for (const Diagnostic& d : problems) {
             EXPECT_GT(d.where.line, 0) << e.file << ": " << d.format();
             EXPECT_GT(d.where.column, 0) << e.file << ": " << d.format();
@@ -716,17 +692,10 @@ TEST(EffectRobustness, RandomByteMutationsNeverCrash) {
             size_t at = random() % text.size();
             char byte = char(random() % 256);
             switch (random() % 4) {
-                case 0:
-                    text[at] = byte;
-                    break;
-                case 1:
-                    text.insert(text.begin() + long(at), byte);
-                    break;
-                case 2:
-                    text.erase(at, 1 + random() % 16);
-                    break;
-                default:
-                    text.insert(at, text.substr(random() % text.size(), random() % 64));
+                case 0: text[at] = byte; break;
+                case 1: text.insert(text.begin() + long(at), byte); break;
+                case 2: text.erase(at, 1 + random() % 16); break;
+                default: text.insert(at, text.substr(random() % text.size(), random() % 64));
             }
         }
         auto p = parse(text, robustnessIncludes());
@@ -768,14 +737,14 @@ TEST(EffectRobustness, GarbageBytesAreRejectedQuickly) {
 TEST(EffectFiles, MissingFileIsFileNotFound) {
     std::vector<Diagnostic> problems;
     EXPECT_FALSE(loadEffectFile(kCorpus + "/does_not_exist.shader", problems));
-    EXPECT_EQ(errorCodes(problems), std::set<std::string>{"file.not_found"});
+    EXPECT_EQ(errorCodeSet(problems), std::set<std::string>{"file.not_found"});
     EXPECT_EQ(problems.at(0).where.file, kCorpus + "/does_not_exist.shader");
 }
 
 TEST(EffectFiles, DirectoryIsFileUnreadable) {
     std::vector<Diagnostic> problems;
     EXPECT_FALSE(loadEffectFile(kCorpus + "/valid", problems));
-    EXPECT_EQ(errorCodes(problems), std::set<std::string>{"file.unreadable"});
+    EXPECT_EQ(errorCodeSet(problems), std::set<std::string>{"file.unreadable"});
 }
 
 TEST(EffectFiles, IncludesAreFoundBesideTheIncludingFile) {

@@ -64,19 +64,11 @@ std::vector<Diagnostic> loadJson(const Json& document, const std::string& name =
 
 // [SECTION] The corpus
 TEST(GltfInvalidCorpus, EveryFileGivesExactlyItsListedCodes) {
-    auto expected = loom::test::expectedCodes(kCorpus);
-    ASSERT_GE(expected.size(), 30u);
-    for (const auto& [file, want] : expected) {
-        ASSERT_TRUE(fs::exists(kCorpus / file)) << file;
-        auto problems = load(kCorpus / file);
-        EXPECT_EQ(codeSet(problems), want) << file << ":\n" << describe(problems);
-    }
+    loom::test::expectListedCodes(kCorpus, 30, load);
 }
 
 TEST(GltfInvalidCorpus, EveryFileIsListed) {
-    auto expected = loom::test::expectedCodes(kCorpus);
-    for (const fs::path& file : gltfFiles(kCorpus))
-        EXPECT_TRUE(expected.count(file.filename().string())) << file << " is not in expected.txt";
+    loom::test::expectListed(kCorpus, gltfFiles(kCorpus));
 }
 
 // The done-when bar of issue 12: at least 90 % of the files the Khronos validator rejects
@@ -128,7 +120,8 @@ TEST(GltfValidate, WhatLoomNeverReadsIsAWarning) {
     doc["textures"] = {{{"sampler", 3}}};
     doc["bufferViews"][0]["target"] = 1;
     auto problems = loadJson(doc);
-    EXPECT_EQ(codeSet(problems), (std::set<std::string>{"gltf.enum", "gltf.type", "gltf.reference"}))
+    EXPECT_EQ(codeSet(problems),
+              (std::set<std::string>{"gltf.enum", "gltf.type", "gltf.reference"}))
         << describe(problems);
     EXPECT_FALSE(hasErrors(problems)) << describe(problems);
 }

@@ -22,7 +22,9 @@ struct GoldenCase {
     std::vector<std::pair<std::string, bool>> globalKeywords;
 };
 
-void PrintTo(const GoldenCase& g, std::ostream* os) { *os << g.scene << " -> " << g.golden; }
+void PrintTo(const GoldenCase& g, std::ostream* os) {
+    *os << g.scene << " -> " << g.golden;
+}
 
 struct Difference {
     size_t overTolerance = 0;
@@ -35,7 +37,8 @@ Difference compare(const Image& got, const Image& want, int tolerance) {
     d.image = got;
     for (size_t i = 0; i < got.rgba.size(); i += 4) {
         int worst = 0;
-        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(got.rgba[i + c] - want.rgba[i + c]));
+        for (int c = 0; c < 3; ++c)
+            worst = std::max(worst, std::abs(got.rgba[i + c] - want.rgba[i + c]));
         d.worst = std::max(d.worst, worst);
         if (worst > tolerance) {
             ++d.overTolerance;
@@ -59,8 +62,9 @@ TEST_P(Golden, MatchesTheCommittedImage) {
     ASSERT_FALSE(hasErrors(problems)) << problems.front().format();
     Renderer renderer(assets);
     RenderTarget target(g.width, g.height);
-    renderer.render(*scene, sceneCameraView(*scene, scene->firstCamera(),
-                                            float(g.width) / float(g.height)), target);
+    renderer.render(*scene,
+                    sceneCameraView(*scene, scene->firstCamera(), float(g.width) / float(g.height)),
+                    target);
     EXPECT_TRUE(renderer.problems().empty());
     for (const auto& [k, on] : g.globalKeywords) clearGlobalKeyword(k);
     Image got = target.readPixels();
@@ -83,8 +87,8 @@ TEST_P(Golden, MatchesTheCommittedImage) {
         fs::create_directories(out);
         writePng((out / ("actual-" + g.golden)).string(), got);
         writePng((out / ("diff-" + g.golden)).string(), d.image);
-        ADD_FAILURE() << d.overTolerance << " pixels differ by more than 2/255 (allowed "
-                      << allowed << "; worst " << d.worst << "/255); actual and diff in " << out;
+        ADD_FAILURE() << d.overTolerance << " pixels differ by more than 2/255 (allowed " << allowed
+                      << "; worst " << d.worst << "/255); actual and diff in " << out;
     }
 }
 

@@ -10,7 +10,8 @@ Pass passFrom(const std::string& pragmas, const std::string& body = "") {
                        "\n#ifdef VERTEX\nvoid main() {}\n#endif\n#ifdef FRAGMENT\n" + body +
                        "\nvoid main() {}\n#endif\nENDGLSL\n} } }\n";
     std::vector<Diagnostic> problems;
-    std::optional<Effect> effect = parseEffect(text, "t.shader", defaultIncludeResolver(), problems);
+    std::optional<Effect> effect =
+        parseEffect(text, "t.shader", defaultIncludeResolver(), problems);
     EXPECT_FALSE(hasErrors(problems));
     return effect->subShaders.at(0).passes.at(0);
 }
@@ -90,8 +91,8 @@ TEST(Keywords, StageKeyIgnoresSetsAStageDoesNotMention) {
 }
 
 TEST(Keywords, StageKeyFollowsStageRestrictedPragmas) {
-    PassVariants v(passFrom("#pragma multi_compile_vertex WIND _",
-                            "#ifdef WIND\nfloat w = 1.0;\n#endif"));
+    PassVariants v(
+        passFrom("#pragma multi_compile_vertex WIND _", "#ifdef WIND\nfloat w = 1.0;\n#endif"));
     // WIND is mentioned in the fragment code, but the set only applies to the vertex stage,
     // where the fragment code cannot be seen.
     EXPECT_EQ(v.stageKey(1, kFragmentStage), 0u);

@@ -2,8 +2,8 @@
 // (engine/src/material_asset.cpp).
 #include <gtest/gtest.h>
 
-#include "test_files.h"
 #include <unistd.h>
+#include "test_files.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -18,8 +18,8 @@
 #include <fstream>
 #include <map>
 #include <set>
-#include <thread>
 #include <sstream>
+#include <thread>
 
 #include "engine/assets.h"
 
@@ -30,15 +30,9 @@ using namespace loom;
 namespace {
 
 // [SECTION] Helpers
-using loom::test::testDir;
-
-std::set<std::string> codes(const std::vector<Diagnostic>& problems) {
-    std::set<std::string> out;
-    for (const auto& d : problems) out.insert(std::string(codeName(d.code)));
-    return out;
-}
-
+using loom::test::codeSet;
 using loom::test::describe;
+using loom::test::testDir;
 
 // Writes any pixel format with OpenImageIO directly, to test the conversions on reading.
 template <typename T>
@@ -53,11 +47,6 @@ std::string writeRaw(const std::string& name, int w, int h, int channels,
     EXPECT_TRUE(out->write_image(type, pixels.data()));
     out->close();
     return path;
-}
-
-std::vector<uint8_t> readFile(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
 }
 
 Image solid(int w, int h, std::array<uint8_t, 4> color) {
@@ -123,13 +112,13 @@ TEST(ImageTest, WritePngRoundTripsStraightAlpha) {
 
 TEST(ImageTest, DecodesFromMemory) {
     Image image = solid(3, 2, {9, 8, 7, 255});
-    auto bytes = readFile(writeImage("memory.png", image));
+    auto bytes = loom::test::readBytes(writeImage("memory.png", image));
     std::vector<Diagnostic> problems;
     auto decoded = decodeImage(bytes.data(), bytes.size(), "scene.glb#image0", problems);
     ASSERT_TRUE(decoded) << describe(problems);
     EXPECT_EQ(decoded->rgba, image.rgba);
-    auto jpg =
-        readFile(writeRaw<uint8_t>("memory.jpg", 1, 1, 3, {200, 10, 10}, OIIO::TypeDesc::UINT8));
+    auto jpg = loom::test::readBytes(
+        writeRaw<uint8_t>("memory.jpg", 1, 1, 3, {200, 10, 10}, OIIO::TypeDesc::UINT8));
     auto fromJpeg = decodeImage(jpg.data(), jpg.size(), "jpeg", problems);
     ASSERT_TRUE(fromJpeg) << describe(problems);
     EXPECT_NEAR(fromJpeg->rgba[0], 200, 8);
@@ -189,18 +178,12 @@ namespace {
 // engine: the direction through face texel (s, t), both in -1..1, t = -1 on the first row.
 glm::vec3 glDirection(int face, float s, float t) {
     switch (face) {
-        case 0:
-            return {1, -t, -s};  // +X: sc = -rz, tc = -ry
-        case 1:
-            return {-1, -t, s};  // -X: sc = +rz, tc = -ry
-        case 2:
-            return {s, 1, t};  // +Y: sc = +rx, tc = +rz
-        case 3:
-            return {s, -1, -t};  // -Y: sc = +rx, tc = -rz
-        case 4:
-            return {s, -t, 1};  // +Z: sc = +rx, tc = -ry
-        default:
-            return {-s, -t, -1};  // -Z: sc = -rx, tc = -ry
+        case 0: return {1, -t, -s};    // +X: sc = -rz, tc = -ry
+        case 1: return {-1, -t, s};    // -X: sc = +rz, tc = -ry
+        case 2: return {s, 1, t};      // +Y: sc = +rx, tc = +rz
+        case 3: return {s, -1, -t};    // -Y: sc = +rx, tc = -rz
+        case 4: return {s, -t, 1};     // +Z: sc = +rx, tc = -ry
+        default: return {-s, -t, -1};  // -Z: sc = -rx, tc = -ry
     }
 }
 
@@ -355,7 +338,7 @@ TEST(CubeTest, WrongShapesAreBadCubes) {
     }
     std::vector<Diagnostic> problems;
     EXPECT_FALSE(loadCubeTexture({(testDir() / "none.png").string()}, problems));
-    EXPECT_EQ(codes(problems), std::set<std::string>{"texture.not_found"});
+    EXPECT_EQ(codeSet(problems), std::set<std::string>{"texture.not_found"});
 }
 
 // [SECTION] Materials
@@ -459,7 +442,7 @@ TEST(MaterialTest, BrokenJsonKeepsTheLastGoodContents) {
     auto effect = m.effect;
     auto parsed = parseIn("m.mat", "{ \"shader\": ", assets, m);
     EXPECT_FALSE(parsed.ok);
-    EXPECT_EQ(codes(parsed.problems), std::set<std::string>{"material.bad_json"});
+    EXPECT_EQ(codeSet(parsed.problems), std::set<std::string>{"material.bad_json"});
     EXPECT_EQ(m.effect, effect);
     EXPECT_TRUE(m.values.count("_Scale"));
 }
@@ -480,8 +463,9 @@ TEST(MaterialTest, AFileReplacedByASymlinkOutOfTheProjectIsNotReloaded) {
         reloaded = assets.poll(std::chrono::milliseconds(0));
     }
     ASSERT_FALSE(reloaded.empty());
-    EXPECT_EQ(codes(assets.problems()), std::set<std::string>{"path.outside_project"});
-    for (const Diagnostic& d : assets.problems()) EXPECT_EQ(d.format().find("root:"), std::string::npos);
+    EXPECT_EQ(codeSet(assets.problems()), std::set<std::string>{"path.outside_project"});
+    for (const Diagnostic& d : assets.problems())
+        EXPECT_EQ(d.format().find("root:"), std::string::npos);
     EXPECT_TRUE(material->effect && material->effect->effect);  // the last good one draws on
 }
 
@@ -539,10 +523,8 @@ TEST(MaterialTest, BrokenEffectKeepsTheValuesItCan) {
     Material m;
     std::vector<Diagnostic> problems;
     std::string path = (kMaterialCorpus / "broken_shader.mat").string();
-    std::ifstream in(path);
-    std::string text((std::istreambuf_iterator<char>(in)), {});
-    EXPECT_FALSE(parseMaterial(text, path, assets, m, problems));
-    EXPECT_EQ(codes(problems), std::set<std::string>{"material.bad_shader"});
+    EXPECT_FALSE(parseMaterial(loom::test::readText(path), path, assets, m, problems));
+    EXPECT_EQ(codeSet(problems), std::set<std::string>{"material.bad_shader"});
     ASSERT_TRUE(m.effect);
     EXPECT_FALSE(m.effect->effect);
     EXPECT_EQ(value<glm::vec4>(m, "_Color"), glm::vec4(1, 0, 0, 1));
@@ -562,37 +544,23 @@ TEST(MaterialTest, AssetCacheLoadsTheValidCorpusMaterial) {
 // [SECTION] Corpus
 namespace {
 
-using loom::test::expectedCodes;
-
 std::vector<Diagnostic> loadCorpusMaterial(const fs::path& file) {
     AssetCache assets;
     Material m;
     std::vector<Diagnostic> problems;
-    std::ifstream in(file);
-    std::string text((std::istreambuf_iterator<char>(in)), {});
-    parseMaterial(text, file.string(), assets, m, problems);
+    parseMaterial(loom::test::readText(file), file.string(), assets, m, problems);
     return problems;
 }
 
 }  // namespace
 
 TEST(MaterialCorpus, EveryBrokenFileGivesExactlyItsListedCodes) {
-    auto expected = expectedCodes(kMaterialCorpus);
-    ASSERT_GE(expected.size(), 6u);
-    for (const auto& [file, want] : expected) {
-        ASSERT_TRUE(fs::exists(kMaterialCorpus / file)) << file;
-        auto problems = loadCorpusMaterial(kMaterialCorpus / file);
-        EXPECT_EQ(codes(problems), want) << file << ":\n" << describe(problems);
-    }
+    loom::test::expectListedCodes(kMaterialCorpus, 6, loadCorpusMaterial);
 }
 
 TEST(MaterialCorpus, EveryBrokenFileIsListed) {
-    auto expected = expectedCodes(kMaterialCorpus);
-    for (const auto& entry : fs::directory_iterator(kMaterialCorpus)) {
-        if (entry.path().extension() != ".mat") continue;
-        EXPECT_TRUE(expected.count(entry.path().filename().string()))
-            << entry.path() << " is not in expected.txt";
-    }
+    loom::test::expectListed(kMaterialCorpus,
+                             loom::test::filesWithExtension(kMaterialCorpus, {".mat"}));
 }
 
 TEST(MaterialCorpus, ValidFilesHaveNoProblems) {

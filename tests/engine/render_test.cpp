@@ -33,8 +33,7 @@ struct LitFloor {
         Renderer renderer(assets);
         RenderTarget target(kSize, kSize);
         renderer.render(scene, sceneCameraView(scene, camera, 1.0f), target);
-        EXPECT_TRUE(renderer.problems().empty())
-            << renderer.problems().front().format();
+        EXPECT_TRUE(renderer.problems().empty()) << renderer.problems().front().format();
         Image image = target.readPixels();
         if (std::getenv("LOOM_TEST_IMAGES"))  // look at what a test compared
             writePng(std::string(std::getenv("LOOM_TEST_IMAGES")) + "/" +
@@ -326,7 +325,8 @@ struct SolidScene {
         gpu();
         writeFile(dir / "solid.shader", effectText);
         writeFile(dir / "solid.mat", materialText);
-        addMeshNode(scene, "Floor", floorMesh(kHalf), assets.material((dir / "solid.mat").string()));
+        addMeshNode(scene, "Floor", floorMesh(kHalf),
+                    assets.material((dir / "solid.mat").string()));
         camera = addTopCamera(scene, kHalf);
     }
     glm::u8vec4 frame() {
@@ -390,7 +390,8 @@ TEST(RenderHotReload, BrokenEditKeepsTheLastGoodShaderDrawing) {
 
 TEST(RenderHotReload, EditedMaterialShowsWithinASecond) {
     std::string effect = solidEffect("_Color.rgb");
-    effect.insert(effect.find("SubShader"), "Properties { _Color (\"Color\", Color) = (1, 1, 1, 1) }\n    ");
+    effect.insert(effect.find("SubShader"),
+                  "Properties { _Color (\"Color\", Color) = (1, 1, 1, 1) }\n    ");
     effect.insert(effect.find("#ifdef VERTEX"), "uniform vec4 _Color;\n            ");
     SolidScene s("reload_material", effect);
     EXPECT_EQ(s.frame(), glm::u8vec4(255, 255, 255, 255));

@@ -1,8 +1,8 @@
 // Meshes, cameras, the scene graph and the glTF loader (engine/src/mesh.cpp, gltf_loader.cpp).
 #include <gtest/gtest.h>
 
-#include "test_files.h"
 #include <unistd.h>
+#include "test_files.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -42,17 +42,7 @@ std::string base64(const std::vector<uint8_t>& bytes) {
     return out;
 }
 
-std::vector<uint8_t> readFile(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
-}
-
-std::multiset<std::string> codes(const std::vector<Diagnostic>& problems) {
-    std::multiset<std::string> out;
-    for (const auto& d : problems) out.insert(std::string(codeName(d.code)));
-    return out;
-}
-
+using loom::test::codeMultiset;
 using loom::test::describe;
 
 bool near(glm::vec3 a, glm::vec3 b, float eps = 1e-4f) {
@@ -471,7 +461,7 @@ TEST(GltfTest, StripsAndFansBecomeTriangleLists) {
     AssetCache assets;
     auto [scene, problems] = load(g.write("strips.gltf"), assets);
     ASSERT_TRUE(scene) << describe(problems);
-    EXPECT_EQ(codes(problems), std::multiset<std::string>{"gltf.unsupported"})
+    EXPECT_EQ(codeMultiset(problems), std::multiset<std::string>{"gltf.unsupported"})
         << describe(problems);
     EXPECT_EQ(problems.at(0).severity, Severity::Warning);
     const Mesh& s = onlyMesh(*scene, "Strip");
@@ -529,7 +519,7 @@ TEST(GltfTest, AccessorPastItsBufferIsRefusedNotRead) {
     AssetCache assets;
     auto [scene, problems] = load(g.write("huge.gltf"), assets);
     ASSERT_TRUE(scene) << describe(problems);
-    EXPECT_EQ(codes(problems).count("gltf.bad_accessor"), 1u) << describe(problems);
+    EXPECT_EQ(codeMultiset(problems).count("gltf.bad_accessor"), 1u) << describe(problems);
     EXPECT_TRUE(scene->node(scene->find("Huge")).renderers.empty());
 }
 
@@ -579,7 +569,7 @@ TEST(GltfTest, InvalidLightsAreReportedAndRepaired) {
     AssetCache assets;
     auto [scene, problems] = load(g.write("bad_lights.gltf"), assets);
     ASSERT_TRUE(scene) << describe(problems);
-    auto found = codes(problems);
+    auto found = codeMultiset(problems);
     EXPECT_EQ(found.count("gltf.bad_light"), 3u) << describe(problems);
     EXPECT_EQ(found.count("gltf.bad_extras"), 2u) << describe(problems);
     EXPECT_EQ(scene->node(scene->find("L0")).light->intensity, 0.0f);
@@ -630,7 +620,8 @@ TEST(GltfTest, NodeExtrasBehavioursShadowsAndAmbient) {
     AssetCache assets;
     auto [scene, problems] = load(g.write("extras.gltf"), assets);
     ASSERT_TRUE(scene) << describe(problems);
-    EXPECT_EQ(codes(problems), (std::multiset<std::string>{"gltf.bad_extras", "gltf.bad_extras"}))
+    EXPECT_EQ(codeMultiset(problems),
+              (std::multiset<std::string>{"gltf.bad_extras", "gltf.bad_extras"}))
         << describe(problems);
     EXPECT_TRUE(near(scene->ambient, {0.1f, 0.2f, 0.3f}));
     const Node& n = scene->node(scene->find("Spinner"));
@@ -658,7 +649,7 @@ namespace {
 std::vector<uint8_t> pngBytes(const Image& image) {
     fs::path file = testDir() / "image.png";
     EXPECT_TRUE(writePng(file.string(), image));
-    return readFile(file);
+    return loom::test::readBytes(file);
 }
 
 Image checker() {
@@ -743,14 +734,15 @@ TEST(GltfTest, UndecodableImageCostsOnlyItsTexture) {
     g.doc["textures"] = {{{"source", 0}}};
     g.doc["materials"] = {texturedMaterial()};
     g.node({{"name", "Painted"},
-            {"mesh", g.mesh({{"attributes", {{"POSITION", g.floats(kQuadPositions, "VEC3", 3)},
-                                             {"TEXCOORD_0", g.floats(kQuadUvs, "VEC2", 2)}}},
+            {"mesh", g.mesh({{"attributes",
+                              {{"POSITION", g.floats(kQuadPositions, "VEC3", 3)},
+                               {"TEXCOORD_0", g.floats(kQuadUvs, "VEC2", 2)}}},
                              {"indices", g.indices(kQuadIndices)},
                              {"material", 0}})}});
     AssetCache assets;
     auto [scene, problems] = load(g.write("bad_image.gltf"), assets);
     ASSERT_TRUE(scene) << describe(problems);
-    EXPECT_EQ(codes(problems), std::multiset<std::string>{"texture.bad_image"})
+    EXPECT_EQ(codeMultiset(problems), std::multiset<std::string>{"texture.bad_image"})
         << describe(problems);
     const auto& material = *scene->node(scene->find("Painted")).renderers.at(0).material;
     EXPECT_FALSE(material.values.count("_MainTex"));
@@ -818,13 +810,11 @@ TEST(GltfTest, MissingFileIsReported) {
     AssetCache assets;
     auto [scene, problems] = load((testDir() / "nothing.gltf").string(), assets);
     EXPECT_FALSE(scene);
-    EXPECT_EQ(codes(problems), std::multiset<std::string>{"file.not_found"});
+    EXPECT_EQ(codeMultiset(problems), std::multiset<std::string>{"file.not_found"});
 }
 
 // [SECTION] Corpus and content
 namespace {
-
-using loom::test::expectedCodes;
 
 using loom::test::gltfFiles;
 
@@ -833,23 +823,16 @@ const fs::path kGltfCorpus = fs::path(LOOM_TEST_DIR) / "corpus" / "gltf";
 }  // namespace
 
 TEST(GltfCorpus, EveryBrokenFileGivesExactlyItsListedCodes) {
-    auto expected = expectedCodes(kGltfCorpus);
-    ASSERT_GE(expected.size(), 8u);
-    for (const auto& [file, want] : expected) {
-        ASSERT_TRUE(fs::exists(kGltfCorpus / file)) << file;
+    loom::test::expectListedCodes(kGltfCorpus, 8, [](const fs::path& file) {
         AssetCache assets;
         std::vector<Diagnostic> problems;
-        loadGltfScene((kGltfCorpus / file).string(), assets, problems);
-        auto got = codes(problems);
-        EXPECT_EQ(std::set<std::string>(got.begin(), got.end()), want) << file << ":\n"
-                                                                       << describe(problems);
-    }
+        loadGltfScene(file.string(), assets, problems);
+        return problems;
+    });
 }
 
 TEST(GltfCorpus, EveryBrokenFileIsListed) {
-    auto expected = expectedCodes(kGltfCorpus);
-    for (const fs::path& file : gltfFiles(kGltfCorpus))
-        EXPECT_TRUE(expected.count(file.filename().string())) << file << " is not in expected.txt";
+    loom::test::expectListed(kGltfCorpus, gltfFiles(kGltfCorpus));
 }
 
 TEST(GltfCorpus, ValidFilesLoadWithoutProblems) {

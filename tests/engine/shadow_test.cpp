@@ -49,8 +49,8 @@ bool passes(const ShadowComparison& c) {
 }
 
 std::string describe(const ShadowComparison& c) {
-    return std::to_string(c.wrongPixels) + " wrong of " + std::to_string(c.coveredPixels) +
-           " (" + std::to_string(c.mismatchPercent) + " %), IoU " + std::to_string(c.iou) +
+    return std::to_string(c.wrongPixels) + " wrong of " + std::to_string(c.coveredPixels) + " (" +
+           std::to_string(c.mismatchPercent) + " %), IoU " + std::to_string(c.iou) +
            ", outside band " + std::to_string(c.outsideBandPixels);
 }
 
@@ -80,12 +80,13 @@ TEST_P(ShadowBar, MatchesEmbreeWithinTheEdgeBand) {
     EXPECT_GE(c.iou, 0.99) << describe(c);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Content, ShadowBar,
-    testing::Values("shadow-resting-directional", "shadow-resting-spot", "shadow-resting-point",
-                    "shadow-wall-directional", "shadow-wall-spot", "shadow-wall-point",
-                    "shadow-sphere-directional", "shadow-sphere-spot", "shadow-sphere-point"),
-    sceneName);
+INSTANTIATE_TEST_SUITE_P(Content, ShadowBar,
+                         testing::Values("shadow-resting-directional", "shadow-resting-spot",
+                                         "shadow-resting-point", "shadow-wall-directional",
+                                         "shadow-wall-spot", "shadow-wall-point",
+                                         "shadow-sphere-directional", "shadow-sphere-spot",
+                                         "shadow-sphere-point"),
+                         sceneName);
 
 // [SECTION] The check catches broken shadows
 class BrokenShadows : public testing::TestWithParam<std::string> {};
@@ -323,7 +324,8 @@ TEST(ShadowCache, AMaterialEditKeepsTheMapsUnlessItHasACasterPass) {
 
     auto dir = scratchDir("caster_edit");
     std::string text = kDisplacedEffect;
-    for (size_t at; (at = text.find("OFFSET")) != std::string::npos;) text.replace(at, 6, "0.0, 0.0, 0.0");
+    for (size_t at; (at = text.find("OFFSET")) != std::string::npos;)
+        text.replace(at, 6, "0.0, 0.0, 0.0");
     writeFile(dir / "caster.shader", text);
     auto own = std::make_shared<Material>();
     own->effect = s.assets.effect((dir / "caster.shader").string());

@@ -44,8 +44,8 @@ TEST(Variants, DeduplicatedStagesAreTheSameProgramAsCompilingEachVariant) {
     PassVariants variants(effect.subShaders[0].passes[0]);
     for (VariantKey k : {VariantKey(0), VariantKey(5), VariantKey(300), VariantKey(767)}) {
         CompiledVariant shared = compiler.compile(effect, 0, k);
-        auto alone = compileStage(effect.subShaders[0].passes[0], kFragmentStage,
-                                  variants.defines(k), true);
+        auto alone =
+            compileStage(effect.subShaders[0].passes[0], kFragmentStage, variants.defines(k), true);
         EXPECT_EQ(shared.fragment->spirv, alone->spirv) << k;
     }
 }

@@ -8,13 +8,14 @@
 #include <GLFW/glfw3.h>
 
 #include <deque>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <set>
 
 #include <engine/editor.h>
+#include <plugin/graph_editor.h>
 #include <plugin/graph_plugin.h>
+#include <plugin/graph_session.h>
 
 #include "../engine/render_support.h"
 
@@ -29,11 +30,6 @@ fs::path contentCopy(const std::string& name = "editor-content") {
     fs::path dir = scratchDir(name);
     fs::copy(sourcePath("content"), dir / "content", fs::copy_options::recursive);
     return dir / "content";
-}
-
-std::string read(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 // The mean colour (0..255 per channel) of a square of the scene view around window pixel `at`.
@@ -78,9 +74,10 @@ struct Script {
         ++frames;
         if (frames > limit) {
             auto* plugin = plugin::GraphEditorPlugin::instance();
-            ADD_FAILURE() << "the script did not finish; " << steps.size() << " steps left; selection "
-                          << e.selection << ", session " << (plugin && plugin->session())
-                          << ", drawn " << (plugin ? plugin->drawnRevision() : 0) << " of "
+            ADD_FAILURE() << "the script did not finish; " << steps.size()
+                          << " steps left; selection " << e.selection << ", session "
+                          << (plugin && plugin->session()) << ", drawn "
+                          << (plugin ? plugin->drawnRevision() : 0) << " of "
                           << (plugin && plugin->session() ? plugin->session()->revision() : 0);
             return false;
         }
@@ -200,8 +197,10 @@ TEST(EditorGraph, EditTheSteelWallsGraphUndoAndPlayTest) {
         float best = -1.0f;
         for (int y = 8; y < image.height - 8; y += 12)
             for (int x = 8; x < image.width - 8; x += 12) {
-                glm::vec2 ndc(2.0f * (x + 0.5f) / image.width - 1.0f, 1.0f - 2.0f * (y + 0.5f) / image.height);
-                glm::vec4 a = inverse * glm::vec4(ndc, -1.0f, 1.0f), b = inverse * glm::vec4(ndc, 1.0f, 1.0f);
+                glm::vec2 ndc(2.0f * (x + 0.5f) / image.width - 1.0f,
+                              1.0f - 2.0f * (y + 0.5f) / image.height);
+                glm::vec4 a = inverse * glm::vec4(ndc, -1.0f, 1.0f),
+                          b = inverse * glm::vec4(ndc, 1.0f, 1.0f);
                 glm::vec3 from = glm::vec3(a) / a.w, to = glm::vec3(b) / b.w;
                 if (pickNode(e.scene, from, glm::normalize(to - from)) != wall) continue;
                 glm::u8vec4 p = pixel(image, x, y);
@@ -231,11 +230,13 @@ TEST(EditorGraph, EditTheSteelWallsGraphUndoAndPlayTest) {
         return true;
     });
     // Add a Multiply: right-click the canvas, type, Enter.
-    s.click([] {
-        auto& editor = plugin::GraphEditorPlugin::instance()->editor();
-        plugin::ScreenRect canvas = editor.canvasRect();
-        return glm::vec2(canvas.min.x + 30.0f, canvas.max.y - 30.0f);
-    }, 1);
+    s.click(
+        [] {
+            auto& editor = plugin::GraphEditorPlugin::instance()->editor();
+            plugin::ScreenRect canvas = editor.canvasRect();
+            return glm::vec2(canvas.min.x + 30.0f, canvas.max.y - 30.0f);
+        },
+        1);
     s.wait(2);
     s.then([](EditorContext&, EditorInput& in) {
         in.text = "Multiply";
@@ -245,14 +246,16 @@ TEST(EditorGraph, EditTheSteelWallsGraphUndoAndPlayTest) {
     s.keys({GLFW_KEY_ENTER}, false);
     s.wait(2);
     s.then([&](EditorContext&, EditorInput&) {
-        for (const auto& node : plugin::GraphEditorPlugin::instance()->session()->document().graph.nodes)
+        for (const auto& node :
+             plugin::GraphEditorPlugin::instance()->session()->document().graph.nodes)
             if (node.type == "Multiply") multiply = std::max(multiply, node.id);
         EXPECT_GT(multiply, source) << "no new Multiply node";
         return true;
     });
     auto slot = [&](const sg::NodeId& node, const char* name, bool output) {
         return [&node, name, output] {
-            auto at = plugin::GraphEditorPlugin::instance()->editor().slotScreenPosition(node, name, output);
+            auto at = plugin::GraphEditorPlugin::instance()->editor().slotScreenPosition(node, name,
+                                                                                         output);
             return at ? toGlm(*at) : glm::vec2(-1.0f);
         };
     };
@@ -262,8 +265,7 @@ TEST(EditorGraph, EditTheSteelWallsGraphUndoAndPlayTest) {
     s.waitForShader();
     s.then([&](EditorContext& e, EditorInput&) {
         edited = meanColor(e, wallAt, 3);
-        std::ifstream in(content / "materials" / "brushed-steel.mat", std::ios::binary);
-        savedWhileEdited = std::string(std::istreambuf_iterator<char>(in), {});
+        savedWhileEdited = readText(content / "materials" / "brushed-steel.mat");
         return true;
     });
     // Undo the three wires and the node: Ctrl+Z, pressed and released, until there is
@@ -319,22 +321,24 @@ TEST(EditorGraph, EditTheSteelWallsGraphUndoAndPlayTest) {
     ASSERT_TRUE(s.steps.empty());
 
     auto differs = [](glm::vec3 a, glm::vec3 b) { return glm::length(a - b); };
-    std::cerr << "wall at (" << wallAt.x << ", " << wallAt.y << "): before " << before.x << " " << before.y << " "
-              << before.z << ", edited " << edited.x << " " << edited.y << " " << edited.z << ", undone "
-              << undone.x << " " << undone.y << " " << undone.z << "; floor with SHADOW off differs by "
-              << floorDifference(stopped, toggled) << ", after Stop by " << floorDifference(stopped, restored)
-              << "; " << s.frames << " frames\n";
-    EXPECT_GT(differs(before, edited), 6.0f) << "the wall did not change: " << before.x << " " << edited.x;
+    std::cerr << "wall at (" << wallAt.x << ", " << wallAt.y << "): before " << before.x << " "
+              << before.y << " " << before.z << ", edited " << edited.x << " " << edited.y << " "
+              << edited.z << ", undone " << undone.x << " " << undone.y << " " << undone.z
+              << "; floor with SHADOW off differs by " << floorDifference(stopped, toggled)
+              << ", after Stop by " << floorDifference(stopped, restored) << "; " << s.frames
+              << " frames\n";
+    EXPECT_GT(differs(before, edited), 6.0f)
+        << "the wall did not change: " << before.x << " " << edited.x;
     EXPECT_LT(differs(before, undone), 1.5f) << "undo did not bring the wall back";
     EXPECT_TRUE(switched);
     EXPECT_GT(floorDifference(stopped, toggled), 0.5f) << "SHADOW off did not change the floor";
     EXPECT_LT(floorDifference(stopped, restored), 0.05f) << "Stop did not restore the scene";
     EXPECT_EQ(keywordAfter, keywordBefore);
     // Every edit was saved, and so was every undo: the file is as it was.
-    EXPECT_EQ(read(content / "materials" / "brushed-steel.mat"),
-              read(sourcePath("content/materials/brushed-steel.mat")));
+    EXPECT_EQ(readText(content / "materials" / "brushed-steel.mat"),
+              readText(sourcePath("content/materials/brushed-steel.mat")));
     EXPECT_GT(savedWhileEdited.size(), 0u);
-    EXPECT_NE(savedWhileEdited, read(sourcePath("content/materials/brushed-steel.mat")));
+    EXPECT_NE(savedWhileEdited, readText(sourcePath("content/materials/brushed-steel.mat")));
 }
 
 // A graph file broken on disk after the scene loaded (a bad hand edit, a merge conflict): the
@@ -345,7 +349,7 @@ TEST(EditorGraph, ABrokenGraphFileIsNotOpenedForEditingUntilItIsFixed) {
     plugin::registerGraphEditor();
     fs::path content = contentCopy("editor-broken-graph");
     fs::path file = content / "materials" / "brushed-steel.mat";
-    const std::string good = read(file);
+    const std::string good = readText(file);
     std::string broken = good;
     broken.erase(broken.find(',', broken.find("\"nodes\"")), 1);  // one comma missing
     bool unopened = false, noSessionWhileBroken = false, keptTheFile = false;
@@ -362,7 +366,7 @@ TEST(EditorGraph, ABrokenGraphFileIsNotOpenedForEditingUntilItIsFixed) {
     });
     s.wait(10);
     s.then([&](EditorContext&, EditorInput&) {
-        keptTheFile = read(file) == broken;
+        keptTheFile = readText(file) == broken;
         writeFile(file, good);
         return true;
     });
@@ -378,7 +382,7 @@ TEST(EditorGraph, ABrokenGraphFileIsNotOpenedForEditingUntilItIsFixed) {
     EXPECT_TRUE(noSessionWhileBroken) << "the broken file was opened for editing";
     EXPECT_TRUE(keptTheFile);
     EXPECT_GT(nodesAfterFix, 5u);
-    EXPECT_EQ(read(file), good);
+    EXPECT_EQ(readText(file), good);
 }
 
 // A graph file written by someone else while its graph is open (a text editor, `git
@@ -393,7 +397,7 @@ TEST(EditorGraph, AGraphChangedOnDiskIsReadAgain) {
         for (const auto& node : session.document().graph.nodes) out.insert(node.type);
         return out;
     };
-    const std::string other = read(content / "materials" / "glossy-graph.mat");
+    const std::string other = readText(content / "materials" / "glossy-graph.mat");
     std::multiset<std::string> before, after;
     Script s;
     s.then([](EditorContext&, EditorInput&) {
@@ -417,7 +421,7 @@ TEST(EditorGraph, AGraphChangedOnDiskIsReadAgain) {
     EXPECT_EQ(before.count("Ward"), 1u);
     EXPECT_EQ(after.count("Ward"), 0u);
     EXPECT_EQ(after.count("Blinn-Phong"), 1u);
-    EXPECT_EQ(read(file), other);  // and nothing was written over it
+    EXPECT_EQ(readText(file), other);  // and nothing was written over it
 }
 
 // A downloaded level whose references reach outside the project, with materials that do not
@@ -431,15 +435,15 @@ TEST(EditorGraph, AHostileSceneOpensAndNothingThatDidNotLoadIsWritten) {
     fs::copy(sourcePath("tests/corpus/hostile"), project,
              fs::copy_options::recursive | fs::copy_options::copy_symlinks);
     writeFile(project / "loom.project", "# a downloaded level\n");
-    const std::vector<std::string> untouched = {"mat_number_overflow_nodes.mat",
-                                                "graph_texture_escape.mat",
-                                                "mat_texture_escape.mat"};
+    const std::vector<std::string> untouched = {
+        "mat_number_overflow_nodes.mat", "graph_texture_escape.mat", "mat_texture_escape.mat"};
     std::map<std::string, std::string> before;
-    for (const std::string& name : untouched) before[name] = read(project / name);
+    for (const std::string& name : untouched) before[name] = readText(project / name);
     std::vector<std::string> selected;
     Script s;
     s.wait(2);
-    for (const char* name : {"Escaping", "Overflow", "GraphEscape", "TextureEscape", "ImageEscape"}) {
+    for (const char* name :
+         {"Escaping", "Overflow", "GraphEscape", "TextureEscape", "ImageEscape"}) {
         s.then([&selected, name](EditorContext& e, EditorInput&) {
             e.selection = e.scene.find(name);
             plugin::GraphEditorPlugin::instance()->onSelect(e, e.selection);  // as a click does
@@ -458,9 +462,10 @@ TEST(EditorGraph, AHostileSceneOpensAndNothingThatDidNotLoadIsWritten) {
     ASSERT_EQ(runEditor(o), 0);
     ASSERT_TRUE(s.steps.empty());
     EXPECT_EQ(selected.size(), 5u);
-    for (const std::string& name : untouched) EXPECT_EQ(read(project / name), before[name]) << name;
+    for (const std::string& name : untouched)
+        EXPECT_EQ(readText(project / name), before[name]) << name;
     EXPECT_FALSE(fs::exists(project / "mat_number_overflow_nodes.mat.saving"));
-    std::string saved = read(project / "editor_scene.gltf");
+    std::string saved = readText(project / "editor_scene.gltf");
     EXPECT_NE(saved.find("\"../../../../../../../../../../etc/passwd\""), std::string::npos);
     EXPECT_NE(saved.find("\"graph_texture_escape.mat\""), std::string::npos);
     EXPECT_NE(saved.find("\"mat_number_overflow_nodes.mat\""), std::string::npos);

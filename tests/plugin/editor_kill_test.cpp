@@ -13,6 +13,7 @@
 
 #include <engine/editor.h>
 #include <plugin/graph_plugin.h>
+#include <plugin/graph_session.h>
 
 #include "../engine/render_support.h"
 
@@ -39,11 +40,13 @@ namespace fs = std::filesystem;
         if (nodes.empty()) return true;
         if (!told) told = write(started, "1", 1) == 1;
         const sg::Node& node = nodes[size_t(frame) % nodes.size()];
-        plugin->session()->apply(sg::op::Move{node.id, {double(frame % 97) * 3.0, double(frame % 89) * 5.0}});
+        plugin->session()->apply(
+            sg::op::Move{node.id, {double(frame % 97) * 3.0, double(frame % 89) * 5.0}});
         // A long name every other frame: the file grows to ~20 kB and shrinks again, so a kill
         // has a write to land in.
         if (frame % 2 == 0) {
-            plugin->session()->apply(sg::op::Rename{node.id, frame % 4 == 0 ? std::string(20000, 'x') : ""});
+            plugin->session()->apply(
+                sg::op::Rename{node.id, frame % 4 == 0 ? std::string(20000, 'x') : ""});
         }
         return true;
     };
@@ -56,10 +59,7 @@ TEST(EditorKill, AMaterialSavedWhileTheEditorIsKilledAlwaysLoads) {
     fs::copy(sourcePath("content"), dir / "content", fs::copy_options::recursive);
     fs::path scene = dir / "content" / "scenes" / "shadows.gltf";
     fs::path material = dir / "content" / "materials" / "stone-floor.mat";
-    std::string original = [&] {
-        std::ifstream in(material, std::ios::binary);
-        return std::string(std::istreambuf_iterator<char>(in), {});
-    }();
+    std::string original = readText(material);
     sg::NodeLibrary library = sg::NodeLibrary::builtIn();
     library.loadDirectory(dir / "content" / "nodes");
 
@@ -88,10 +88,13 @@ TEST(EditorKill, AMaterialSavedWhileTheEditorIsKilledAlwaysLoads) {
         ASSERT_EQ(kill(child, SIGKILL), 0);
         int status = 0;
         waitpid(child, &status, 0);
-        EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "round " << round;
+        EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
+            << "round " << round << ": the editor "
+            << (WIFSIGNALED(status) ? "died of signal " + std::to_string(WTERMSIG(status))
+                                    : "exited with status " + std::to_string(WEXITSTATUS(status)))
+            << " before it was killed";
 
-        std::ifstream in(material, std::ios::binary);
-        std::string text((std::istreambuf_iterator<char>(in)), {});
+        std::string text = readText(material);
         sg::Diagnostics problems;
         sg::LoadOptions load;
         load.file = material;
@@ -103,7 +106,8 @@ TEST(EditorKill, AMaterialSavedWhileTheEditorIsKilledAlwaysLoads) {
         original = text;
     }
     // The editor really was saving when it was killed (the file changed between kills).
-    EXPECT_GE(changed, kRounds / 2);
+    EXPECT_GE(changed, kRounds / 2)
+        << "the file changed between only " << changed << " of " << kRounds << " kills";
 }
 
 }  // namespace

@@ -8,9 +8,9 @@
 #include <numbers>
 
 #include <engine/assets.h>
+#include <engine/check.h>
 #include <engine/variants.h>
 #include <plugin/graph_materials.h>
-#include <plugin/graph_plugin.h>
 #include <shadergraph/material_file.h>
 
 #include <chrono>
@@ -18,6 +18,7 @@
 
 #include "../engine/render_support.h"
 #include "../shadergraph/sg_test_util.h"
+#include "graph_compiler.h"  // plugin/src: the build worker
 
 namespace loom {
 namespace {
@@ -50,7 +51,6 @@ std::vector<Diagnostic> variantProblems(const std::string& text, const std::stri
     return problems;
 }
 
-
 // [SECTION] Every node, every stage
 TEST(GraphNodes, EveryNodeCompilesWithGlslangInEachStageItCanRunIn) {
     sg::NodeLibrary library = sg::NodeLibrary::builtIn();
@@ -63,30 +63,38 @@ TEST(GraphNodes, EveryNodeCompilesWithGlslangInEachStageItCanRunIn) {
         stages.push_back(sg::Stage::Fragment);
         for (sg::Stage stage : stages) {
             sg::Document document;
-            auto added = sg::apply(document, library, sg::makeAddNode(library, definition.type, sg::kNoNode, {}));
+            auto added = sg::apply(document, library,
+                                   sg::makeAddNode(library, definition.type, sg::kNoNode, {}));
             ASSERT_TRUE(added.applied) << definition.type;
             sg::NodeId node = added.created.front();
-            auto output = sg::apply(document, library, sg::makeAddNode(library, "Output", sg::kNoNode, {}));
+            auto output =
+                sg::apply(document, library, sg::makeAddNode(library, "Output", sg::kNoNode, {}));
             sg::NodeId out = output.created.front();
             sg::CompilerOptions options;
             if (definition.groupTemplate) {
                 // A saved group is not a node of its own: preview what it wires to the Output.
                 const sg::Node* group = sg::findNode(document.graph, node);
                 ASSERT_FALSE(group->outputs.empty()) << definition.type;
-                auto wired = sg::apply(document, library, sg::op::Connect{{node, group->outputs[0].name}, {out, "Color"}});
+                auto wired =
+                    sg::apply(document, library,
+                              sg::op::Connect{{node, group->outputs[0].name}, {out, "Color"}});
                 ASSERT_TRUE(wired.applied) << definition.type;
             } else {
                 options.preview = node;
                 if (stage != sg::Stage::Either) {
-                    ASSERT_TRUE(sg::apply(document, library, sg::op::SetStage{node, stage}).applied);
+                    ASSERT_TRUE(
+                        sg::apply(document, library, sg::op::SetStage{node, stage}).applied);
                 }
             }
             sg::CompiledEffect effect = sg::compileGraph(document.graph, library, options);
-            ASSERT_TRUE(effect.ok()) << definition.type << " in stage " << sg::stageName(stage) << ":\n"
-                                     << sg::test::describeProblems(effect.diagnostics);
-            std::vector<Diagnostic> problems = variantProblems(effect.text, definition.type + ".mat#graph");
-            EXPECT_TRUE(problems.empty()) << definition.type << " in stage " << sg::stageName(stage)
-                                          << ":\n" << describe(problems) << effect.text;
+            ASSERT_TRUE(effect.ok())
+                << definition.type << " in stage " << sg::stageName(stage) << ":\n"
+                << describe(effect.diagnostics);
+            std::vector<Diagnostic> problems =
+                variantProblems(effect.text, definition.type + ".mat#graph");
+            EXPECT_TRUE(problems.empty())
+                << definition.type << " in stage " << sg::stageName(stage) << ":\n"
+                << describe(problems) << effect.text;
             ++compiled;
             if (definition.groupTemplate) break;
         }
@@ -116,8 +124,9 @@ TEST(GraphContent, EveryContentMaterialCompilesInEveryVariant) {
             PassVariants variants(effect.subShaders.front().passes[p]);
             for (VariantKey k = 0; k < variants.count(); ++k) {
                 CompiledVariant v = compiler.compile(effect, p, variants, k);
-                EXPECT_TRUE(v.ok()) << file << " pass " << p << " variant " << k << ":\n"
-                                    << describe(v.vertex->problems) << describe(v.fragment->problems);
+                EXPECT_TRUE(v.ok())
+                    << file << " pass " << p << " variant " << k << ":\n"
+                    << describe(v.vertex->problems) << describe(v.fragment->problems);
             }
         }
         graphs += material->effect->path.find("#graph") != std::string::npos;
@@ -130,7 +139,8 @@ std::multimap<LightMode, std::vector<std::string>> variantsOf(const Effect& effe
     std::multimap<LightMode, std::vector<std::string>> out;
     for (const Pass& pass : effect.subShaders.front().passes) {
         PassVariants variants(pass);
-        for (VariantKey k = 0; k < variants.count(); ++k) out.insert({pass.lightMode, variants.keywords(k)});
+        for (VariantKey k = 0; k < variants.count(); ++k)
+            out.insert({pass.lightMode, variants.keywords(k)});
     }
     return out;
 }
@@ -152,7 +162,8 @@ TEST(GraphContent, TheSilverGraphHasExactlyTheLightTypeTimesShadowVariants) {
     auto variants = variantsOf(*material->effect->effect);
     EXPECT_EQ(variants.count(LightMode::Base), 1u);
     std::set<std::vector<std::string>> light;
-    for (auto [it, end] = variants.equal_range(LightMode::Light); it != end; ++it) light.insert(it->second);
+    for (auto [it, end] = variants.equal_range(LightMode::Light); it != end; ++it)
+        light.insert(it->second);
     std::set<std::vector<std::string>> expected;
     for (const char* type : {"POINT", "SPOT", "DIRECTIONAL"})
         for (const char* shadow : {"SHADOW", "NOSHADOW"}) expected.insert({type, shadow});
@@ -300,13 +311,14 @@ TEST(GraphRender, PerPixelLightingMatchesTheHandWrittenShaderAndForcingVertexCha
 
     auto renderGraph = [&](const sg::CompiledEffect& effect) {
         LitSphere graph;
-        EXPECT_TRUE(effect.ok()) << sg::test::describeProblems(effect.diagnostics);
+        EXPECT_TRUE(effect.ok()) << describe(effect.diagnostics);
         graph.material->effect = graph.assets.generatedEffect("graph.mat#graph", effect.text);
         Image image = graph.render();
         EXPECT_TRUE(graph.problems.empty()) << describe(graph.problems);
         if (std::getenv("LOOM_TEST_IMAGES"))
             writePng(std::string(std::getenv("LOOM_TEST_IMAGES")) + "/placement-" +
-                         std::to_string(effect.passes.size()) + "-" + std::to_string(effect.text.size()) + ".png",
+                         std::to_string(effect.passes.size()) + "-" +
+                         std::to_string(effect.text.size()) + ".png",
                      image);
         return image;
     };
@@ -318,7 +330,8 @@ TEST(GraphRender, PerPixelLightingMatchesTheHandWrittenShaderAndForcingVertexCha
 
     ASSERT_TRUE(e.apply(sg::op::SetStage{dot, sg::Stage::Vertex}).applied);
     sg::CompiledEffect forced = sg::compileGraph(e.doc.graph, e.lib);
-    if (std::getenv("LOOM_TEST_IMAGES")) writeFile(std::string(std::getenv("LOOM_TEST_IMAGES")) + "/forced.shader", forced.text);
+    if (std::getenv("LOOM_TEST_IMAGES"))
+        writeFile(std::string(std::getenv("LOOM_TEST_IMAGES")) + "/forced.shader", forced.text);
     Image perVertex = renderGraph(forced);
     EXPECT_GT(differing(perVertex, reference, 4), 1000);
 }
@@ -332,7 +345,7 @@ TEST(GraphRender, AGlslErrorLandsOnItsNodeAndTheLastGoodShaderKeepsDrawing) {
     e.wire(custom, "Out", lambert, "Diffuse");
     e.wire(lambert, "Color", output, "Color");
     sg::CompiledEffect good = sg::compileGraph(e.doc.graph, e.lib);
-    ASSERT_TRUE(good.ok()) << sg::test::describeProblems(good.diagnostics);
+    ASSERT_TRUE(good.ok()) << describe(good.diagnostics);
 
     LitSphere scene;
     scene.material->effect = scene.assets.generatedEffect("typo.mat#graph", good.text);
@@ -354,9 +367,11 @@ TEST(GraphRender, AGlslErrorLandsOnItsNodeAndTheLastGoodShaderKeepsDrawing) {
         sg::Diagnostic onNode = plugin::nodeDiagnostic(d, broken, e.doc.graph);
         EXPECT_EQ(onNode.node, custom) << d.format();
         EXPECT_EQ(onNode.code, sg::Code::GlslError);
-        EXPECT_EQ(onNode.message.rfind("node " + std::to_string(custom) + " 'Custom GLSL': ", 0), 0u)
+        EXPECT_EQ(onNode.message.rfind("node " + std::to_string(custom) + " 'Custom GLSL': ", 0),
+                  0u)
             << onNode.message;
-        named = named || onNode.message.find("'brightnes' : undeclared identifier") != std::string::npos;
+        named = named ||
+                onNode.message.find("'brightnes' : undeclared identifier") != std::string::npos;
     }
     EXPECT_TRUE(named) << describe(glsl);
 
@@ -385,7 +400,8 @@ TEST(GraphRender, AGraphMaterialFileRendersWithItsTextures) {
     writePng((dir / "textures" / "red.png").string(), red);
     sg::test::Editor e;
     sg::NodeId texture = e.add("Texture 2D"), output = e.add("Output");
-    ASSERT_TRUE(e.apply(sg::op::SetValue{{texture, "Texture"}, std::string("../textures/red.png")}).applied);
+    ASSERT_TRUE(e.apply(sg::op::SetValue{{texture, "Texture"}, std::string("../textures/red.png")})
+                    .applied);
     e.wire(texture, "Color", output, "Emission");
     sg::MaterialAsset asset;
     asset.document = e.doc;
@@ -405,7 +421,6 @@ TEST(GraphRender, AGraphMaterialFileRendersWithItsTextures) {
     EXPECT_EQ(center.r, 255);
     EXPECT_EQ(center.g, 0);
 }
-
 
 // [SECTION] The background compiler
 sg::Graph silverGraph() {
@@ -445,6 +460,64 @@ TEST(GraphCompiler, ValidatesFirstThenCountsAndACountGivesWayToANewerEdit) {
     EXPECT_EQ(taken->revision, 5u);
     EXPECT_EQ(counted->revision, 5u);
     EXPECT_EQ(counted->maxFragmentInstructions, counts->maxFragmentInstructions);
+}
+
+// [SECTION] Graph diagnostics in the engine
+// The problem whose origin has `code`, or null.
+const Diagnostic* withOrigin(const std::vector<Diagnostic>& problems, const std::string& code) {
+    auto found = std::find_if(problems.begin(), problems.end(),
+                              [&](const Diagnostic& d) { return d.origin.code == code; });
+    return found == problems.end() ? nullptr : &*found;
+}
+
+// The problems of a graph material in the corpus, as the engine reports them.
+std::vector<Diagnostic> graphCorpusProblems(const std::string& file) {
+    AssetCache assets;
+    assets.material(sourcePath("tests/corpus/graphs/" + file));
+    return assets.problems();
+}
+
+TEST(GraphDiagnostics, AGraphProblemKeepsTheGraphsCodeAndNodeAsData) {
+    std::vector<Diagnostic> problems = graphCorpusProblems("cycle.mat");
+    const Diagnostic* cycle = withOrigin(problems, "graph.cycle");
+    ASSERT_TRUE(cycle) << describe(problems);
+    EXPECT_EQ(cycle->code, DiagnosticCode::MaterialImport);
+    EXPECT_EQ(cycle->origin.node, 2);  // Negate's input closes the cycle (the file's node ids)
+    EXPECT_EQ(cycle->origin.nodeTitle, "Negate");
+    EXPECT_EQ(cycle->origin.slot, "In");
+    std::string shown = "cycle.mat: error: node 2 'Negate' slot 'In': " + cycle->message +
+                        " [graph.cycle] [material.import]";
+    EXPECT_NE(cycle->format().find(shown), std::string::npos) << cycle->format();
+    const Diagnostic* noOutput = withOrigin(problems, "graph.no_output");
+    ASSERT_TRUE(noOutput) << describe(problems);
+    EXPECT_EQ(noOutput->origin.node, 0);  // the graph's, not a node's
+    EXPECT_TRUE(noOutput->origin.nodeTitle.empty());
+}
+
+TEST(GraphDiagnostics, AConnectionOfTheWrongTypeNamesItsNodeAndSlot) {
+    std::vector<Diagnostic> problems = graphCorpusProblems("type_mismatch.mat");
+    const Diagnostic* mismatch = withOrigin(problems, "type.mismatch");
+    ASSERT_TRUE(mismatch) << describe(problems);
+    EXPECT_EQ(mismatch->origin.node, 2);
+    EXPECT_EQ(mismatch->origin.nodeTitle, "Cube Map");
+    EXPECT_EQ(mismatch->origin.slot, "Direction");
+    EXPECT_EQ(mismatch->severity, Severity::Error);
+}
+
+TEST(GraphDiagnostics, AGlslErrorOfAGraphMaterialNamesTheNodeWhoseCodeItIs) {
+    std::vector<Diagnostic> problems =
+        checkFile(sourcePath("tests/corpus/compile/custom_typo.mat"));
+    auto glsl = std::find_if(problems.begin(), problems.end(), [](const Diagnostic& d) {
+        return d.code == DiagnosticCode::GlslError;
+    });
+    ASSERT_NE(glsl, problems.end()) << describe(problems);
+    EXPECT_EQ(glsl->origin.node, 1);
+    EXPECT_EQ(glsl->origin.nodeTitle, "Custom GLSL");
+    EXPECT_TRUE(glsl->origin.code.empty()) << "glslang found it, not the graph";
+    EXPECT_NE(
+        glsl->format().find(": error: node 1 'Custom GLSL': 'brightnes' : undeclared identifier"),
+        std::string::npos)
+        << glsl->format();
 }
 
 }  // namespace

@@ -27,14 +27,14 @@ sg::MaterialAsset emptyAsset() {
 sg::NodeId add(GraphSession& session, const std::string& type, sg::Vec2 at = {},
                sg::NodeId parent = sg::kNoNode) {
     sg::EditResult result = session.apply(sg::makeAddNode(library(), type, parent, at));
-    EXPECT_TRUE(result.applied) << type << "\n" << sg::test::describeProblems(result.diagnostics);
+    EXPECT_TRUE(result.applied) << type << "\n" << sg::test::describe(result.diagnostics);
     return result.created.empty() ? sg::kNoNode : result.created.front();
 }
 
 void wire(GraphSession& session, sg::NodeId from, const std::string& out, sg::NodeId to,
           const std::string& in) {
     sg::EditResult result = session.apply(sg::op::Connect{{from, out}, {to, in}});
-    EXPECT_TRUE(result.applied) << sg::test::describeProblems(result.diagnostics);
+    EXPECT_TRUE(result.applied) << sg::test::describe(result.diagnostics);
 }
 
 const sg::Slot& slotOf(const GraphSession& session, sg::NodeId node, const std::string& name) {
@@ -183,7 +183,7 @@ TEST(GraphClipboard, PastesBetweenSessionsWithFreshIdsInnerWiresAndOneUndoStep) 
     for (int i = 0; i < 5; ++i) add(to, "Value", {0, 100.0 * i});
     sg::Document before = to.document();
     sg::EditResult pasted = to.paste(text, sg::kNoNode, sg::Vec2{1000, 500});
-    ASSERT_TRUE(pasted.applied) << sg::test::describeProblems(pasted.diagnostics);
+    ASSERT_TRUE(pasted.applied) << sg::test::describe(pasted.diagnostics);
     ASSERT_EQ(pasted.created.size(), 2u);
     sg::NodeId newColor = pasted.created[0], newMultiply = pasted.created[1];
     EXPECT_GE(newColor, before.graph.nextId);
@@ -223,7 +223,7 @@ TEST(GraphClipboard, AnInsertedTransformBetweenCopiedNodesComesAlong) {
 
     GraphSession to(library(), emptyAsset());
     sg::EditResult pasted = to.paste(copyNodes(from.document(), {normal, output}), sg::kNoNode);
-    ASSERT_TRUE(pasted.applied) << sg::test::describeProblems(pasted.diagnostics);
+    ASSERT_TRUE(pasted.applied) << sg::test::describe(pasted.diagnostics);
     EXPECT_EQ(pasted.created.size(), 3u);
     sg::NodeId newOutput = pasted.created[1];
     auto viaTransform = sourceOf(to, newOutput, "Vertex Position");
@@ -241,12 +241,12 @@ TEST(GraphClipboard, PastingIntoAGroupAndOutOfOne) {
     sg::NodeId group = grouped.created.front();
     // Out of the group: the wire from the group's input is not copied.
     sg::EditResult top = session.paste(copyNodes(session.document(), {multiply}), sg::kNoNode);
-    ASSERT_TRUE(top.applied) << sg::test::describeProblems(top.diagnostics);
+    ASSERT_TRUE(top.applied) << sg::test::describe(top.diagnostics);
     EXPECT_FALSE(sourceOf(session, top.created[0], "A"));
     // Into it.
     sg::NodeId value = add(session, "Value", {0, 300});
     sg::EditResult inside = session.paste(copyNodes(session.document(), {value}), group);
-    ASSERT_TRUE(inside.applied) << sg::test::describeProblems(inside.diagnostics);
+    ASSERT_TRUE(inside.applied) << sg::test::describe(inside.diagnostics);
     EXPECT_EQ(sg::scopeOf(session.document().graph, inside.created[0]), group);
     EXPECT_TRUE(sg::invariantViolations(session.document()).empty());
 }

@@ -5,8 +5,8 @@
 #include "sg_test_util.h"
 
 using namespace loom::sg;
-using loom::sg::test::describeProblems;
 using loom::sg::test::Editor;
+using loom::test::describe;
 
 namespace {
 
@@ -32,7 +32,7 @@ struct Lit : Editor {
 TEST(CompileGraph, KeepsOnlyWhatReachesTheOutputSourcesFirst) {
     Lit e;
     CompileGraph compiled = buildCompileGraph(e.doc.graph, e.lib);
-    EXPECT_FALSE(hasErrors(compiled.diagnostics)) << describeProblems(compiled.diagnostics);
+    EXPECT_FALSE(hasErrors(compiled.diagnostics)) << describe(compiled.diagnostics);
     EXPECT_EQ(compiled.find(e.unused), nullptr);
     ASSERT_GE(compiled.root, 0);
     EXPECT_EQ(compiled.nodes[compiled.root].id, e.output);
@@ -184,7 +184,7 @@ TEST(Properties, EveryKindWithDisplayNamesAndRanges) {
     auto publish = [&](NodeId node, const char* slot, const char* name,
                        std::optional<Range> r = {}) {
         EditResult result = e.apply(op::Publish{{node, slot}, name, r});
-        EXPECT_TRUE(result.applied) << name << describeProblems(result.diagnostics);
+        EXPECT_TRUE(result.applied) << name << describe(result.diagnostics);
     };
     publish(value, "Value", "Strength");
     publish(range, "Value", "Parallax", Range{0, 0.06});

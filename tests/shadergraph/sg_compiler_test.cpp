@@ -19,7 +19,7 @@ using test::Editor;
 
 CompiledEffect compile(const Editor& e, CompilerOptions options = {}) {
     CompiledEffect effect = compileGraph(e.doc.graph, e.lib, options);
-    EXPECT_TRUE(effect.ok()) << test::describeProblems(effect.diagnostics);
+    EXPECT_TRUE(effect.ok()) << test::describe(effect.diagnostics);
     return effect;
 }
 
@@ -45,7 +45,8 @@ const PlacedValue* builtin(const CompiledPass& pass, const std::string& name) {
 }
 
 // The text between "#ifdef STAGE" and its "#endif" in the pass named `name`.
-std::string stageText(const std::string& effect, const std::string& passName, const std::string& stage) {
+std::string stageText(const std::string& effect, const std::string& passName,
+                      const std::string& stage) {
     size_t at = effect.find("Name \"" + passName + "\"");
     if (at == std::string::npos) return "";
     size_t begin = effect.find("#ifdef " + stage, at);
@@ -66,7 +67,8 @@ TEST(Compiler, AnUnlitColorIsOneBasePassWithItsProperty) {
     Editor e;
     NodeId color = e.add("Color"), output = e.add("Output");
     e.wire(color, "Out", output, "Color");
-    ASSERT_TRUE(e.apply(op::SetValue{{color, "Color"}, std::vector<double>{1.0, 0.5, 0.25}}).applied);
+    ASSERT_TRUE(
+        e.apply(op::SetValue{{color, "Color"}, std::vector<double>{1.0, 0.5, 0.25}}).applied);
     ASSERT_TRUE(e.apply(op::Publish{{color, "Color"}, "Tint", std::nullopt}).applied);
     CompiledEffect effect = compile(e, {.name = "Tint"});
     EXPECT_EQ(effect.text,
@@ -216,12 +218,18 @@ TEST(Compiler, WhatOnlyTheShadowLookupReadsCrossesOnlyWithShadow) {
     e.wire(multiply, "Out", output, "Color");
     CompiledEffect effect = compile(e);
     std::string vertex = stageText(effect.text, "LIGHT", "VERTEX");
-    EXPECT_EQ(vertex.find("#ifdef VERTEX\n            #if defined(SHADOW)\n            out vec3 loom_v0;"), 0u)
+    EXPECT_EQ(vertex.find(
+                  "#ifdef VERTEX\n            #if defined(SHADOW)\n            out vec3 loom_v0;"),
+              0u)
         << vertex;
-    EXPECT_NE(vertex.find("#if defined(SHADOW)\n                vec3 worldNormal"), std::string::npos) << vertex;
-    EXPECT_NE(effect.text.find("#pragma multi_compile SHADOW NOSHADOW"), std::string::npos) << effect.text;
+    EXPECT_NE(vertex.find("#if defined(SHADOW)\n                vec3 worldNormal"),
+              std::string::npos)
+        << vertex;
+    EXPECT_NE(effect.text.find("#pragma multi_compile SHADOW NOSHADOW"), std::string::npos)
+        << effect.text;
     std::string fragment = stageText(effect.text, "LIGHT", "FRAGMENT");
-    EXPECT_NE(fragment.find("#else\n                float lightShadow = 1.0;"), std::string::npos) << fragment;
+    EXPECT_NE(fragment.find("#else\n                float lightShadow = 1.0;"), std::string::npos)
+        << fragment;
 }
 
 TEST(Compiler, EmissionIsDrawnOnceInTheBasePass) {
@@ -233,7 +241,8 @@ TEST(Compiler, EmissionIsDrawnOnceInTheBasePass) {
     CompiledEffect effect = compile(e);
     std::string base = stageText(effect.text, "BASE", "FRAGMENT");
     std::string light = stageText(effect.text, "LIGHT", "FRAGMENT");
-    EXPECT_NE(base.find("fragColor = vec4(lambert_1 + vec3(0.0, 0.2, 0.0), 1.0);"), std::string::npos)
+    EXPECT_NE(base.find("fragColor = vec4(lambert_1 + vec3(0.0, 0.2, 0.0), 1.0);"),
+              std::string::npos)
         << base;
     EXPECT_EQ(light.find("0.2"), std::string::npos) << light;
 }
@@ -304,7 +313,8 @@ TEST(Compiler, PerPixelLightingStaysPerPixelUnlessForced) {
     const CompiledPass* light2 = pass(forced, "LIGHT");
     EXPECT_EQ(value(*light2, dot)->stage, Stage::Vertex);
     EXPECT_TRUE(value(*light2, dot)->interpolated);
-    EXPECT_NE(stageText(forced.text, "LIGHT", "VERTEX").find("loom_lightDirection"), std::string::npos);
+    EXPECT_NE(stageText(forced.text, "LIGHT", "VERTEX").find("loom_lightDirection"),
+              std::string::npos);
 }
 
 TEST(Compiler, ATextureForcedToTheVertexStageStaysPerFragmentWithAWarning) {
@@ -335,15 +345,20 @@ TEST(Compiler, AVertexPositionMovesTheVerticesAndTheShadowCaster) {
     ASSERT_NE(pass(effect, "SHADOWCASTER"), nullptr);
     for (const char* name : {"BASE", "LIGHT", "SHADOWCASTER"}) {
         std::string vertex = stageText(effect.text, name, "VERTEX");
-        EXPECT_NE(vertex.find("vec3 movedWorldPosition = loom_objectToWorld(add_3);"), std::string::npos)
-            << name << ":\n" << vertex;
-        EXPECT_NE(vertex.find("gl_Position = loom_worldToClip(movedWorldPosition);"), std::string::npos)
-            << name << ":\n" << vertex;
+        EXPECT_NE(vertex.find("vec3 movedWorldPosition = loom_objectToWorld(add_3);"),
+                  std::string::npos)
+            << name << ":\n"
+            << vertex;
+        EXPECT_NE(vertex.find("gl_Position = loom_worldToClip(movedWorldPosition);"),
+                  std::string::npos)
+            << name << ":\n"
+            << vertex;
     }
     // The surface is lit where it moved to: the light direction reads the moved position.
     std::string light = stageText(effect.text, "LIGHT", "FRAGMENT");
     EXPECT_NE(light.find("loom_lightDirection(movedWorldPosition)"), std::string::npos) << light;
-    EXPECT_NE(light.find("loom_shadow(movedWorldPosition, worldNormal)"), std::string::npos) << light;
+    EXPECT_NE(light.find("loom_shadow(movedWorldPosition, worldNormal)"), std::string::npos)
+        << light;
 }
 
 TEST(Compiler, AVertexPositionThatReadsATextureIsAnErrorOnTheTexture) {
@@ -355,9 +370,12 @@ TEST(Compiler, AVertexPositionThatReadsATextureIsAnErrorOnTheTexture) {
     e.wire(swizzle, "Out", output, "Vertex Position");
     CompiledEffect effect = compileGraph(e.doc.graph, e.lib);
     ASSERT_FALSE(effect.ok());
-    EXPECT_TRUE(std::any_of(effect.diagnostics.begin(), effect.diagnostics.end(), [&](const Diagnostic& d) {
-        return d.code == Code::StageConflict && d.node == texture && d.severity == Severity::Error;
-    })) << test::describeProblems(effect.diagnostics);
+    EXPECT_TRUE(std::any_of(effect.diagnostics.begin(), effect.diagnostics.end(),
+                            [&](const Diagnostic& d) {
+                                return d.code == Code::StageConflict && d.node == texture &&
+                                       d.severity == Severity::Error;
+                            }))
+        << test::describe(effect.diagnostics);
     EXPECT_TRUE(effect.text.empty());
 }
 
@@ -383,10 +401,10 @@ TEST(Compiler, BlinnPhongWithATangentNormalRotatesLightAndViewPerVertex) {
 TEST(Compiler, ValuesCrossingTheStagesArePackedIntoVec4Slots) {
     // Three per-vertex values cross: a vec3 and two vec2, which share a slot.
     Editor e;
-    NodeId position = e.add("Position"), uv0 = e.add("UV"), uv1 = e.add("UV"), split = e.add("Split"),
-           combine = e.add("Combine"), add = e.add("Add"), texture0 = e.add("Texture 2D"),
-           texture1 = e.add("Texture 2D"), add2 = e.add("Add"), add3 = e.add("Add"),
-           output = e.add("Output");
+    NodeId position = e.add("Position"), uv0 = e.add("UV"), uv1 = e.add("UV"),
+           split = e.add("Split"), combine = e.add("Combine"), add = e.add("Add"),
+           texture0 = e.add("Texture 2D"), texture1 = e.add("Texture 2D"), add2 = e.add("Add"),
+           add3 = e.add("Add"), output = e.add("Output");
     e.set(uv1, "Set", std::string("1"));
     e.wire(uv0, "UV", texture0, "UV");
     e.wire(uv1, "UV", texture1, "UV");
@@ -406,7 +424,8 @@ TEST(Compiler, ValuesCrossingTheStagesArePackedIntoVec4Slots) {
     EXPECT_EQ(base.interpolatorSlots, 2);  // vec3 | vec2 + vec2
     std::string fragment = stageText(effect.text, "BASE", "FRAGMENT");
     EXPECT_NE(fragment.find("in vec4 loom_v"), std::string::npos) << fragment;
-    EXPECT_TRUE(std::regex_search(fragment, std::regex(R"(= loom_v[01]\.(xy|zw|xyz|w);)"))) << fragment;
+    EXPECT_TRUE(std::regex_search(fragment, std::regex(R"(= loom_v[01]\.(xy|zw|xyz|w);)")))
+        << fragment;
     // With room for one slot, the nodes feeding the interpolators are told.
     CompiledEffect tight = compileGraph(e.doc.graph, e.lib, {.maxInterpolators = 1});
     EXPECT_FALSE(tight.ok());
@@ -471,9 +490,13 @@ TEST(Compiler, FoldingCoversTheMathTable) {
     };
     using V = std::vector<double>;
     EXPECT_EQ(foldOutput(node("Add", {{"A", 1.0}, {"B", 2.0}}, SlotType::Float), "Out"), V{3.0});
-    EXPECT_EQ(foldOutput(node("Lerp", {{"A", V{0, 0, 0}}, {"B", V{2, 4, 6}}, {"T", 0.5}}, SlotType::Vec3), "Out"),
-              (V{1, 2, 3}));
-    EXPECT_EQ(foldOutput(node("Dot", {{"A", V{1, 2, 3}}, {"B", V{1, 1, 1}}}, SlotType::Float), "Out"), V{6.0});
+    EXPECT_EQ(
+        foldOutput(node("Lerp", {{"A", V{0, 0, 0}}, {"B", V{2, 4, 6}}, {"T", 0.5}}, SlotType::Vec3),
+                   "Out"),
+        (V{1, 2, 3}));
+    EXPECT_EQ(
+        foldOutput(node("Dot", {{"A", V{1, 2, 3}}, {"B", V{1, 1, 1}}}, SlotType::Float), "Out"),
+        V{6.0});
     EXPECT_EQ(foldOutput(node("Split", {{"In", V{1, 2, 3}}}, SlotType::Float), "G"), V{2.0});
     // What GLSL leaves undefined is not folded: it stays for the GPU to decide.
     EXPECT_FALSE(foldOutput(node("Sqrt", {{"In", -1.0}}, SlotType::Float), "Out"));
@@ -492,7 +515,8 @@ TEST(Compiler, AnyNodeCompilesAsThePreviewOfItsSubgraph) {
     e.wire(lambert, "Color", output, "Color");
     CompiledEffect texturePreview = compile(e, {.preview = texture});
     ASSERT_EQ(texturePreview.passes.size(), 1u);  // unlit: the texture as it is
-    EXPECT_NE(texturePreview.text.find("fragColor = vec4(texture_2d_1_color, 1.0);"), std::string::npos)
+    EXPECT_NE(texturePreview.text.find("fragColor = vec4(texture_2d_1_color, 1.0);"),
+              std::string::npos)
         << texturePreview.text;
     CompiledEffect lambertPreview = compile(e, {.preview = lambert});
     EXPECT_EQ(lambertPreview.passes.size(), 2u);  // lit: a Light pass as well
@@ -533,14 +557,17 @@ TEST(Compiler, TexturePathsBecomePropertyValuesForTheMaterial) {
     Editor e;
     NodeId normalMap = e.add("Normal Map"), color = e.add("Texture 2D"), lambert = e.add("Lambert"),
            output = e.add("Output");
-    ASSERT_TRUE(e.apply(op::SetValue{{normalMap, "Texture"}, std::string("../textures/n.png")}).applied);
-    ASSERT_TRUE(e.apply(op::SetValue{{color, "Texture"}, std::string("../textures/c.png")}).applied);
+    ASSERT_TRUE(
+        e.apply(op::SetValue{{normalMap, "Texture"}, std::string("../textures/n.png")}).applied);
+    ASSERT_TRUE(
+        e.apply(op::SetValue{{color, "Texture"}, std::string("../textures/c.png")}).applied);
     ASSERT_TRUE(e.apply(op::Publish{{color, "Texture"}, "Albedo", std::nullopt}).applied);
     e.wire(normalMap, "Normal", lambert, "Normal");
     e.wire(color, "Color", lambert, "Diffuse");
     e.wire(lambert, "Color", output, "Color");
     CompiledEffect effect = compile(e);
-    EXPECT_EQ(effect.textures["_NormalMap"], (nlohmann::json{{"path", "../textures/n.png"}, {"linear", true}}));
+    EXPECT_EQ(effect.textures["_NormalMap"],
+              (nlohmann::json{{"path", "../textures/n.png"}, {"linear", true}}));
     EXPECT_EQ(effect.textures["_Albedo"], "../textures/c.png");
     EXPECT_NE(effect.text.find("_Albedo (\"Albedo\", 2D) = \"white\" {}"), std::string::npos);
     EXPECT_NE(effect.text.find("_NormalMap (\"Normal Map\", 2D) = \"bump\" {}"), std::string::npos);

@@ -6,8 +6,8 @@
 #include "sg_test_util.h"
 
 using namespace loom::sg;
-using loom::sg::test::describeProblems;
 using loom::sg::test::Editor;
+using loom::test::describe;
 
 namespace {
 
@@ -32,7 +32,7 @@ struct Glossy : Editor {
     }
     NodeId group(std::vector<NodeId> nodes, const std::string& name = "Glossy") {
         EditResult result = apply(op::Group{std::move(nodes), name});
-        EXPECT_TRUE(result.applied) << describeProblems(result.diagnostics);
+        EXPECT_TRUE(result.applied) << describe(result.diagnostics);
         return result.created.empty() ? kNoNode : result.created[0];
     }
 };
@@ -110,7 +110,7 @@ TEST(Groups, EveryAlgorithmSeesThroughGroups) {
     EXPECT_EQ(flatSummary(e.doc.graph), flat);
     e.group({inner, e.blinn}, "Outer");  // nested
     EXPECT_EQ(flatSummary(e.doc.graph), flat);
-    EXPECT_TRUE(validateGraph(e.doc.graph).empty()) << describeProblems(validateGraph(e.doc.graph));
+    EXPECT_TRUE(validateGraph(e.doc.graph).empty()) << describe(validateGraph(e.doc.graph));
 }
 
 TEST(Groups, BoundaryWiresBecomeSlotsOfTheGroup) {

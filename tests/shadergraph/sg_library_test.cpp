@@ -10,26 +10,19 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
-#include <sstream>
 
 #include "sg_test_util.h"
 #include "shadergraph/material_file.h"
 
 using namespace loom::sg;
-using loom::sg::test::describeProblems;
 using loom::sg::test::Editor;
+using loom::test::describe;
+using loom::test::readText;
 namespace fs = std::filesystem;
 
 namespace {
 
 const fs::path kSource = LOOM_SOURCE_DIR;
-
-std::string readText(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
 
 bool updating() {
     return std::getenv("LOOM_UPDATE_DOCS") != nullptr;
@@ -48,7 +41,7 @@ void expectFile(const fs::path& path, const std::string& text) {
 NodeLibrary fullLibrary() {
     NodeLibrary library = NodeLibrary::builtIn();
     Diagnostics problems = library.loadDirectory(kSource / "content/nodes");
-    EXPECT_FALSE(hasErrors(problems)) << describeProblems(problems);
+    EXPECT_FALSE(hasErrors(problems)) << describe(problems);
     return library;
 }
 
@@ -60,8 +53,7 @@ bool assigns(const std::string& glsl, const std::string& port) {
 // [SECTION] Declarations
 TEST(Library, EveryBuiltInDeclarationIsSound) {
     for (const auto& d : test::library().definitions()) {
-        EXPECT_TRUE(checkDefinition(d).empty()) << d.type << "\n"
-                                                << describeProblems(checkDefinition(d));
+        EXPECT_TRUE(checkDefinition(d).empty()) << d.type << "\n" << describe(checkDefinition(d));
     }
 }
 
@@ -286,7 +278,7 @@ TEST(DataFileNodes, ANodeIsOneJsonObject) {
         "glsl": "{Out} = floor({In} * {Steps}) / {Steps};"
     })";
     Diagnostics problems = library.addFromJson(posterize, "inline");
-    EXPECT_TRUE(problems.empty()) << describeProblems(problems);
+    EXPECT_TRUE(problems.empty()) << describe(problems);
     ASSERT_NE(library.find("Posterize"), nullptr);
     Editor e;
     NodeId v = e.add("Vector 3");
@@ -332,7 +324,7 @@ TEST(DataFileNodes, BadDefinitionsAreRefusedWithCodes) {
         NodeLibrary library = NodeLibrary::builtIn();
         size_t before = library.definitions().size();
         Diagnostics problems = library.addFromJson(c.json, "case");
-        EXPECT_TRUE(hasCode(problems, c.code)) << c.json << "\n" << describeProblems(problems);
+        EXPECT_TRUE(hasCode(problems, c.code)) << c.json << "\n" << describe(problems);
         EXPECT_EQ(library.definitions().size(), before) << c.json;
     }
 }
@@ -357,7 +349,7 @@ Document glossyGraph(NodeId& group) {
              {blinn, "Shininess", "Shininess"},
              {blinn, "Color", "Color"}}) {
         EditResult published = e.apply(op::Publish{{node, slot}, name, {}});
-        EXPECT_TRUE(published.applied) << name << describeProblems(published.diagnostics);
+        EXPECT_TRUE(published.applied) << name << describe(published.diagnostics);
     }
     return e.doc;
 }
@@ -378,7 +370,7 @@ TEST(SavedGroups, ASavedGroupInstantiatesInAnotherGraph) {
     NodeLibrary library = NodeLibrary::builtIn();
     Diagnostics problems = library.addFromJson(
         saveGroupDefinition(source, group, "Glossy", "Groups", "x"), "glossy.json");
-    ASSERT_FALSE(hasErrors(problems)) << describeProblems(problems);
+    ASSERT_FALSE(hasErrors(problems)) << describe(problems);
     const NodeDefinition* glossy = library.find("Glossy");
     ASSERT_NE(glossy, nullptr);
     ASSERT_TRUE(glossy->groupTemplate);
@@ -387,7 +379,7 @@ TEST(SavedGroups, ASavedGroupInstantiatesInAnotherGraph) {
     ASSERT_TRUE(apply(doc, library, makeAddNode(library, "Normal Map")).applied);
     ASSERT_TRUE(apply(doc, library, makeAddNode(library, "Output")).applied);
     EditResult added = apply(doc, library, makeAddNode(library, "Glossy", kNoNode, {300, 0}));
-    ASSERT_TRUE(added.applied) << describeProblems(added.diagnostics);
+    ASSERT_TRUE(added.applied) << describe(added.diagnostics);
     NodeId instance = added.created[0];
     EXPECT_TRUE(invariantViolations(doc).empty());
     const Node node = *findNode(doc.graph, instance);  // a copy: edits replace the document
@@ -399,11 +391,11 @@ TEST(SavedGroups, ASavedGroupInstantiatesInAnotherGraph) {
                                                "Shininess"}));
     // Wire it in: the normal map's tangent normal goes straight in (no transform).
     EditResult normal = apply(doc, library, op::Connect{{1, "Normal"}, {instance, "Normal"}});
-    ASSERT_TRUE(normal.applied) << describeProblems(normal.diagnostics);
+    ASSERT_TRUE(normal.applied) << describe(normal.diagnostics);
     EXPECT_TRUE(normal.created.empty());
     ASSERT_TRUE(apply(doc, library, op::Connect{{instance, "Color"}, {2, "Color"}}).applied);
     CompileGraph compiled = buildCompileGraph(doc.graph, library);
-    EXPECT_FALSE(hasErrors(compiled.diagnostics)) << describeProblems(compiled.diagnostics);
+    EXPECT_FALSE(hasErrors(compiled.diagnostics)) << describe(compiled.diagnostics);
     EXPECT_GE(compiled.nodes.size(), 5u);
     // Its inner nodes sit where they sat in the saved group.
     NodeId firstChild = node.children.front().id;
@@ -423,7 +415,7 @@ TEST(SavedGroups, ASavedGroupKeepsItsNodesStages) {
     NodeLibrary library = NodeLibrary::builtIn();
     Diagnostics problems = library.addFromJson(
         saveGroupDefinition(source, group, "Glossy", "Groups", "x"), "glossy.json");
-    ASSERT_FALSE(hasErrors(problems)) << describeProblems(problems);
+    ASSERT_FALSE(hasErrors(problems)) << describe(problems);
     const Node& copy = library.find("Glossy")->groupTemplate->children.back();
     EXPECT_EQ(copy.type, "Blinn-Phong");
     EXPECT_EQ(copy.stage, Stage::Vertex);  // per-vertex lighting, in every copy of the group

@@ -17,27 +17,16 @@
 #include "shadergraph/material_file.h"
 
 using namespace loom::sg;
-using loom::sg::test::describeProblems;
 using loom::sg::test::Editor;
+using loom::test::codeSet;
+using loom::test::describe;
+using loom::test::readText;
 namespace fs = std::filesystem;
 
 namespace {
 
 const fs::path kSource = LOOM_SOURCE_DIR;
 const fs::path kCorpus = kSource / "tests/corpus/graphs";
-
-std::string readText(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-std::set<std::string> codes(const Diagnostics& problems) {
-    std::set<std::string> out;
-    for (const auto& d : problems) out.insert(std::string(codeName(d.code)));
-    return out;
-}
 
 // The thesis's silver material (fig. 8.4) with a group, published properties, a hidden
 // transform, a forced wire, window modes and a custom node: everything a file can hold.
@@ -117,7 +106,7 @@ TEST(MaterialFile, SaveThenLoadGivesTheSameDocumentAndBytes) {
     std::string text = saveMaterial(asset);
     Diagnostics problems;
     MaterialAsset loaded = parseMaterial(text, test::library(), {}, problems);
-    EXPECT_TRUE(problems.empty()) << describeProblems(problems);
+    EXPECT_TRUE(problems.empty()) << describe(problems);
     EXPECT_EQ(loaded.document, asset.document);
     EXPECT_EQ(loaded.properties, asset.properties);
     EXPECT_EQ(loaded.keywords, asset.keywords);
@@ -137,7 +126,7 @@ TEST(MaterialFile, EveryValidFileLoadsCleanAndSavesToTheSameBytes) {
         Diagnostics problems;
         MaterialAsset asset =
             loadMaterial(entry.path(), test::library(), corpusOptions(entry.path()), problems);
-        EXPECT_TRUE(problems.empty()) << entry.path() << "\n" << describeProblems(problems);
+        EXPECT_TRUE(problems.empty()) << entry.path() << "\n" << describe(problems);
         EXPECT_EQ(saveMaterial(asset), readText(entry.path())) << entry.path();
         ++files;
     }
@@ -158,7 +147,7 @@ TEST(MaterialFile, EveryContentGraphMaterialLoadsCleanAndSavesToTheSameBytes) {
         options.projectRoot = kSource;
         Diagnostics problems;
         MaterialAsset asset = loadMaterial(entry.path(), test::library(), options, problems);
-        EXPECT_TRUE(problems.empty()) << entry.path() << "\n" << describeProblems(problems);
+        EXPECT_TRUE(problems.empty()) << entry.path() << "\n" << describe(problems);
         EXPECT_EQ(saveMaterial(asset), text) << entry.path();
         if (entry.path().filename() == "silver.mat") {
             for (const Node& node : asset.document.graph.nodes)
@@ -205,7 +194,7 @@ TEST(MaterialFile, TheDocumentedExampleIsWhatLoomWrites) {
     std::string example = page.substr(begin, end - begin);
     Diagnostics problems;
     MaterialAsset asset = parseMaterial(example, test::library(), {}, problems);
-    EXPECT_TRUE(problems.empty()) << describeProblems(problems);
+    EXPECT_TRUE(problems.empty()) << describe(problems);
     EXPECT_EQ(saveMaterial(asset), example);
     auto properties = materialProperties(asset.document.graph);
     ASSERT_EQ(properties.size(), 1u);
@@ -226,7 +215,7 @@ TEST(MaterialFile, AStageOverrideSavesAndLoadsToTheSameBytes) {
     EXPECT_LT(text.find("\"stage\""), text.find("\"inputs\""));
     Diagnostics problems;
     MaterialAsset loaded = parseMaterial(text, test::library(), {}, problems);
-    EXPECT_TRUE(problems.empty()) << describeProblems(problems);
+    EXPECT_TRUE(problems.empty()) << describe(problems);
     EXPECT_EQ(loaded.document, asset.document);
     EXPECT_EQ(findNode(loaded.document.graph, sin)->stage, Stage::Vertex);
     EXPECT_EQ(saveMaterial(loaded), text);
@@ -241,7 +230,7 @@ TEST(MaterialFile, AnUnknownStageIsADiagnosticAndTheNodeKeepsEither) {
         {"id": 1, "type": "Multiply", "stage": "sideways"}]}})";
     Diagnostics problems;
     MaterialAsset asset = parseMaterial(text, test::library(), {}, problems);
-    ASSERT_EQ(problems.size(), 1u) << describeProblems(problems);
+    ASSERT_EQ(problems.size(), 1u) << describe(problems);
     EXPECT_EQ(problems[0].code, Code::NodeBadStage);
     EXPECT_EQ(problems[0].node, 1);
     ASSERT_EQ(asset.document.graph.nodes.size(), 1u);
@@ -255,7 +244,7 @@ TEST(MaterialFile, SavingIsAtomic) {
     fs::create_directories(dir);
     fs::path file = dir / "silver.mat";
     Diagnostics problems;
-    ASSERT_TRUE(saveMaterialFile(file, silverAsset(), problems)) << describeProblems(problems);
+    ASSERT_TRUE(saveMaterialFile(file, silverAsset(), problems)) << describe(problems);
     EXPECT_EQ(readText(file), saveMaterial(silverAsset()));
     EXPECT_FALSE(fs::exists(dir / "silver.mat.saving"));
     fs::remove_all(dir);
@@ -272,34 +261,21 @@ TEST(MaterialFile, FormatIsStable) {
 }
 
 // [SECTION] Broken and hostile files
-struct CorpusCase {
-    std::string file;
-    std::set<std::string> codes;
-};
+using loom::test::CorpusEntry;
 
-std::vector<CorpusCase> corpus() {
-    std::vector<CorpusCase> cases;
-    std::ifstream in(kCorpus / "expected.txt");
-    for (std::string line; std::getline(in, line);) {
-        if (line.empty() || line[0] == '#') continue;
-        std::stringstream words(line);
-        CorpusCase c;
-        words >> c.file;
-        for (std::string code; words >> code;) c.codes.insert(code);
-        cases.push_back(c);
-    }
-    return cases;
+std::vector<CorpusEntry> corpus() {
+    return loom::test::corpusEntries(kCorpus);
 }
 
-class Corpus : public ::testing::TestWithParam<CorpusCase> {};
+class Corpus : public ::testing::TestWithParam<CorpusEntry> {};
 
 TEST_P(Corpus, LoadsWithTheExpectedDiagnosticsAndNoCrash) {
-    const CorpusCase& c = GetParam();
+    const CorpusEntry& c = GetParam();
     fs::path file = kCorpus / c.file;
     ASSERT_TRUE(fs::exists(file)) << file;
     Diagnostics problems;
     MaterialAsset asset = loadMaterial(file, test::library(), corpusOptions(file), problems);
-    EXPECT_EQ(codes(problems), c.codes) << describeProblems(problems);
+    EXPECT_EQ(codeSet(problems), c.codes) << describe(problems);
     for (const auto& d : problems) {
         Code code;
         EXPECT_TRUE(codeFromName(codeName(d.code), code));
@@ -310,7 +286,7 @@ TEST_P(Corpus, LoadsWithTheExpectedDiagnosticsAndNoCrash) {
     std::string saved = saveMaterial(asset);
     Diagnostics again;
     MaterialAsset reloaded = parseMaterial(saved, test::library(), {}, again);
-    EXPECT_EQ(reloaded.document, asset.document) << describeProblems(again);
+    EXPECT_EQ(reloaded.document, asset.document) << describe(again);
 }
 
 INSTANTIATE_TEST_SUITE_P(Graphs, Corpus, ::testing::ValuesIn(corpus()), [](const auto& testInfo) {
@@ -339,13 +315,13 @@ TEST(HostileFiles, TooLargeIsRefusedBeforeParsing) {
     options.limits.maxBytes = 1000;
     Diagnostics problems;
     parseMaterial(std::string(2000, ' '), test::library(), options, problems);
-    EXPECT_EQ(codes(problems), (std::set<std::string>{"file.too_large"}));
+    EXPECT_EQ(codeSet(problems), (std::set<std::string>{"file.too_large"}));
 }
 
 TEST(HostileFiles, AMissingFileIsADiagnostic) {
     Diagnostics problems;
     loadMaterial(kCorpus / "no-such-file.mat", test::library(), {}, problems);
-    EXPECT_EQ(codes(problems), (std::set<std::string>{"file.not_found"}));
+    EXPECT_EQ(codeSet(problems), (std::set<std::string>{"file.not_found"}));
 }
 
 TEST(HostileFiles, PathsInsideTheProjectAreFine) {
@@ -355,7 +331,7 @@ TEST(HostileFiles, PathsInsideTheProjectAreFine) {
          "inputs": {"Texture": {"value": "valid/../textures/a.png"}}}]}})";
     LoadOptions options = corpusOptions(kCorpus / "x.mat");
     MaterialAsset asset = parseMaterial(text, test::library(), options, problems);
-    EXPECT_TRUE(problems.empty()) << describeProblems(problems);
+    EXPECT_TRUE(problems.empty()) << describe(problems);
     EXPECT_EQ(findNode(asset.document.graph, 1)->findSlot("Texture")->value,
               Value(std::string("valid/../textures/a.png")));
 }

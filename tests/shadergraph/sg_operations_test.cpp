@@ -7,8 +7,8 @@
 #include "sg_test_util.h"
 
 using namespace loom::sg;
-using loom::sg::test::describeProblems;
 using loom::sg::test::Editor;
+using loom::test::describe;
 
 namespace {
 
@@ -17,15 +17,14 @@ namespace {
 void roundTrip(Editor& e, const Operation& operation) {
     Document before = e.doc;
     EditResult done = e.apply(operation);
-    ASSERT_TRUE(done.applied) << describe(operation) << "\n" << describeProblems(done.diagnostics);
+    ASSERT_TRUE(done.applied) << describe(operation) << "\n" << describe(done.diagnostics);
     Document after = e.doc;
     EXPECT_TRUE(invariantViolations(after).empty());
     EditResult undone = e.apply(done.inverse);
-    ASSERT_TRUE(undone.applied) << describe(done.inverse) << "\n"
-                                << describeProblems(undone.diagnostics);
+    ASSERT_TRUE(undone.applied) << describe(done.inverse) << "\n" << describe(undone.diagnostics);
     EXPECT_EQ(e.doc, before) << "undo of " << describe(operation);
     EditResult redone = e.apply(undone.inverse);
-    ASSERT_TRUE(redone.applied) << describeProblems(redone.diagnostics);
+    ASSERT_TRUE(redone.applied) << describe(redone.diagnostics);
     EXPECT_EQ(e.doc, after) << "redo of " << describe(operation);
 }
 
@@ -35,7 +34,7 @@ void refused(Editor& e, const Operation& operation, Code code) {
     EXPECT_FALSE(result.applied) << describe(operation);
     EXPECT_TRUE(hasCode(result.diagnostics, code))
         << describe(operation) << " wanted " << codeName(code) << "\n"
-        << describeProblems(result.diagnostics);
+        << describe(result.diagnostics);
     EXPECT_EQ(e.doc, before) << describe(operation);
 }
 

@@ -14,8 +14,8 @@
 #include "shadergraph/material_file.h"
 
 using namespace loom::sg;
-using loom::sg::test::describeProblems;
 using loom::sg::test::Editor;
+using loom::test::describe;
 
 namespace {
 
@@ -76,20 +76,13 @@ std::vector<Scope> scopes(const Graph& graph) {
 
 Value randomValue(Random& r) {
     switch (r.below(7)) {
-        case 0:
-            return static_cast<double>(r.below(9)) / 4.0;
-        case 1:
-            return std::vector<double>{0.5, 0.25};
-        case 2:
-            return std::vector<double>{1.0, 0.5, 0.0};
-        case 3:
-            return std::vector<double>{1.0, 0.0, 0.0, 1.0};
-        case 4:
-            return std::string("../textures/stone.png");
-        case 5:
-            return 1e12;
-        default:
-            return Value{};
+        case 0: return static_cast<double>(r.below(9)) / 4.0;
+        case 1: return std::vector<double>{0.5, 0.25};
+        case 2: return std::vector<double>{1.0, 0.5, 0.0};
+        case 3: return std::vector<double>{1.0, 0.0, 0.0, 1.0};
+        case 4: return std::string("../textures/stone.png");
+        case 5: return 1e12;
+        default: return Value{};
     }
 }
 
@@ -193,7 +186,7 @@ struct Checker {
         if (!undone.applied || !(e.doc == before)) {
             ADD_FAILURE() << where() << ": undo of " << describe(operation)
                           << " gave another document\n"
-                          << describeProblems(undone.diagnostics) << "before:\n"
+                          << describe(undone.diagnostics) << "before:\n"
                           << test::dump(before) << "after undo:\n"
                           << test::dump(e.doc);
             return false;
@@ -202,7 +195,7 @@ struct Checker {
         if (!redone.applied || !(e.doc == after)) {
             ADD_FAILURE() << where() << ": redo of " << describe(operation)
                           << " gave another document\n"
-                          << describeProblems(redone.diagnostics);
+                          << describe(redone.diagnostics);
             return false;
         }
         return true;
@@ -217,7 +210,7 @@ struct Checker {
             return true;
         }
         ADD_FAILURE() << where() << ": save and load changed the document\n"
-                      << describeProblems(problems) << "saved:\n"
+                      << describe(problems) << "saved:\n"
                       << test::dump(e.doc) << "loaded:\n"
                       << test::dump(loaded);
         return false;
@@ -232,7 +225,7 @@ struct Checker {
         std::string text;
         for (const auto& v : violations) text += v + "\n";
         ADD_FAILURE() << where() << ": after " << describe(operation) << "\n"
-                      << text << describeProblems(problems)
+                      << text << describe(problems)
                       << (resolved == e.doc.graph ? "" : "resolution is not stable\n");
         return false;
     }

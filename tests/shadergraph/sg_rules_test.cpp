@@ -6,8 +6,8 @@
 #include "sg_test_util.h"
 
 using namespace loom::sg;
-using loom::sg::test::describeProblems;
 using loom::sg::test::Editor;
+using loom::test::describe;
 
 namespace {
 
@@ -167,8 +167,7 @@ TEST(GenericTypes, AGenericNodeIntoAFloatInputStaysFloat) {
     EXPECT_EQ(e.type(add, "A"), SlotType::Float);
     EditResult result = e.connect(v3, "Out", add, "A");
     EXPECT_FALSE(result.applied);
-    EXPECT_TRUE(hasCode(result.diagnostics, Code::TypeMismatch))
-        << describeProblems(result.diagnostics);
+    EXPECT_TRUE(hasCode(result.diagnostics, Code::TypeMismatch)) << describe(result.diagnostics);
 }
 
 TEST(GenericTypes, GenericSlotsRefuseTypesTheyDoNotTake) {
@@ -277,7 +276,7 @@ TEST(Spaces, Fig84ParallaxGraphGetsExactlyTwoTransforms) {
     EXPECT_EQ(e.space(reflect, "Out"), Space::Tangent);
     EXPECT_EQ(e.space(invert, "Out"), Space::Object);
     EXPECT_EQ(e.space(blinn, "Light Direction"), Space::Tangent);
-    EXPECT_TRUE(validateGraph(e.doc.graph).empty()) << describeProblems(validateGraph(e.doc.graph));
+    EXPECT_TRUE(validateGraph(e.doc.graph).empty()) << describe(validateGraph(e.doc.graph));
 }
 
 TEST(Spaces, DeletingAShownTransformKeepsAForcedDirectConnection) {
@@ -346,7 +345,7 @@ TEST(Cycles, AConnectionThatClosesACycleIsRefused) {
     Document before = e.doc;
     EditResult result = e.connect(c, "Out", a, "B");
     EXPECT_FALSE(result.applied);
-    EXPECT_TRUE(hasCode(result.diagnostics, Code::Cycle)) << describeProblems(result.diagnostics);
+    EXPECT_TRUE(hasCode(result.diagnostics, Code::Cycle)) << describe(result.diagnostics);
     EXPECT_EQ(e.doc, before);
 }
 
@@ -370,7 +369,7 @@ TEST(Cycles, ACycleThroughAGroupIsSeen) {
     ASSERT_TRUE(e.apply(op::Publish{{a, "B"}, "B", {}}).applied);
     EditResult closing = e.connect(c, "Out", group, "B");
     EXPECT_FALSE(closing.applied);
-    EXPECT_TRUE(hasCode(closing.diagnostics, Code::Cycle)) << describeProblems(closing.diagnostics);
+    EXPECT_TRUE(hasCode(closing.diagnostics, Code::Cycle)) << describe(closing.diagnostics);
 }
 
 TEST(Cycles, ParallelPathsAreNotCycles) {
@@ -419,8 +418,7 @@ TEST(Swizzle, AMaskPastTheInputsSizeIsRefused) {
     ASSERT_TRUE(e.set(swizzle, "Mask", std::string("xyz")).applied);
     EditResult result = e.connect(uv, "UV", swizzle, "In");
     EXPECT_FALSE(result.applied);
-    EXPECT_TRUE(hasCode(result.diagnostics, Code::SwizzleMask))
-        << describeProblems(result.diagnostics);
+    EXPECT_TRUE(hasCode(result.diagnostics, Code::SwizzleMask)) << describe(result.diagnostics);
     ASSERT_TRUE(e.set(swizzle, "Mask", std::string("yx")).applied);
     EXPECT_TRUE(e.connect(uv, "UV", swizzle, "In").applied);
     EXPECT_FALSE(e.set(swizzle, "Mask", std::string("xyz")).applied);  // now it would break

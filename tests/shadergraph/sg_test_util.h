@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "../test_support.h"
 #include "shadergraph/compile_graph.h"
 #include "shadergraph/library.h"
 #include "shadergraph/model.h"
@@ -16,11 +17,8 @@ inline const NodeLibrary& library() {
     return lib;
 }
 
-inline std::string describeProblems(const Diagnostics& problems) {
-    std::string out;
-    for (const auto& d : problems) out += d.format() + "\n";
-    return out;
-}
+// describe(problems): every problem a line (../test_support.h).
+using ::loom::test::describe;
 
 // A text picture of a document, for failure messages.
 inline void dumpNode(const Node& node, int depth, std::string& out) {
@@ -67,7 +65,7 @@ struct Editor {
     // Adds a node and returns its id (fails the test if it cannot).
     NodeId add(const std::string& type, NodeId parent = kNoNode, Vec2 at = {}) {
         EditResult result = apply(makeAddNode(lib, type, parent, at));
-        EXPECT_TRUE(result.applied) << type << "\n" << describeProblems(result.diagnostics);
+        EXPECT_TRUE(result.applied) << type << "\n" << describe(result.diagnostics);
         return result.created.empty() ? kNoNode : result.created.front();
     }
 
@@ -80,7 +78,7 @@ struct Editor {
     EditResult wire(NodeId from, const std::string& out, NodeId to, const std::string& in) {
         EditResult result = connect(from, out, to, in);
         EXPECT_TRUE(result.applied) << from << "." << out << " -> " << to << "." << in << "\n"
-                                    << describeProblems(result.diagnostics);
+                                    << describe(result.diagnostics);
         return result;
     }
 

@@ -14,8 +14,8 @@
 #include <map>
 #include <optional>
 
-#include <nlohmann/json.hpp>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -65,14 +65,16 @@ public:
     // `compiled` holds stages another thread compiled for its own parse of the same text,
     // `parsed` (with a VariantCompiler that does not optimize): the renderer uses them rather
     // than compile the same GLSL again.
-    std::shared_ptr<EffectAsset> generatedEffect(const std::string& key, const std::string& text,
-                                                 std::function<void(Diagnostic&)> explain = {},
-                                                 std::shared_ptr<VariantCompiler> compiled = nullptr,
-                                                 std::shared_ptr<const Effect> parsed = nullptr);
+    std::shared_ptr<EffectAsset> generatedEffect(
+        const std::string& key, const std::string& text,
+        std::function<void(Diagnostic&)> explain = {},
+        std::shared_ptr<VariantCompiler> compiled = nullptr,
+        std::shared_ptr<const Effect> parsed = nullptr);
 
     // Reloads changed files when at least `interval` has passed since the last check.
     // Returns the paths reloaded (successfully or not).
-    std::vector<std::string> poll(std::chrono::milliseconds interval = std::chrono::milliseconds(250));
+    std::vector<std::string> poll(
+        std::chrono::milliseconds interval = std::chrono::milliseconds(250));
 
     // The caller wrote `path` itself and already holds what it wrote (the editor saving a
     // graph material): the next poll does not reload it.

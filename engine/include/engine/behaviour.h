@@ -53,7 +53,7 @@ public:
     explicit PlayMode(Scene& scene) : mScene(scene) {}
     bool playing() const { return mRunner != nullptr; }
     void play(std::vector<Diagnostic>& problems);  // no-op when playing
-    void stop();                                    // no-op when stopped
+    void stop();                                   // no-op when stopped
     void update(float dt);
     float time() const { return mRunner ? mRunner->time() : 0.0f; }
 

@@ -1,5 +1,5 @@
 #pragma once
-// The editor: the engine running with an ImGui shell (DESIGN.md §7) — scene view (the real
+// The editor: the engine running with an ImGui shell (docs/editor.md) — scene view (the real
 // renderer, orbit camera, click to pick, selection outline), hierarchy, inspector, problems
 // and a Play / Stop toolbar — and the plugin API through which the shader graph plugin (or
 // any other) adds panels, inspector sections and asset importers. The engine never calls a
@@ -40,12 +40,12 @@ struct EditorContext {
 // Scripted input through the editor's own input layer (tests, benchmarks): what the script
 // sets is the mouse, buttons and keys the whole UI sees this frame, as if a user did it.
 struct EditorInput {
-    glm::vec2 mouse{-1.0e6f};     // window pixels
-    bool buttons[3] = {};         // left, right, middle held down
-    float wheel = 0.0f;           // this frame only
+    glm::vec2 mouse{-1.0e6f};  // window pixels
+    bool buttons[3] = {};      // left, right, middle held down
+    float wheel = 0.0f;        // this frame only
     bool ctrl = false, shift = false;
-    std::vector<int> keys;        // GLFW key codes held down ('Z', GLFW_KEY_DELETE, ...)
-    std::string text;             // typed this frame
+    std::vector<int> keys;  // GLFW key codes held down ('Z', GLFW_KEY_DELETE, ...)
+    std::string text;       // typed this frame
 };
 // Called once per frame before the UI is built; returning false closes the editor.
 using EditorScript = std::function<bool(EditorContext&, EditorInput&, int frame)>;
@@ -71,15 +71,16 @@ void registerEditorPlugin(EditorPluginFactory factory);
 struct EditorOptions {
     std::string scene;
     int width = 1600, height = 900;
-    bool fitScreen = true;       // shrink a window larger than the screen (GpuContext::createWindow)
-    int frames = 0;              // stop after this many frames (0: until closed), for scripts
-    std::string screenshot;      // write the last frame here
+    bool fitScreen = true;   // shrink a window larger than the screen (GpuContext::createWindow)
+    int frames = 0;          // stop after this many frames (0: until closed), for scripts
+    std::string screenshot;  // write the last frame here
     bool startPlaying = false;
-    std::string select;          // a node to select at start (its name), as a click would
-    EditorScript script;         // scripted input (no real input is read while it runs)
+    std::string select;   // a node to select at start (its name), as a click would
+    EditorScript script;  // scripted input (no real input is read while it runs)
 };
 
-// Opens the editor window; returns the exit status (0, or 1 when the scene cannot load).
+// Opens the editor window; returns the exit status (0, or 1 when the scene cannot load). A
+// scene that loads with errors opens, its problems in the Problems panel.
 int runEditor(const EditorOptions& options);
 
 // The first node whose triangles the ray hits (world space), kNoNode when none.

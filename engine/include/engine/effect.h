@@ -29,15 +29,23 @@ struct Property {
     std::string displayName;  // "Main Color"
     PropertyType type = PropertyType::Float;
     float rangeMin = 0.0f, rangeMax = 1.0f;  // Range only
-    glm::vec4 value{0.0f};   // Float/Range use .x; Color/Vector all four
-    std::string texture;     // Texture2D/Cube default: "white", "black", "gray", "bump"
+    glm::vec4 value{0.0f};                   // Float/Range use .x; Color/Vector all four
+    std::string texture;  // Texture2D/Cube default: "white", "black", "gray", "bump"
     SourceLocation where;
 };
 
 // [SECTION] Render state
 enum class BlendFactor {
-    Zero, One, SrcColor, OneMinusSrcColor, SrcAlpha, OneMinusSrcAlpha,
-    DstColor, OneMinusDstColor, DstAlpha, OneMinusDstAlpha
+    Zero,
+    One,
+    SrcColor,
+    OneMinusSrcColor,
+    SrcAlpha,
+    OneMinusSrcAlpha,
+    DstColor,
+    OneMinusDstColor,
+    DstAlpha,
+    OneMinusDstAlpha
 };
 struct BlendMode {
     bool enabled = false;  // `Blend Off`
@@ -128,8 +136,8 @@ struct IncludedFile {
     std::optional<DiagnosticCode> refused;
     std::string why;
 };
-using IncludeResolver =
-    std::function<std::optional<IncludedFile>(std::string_view name, std::string_view includingFile)>;
+using IncludeResolver = std::function<std::optional<IncludedFile>(std::string_view name,
+                                                                  std::string_view includingFile)>;
 
 // The engine's GLSL library folder (engine/glsl), where `#include "Loom.glsl"` is found.
 std::string glslLibraryDir();

@@ -28,7 +28,7 @@ public:
     GpuContext& operator=(const GpuContext&) = delete;
 
     GLFWwindow* window() const { return mWindow; }  // nullptr offscreen
-    std::string renderer() const;                    // "llvmpipe (LLVM 15.0.6, 256 bits)"
+    std::string renderer() const;                   // "llvmpipe (LLVM 15.0.6, 256 bits)"
     void framebufferSize(int& width, int& height) const;
     void swapBuffers();
 

@@ -56,8 +56,14 @@ public:
     void setColor(const std::string& property, glm::vec4 v) { set(property, v); }
     void setVector(const std::string& property, glm::vec4 v) { set(property, v); }
     void setTexture(const std::string& property, std::shared_ptr<Texture> t) { set(property, t); }
-    void setKeyword(const std::string& keyword, bool on) { keywords[keyword] = on; ++revision; }
-    void clearKeyword(const std::string& keyword) { keywords.erase(keyword); ++revision; }
+    void setKeyword(const std::string& keyword, bool on) {
+        keywords[keyword] = on;
+        ++revision;
+    }
+    void clearKeyword(const std::string& keyword) {
+        keywords.erase(keyword);
+        ++revision;
+    }
 
     uint64_t revision = 0;  // grows on every change
 

@@ -41,7 +41,7 @@ bool insideRoot(const std::filesystem::path& path, const std::filesystem::path& 
 struct ResolvedReference {
     std::string path;  // referrer's folder / target, lexically normal; empty when refused
     std::optional<DiagnosticCode> refused;  // PathAbsolute or PathOutsideProject
-    std::string why;                        // names the reference and the root, never the target's bytes
+    std::string why;  // names the reference and the root, never the target's bytes
 };
 
 // Resolves `target` as written in `referrer` (relative to the referrer's folder) against

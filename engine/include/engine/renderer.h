@@ -1,11 +1,11 @@
 #pragma once
-// The forward renderer (DESIGN.md §5). Per camera: opaque objects front to back, each drawn
+// The forward renderer (docs/renderer.md). Per camera: opaque objects front to back, each drawn
 // once in its Base pass (ambient + emission); then per light, every object it reaches once
 // more (Light pass, additive, limited to the light's screen rectangle and, for point and spot
 // lights, to the pixels inside the light's volume, marked in the stencil buffer); then
-// transparent objects back to front, each with its own passes. Variants are chosen per draw from the engine's pass keywords, the material's and the
-// global keywords (docs/keywords.md); GL programs are built on first use and cached; a
-// variant that fails draws with the error shader.
+// transparent objects back to front, each with its own passes. Variants are chosen per draw from
+// the engine's pass keywords, the material's and the global keywords (docs/keywords.md); GL
+// programs are built on first use and cached; a variant that fails draws with the error shader.
 //
 //     loom::Renderer renderer(assets);
 //     loom::RenderTarget target(512, 512);
@@ -47,13 +47,13 @@ struct FrameStats {
     int drawCalls = 0;
     int basePasses = 0;
     int lightPasses = 0;
-    int shadowMaps = 0;      // maps used (a point light's cube counts once)
+    int shadowMaps = 0;        // maps used (a point light's cube counts once)
     int shadowMapsReused = 0;  // of those, kept from an earlier frame: nothing they show changed
     int shadowCasterDraws = 0;
-    int lightVolumes = 0;    // point and spot light volumes marked in the stencil buffer
+    int lightVolumes = 0;      // point and spot light volumes marked in the stencil buffer
     int64_t lightSamples = 0;  // pixels shaded by Light passes (with countLightSamples)
-    int errorDraws = 0;      // draws made with the error shader
-    int programsBuilt = 0;   // GL programs linked during this frame
+    int errorDraws = 0;        // draws made with the error shader
+    int programsBuilt = 0;     // GL programs linked during this frame
 };
 
 // What a draw used, for tests and the editor: the keywords of the chosen variant.
@@ -71,7 +71,7 @@ struct ShadowTuning {
     float depthBiasTexels = 0.25f;    // ... and towards the light
     float slopeFactor = 1.5f;         // glPolygonOffset while drawing casters
     float slopeUnits = 2.0f;
-    glm::vec2 shiftTexels{0.0f};      // moves every 2D shadow matrix (to test the checks)
+    glm::vec2 shiftTexels{0.0f};  // moves every 2D shadow matrix (to test the checks)
 };
 
 class Renderer {
@@ -83,19 +83,19 @@ public:
 
     FrameStats render(const Scene& scene, const View& view, RenderTarget& target);
 
-    // What the GPU's shadows give for `light` at every pixel (DESIGN.md §5, `loom
+    // What the GPU's shadows give for `light` at every pixel (docs/shadows.md, `loom
     // shadowcheck`): the shaded point, its visibility, its geometric normal, whether the
     // light reaches it. Drawn with only that light, into float targets of the given size.
-    SurfaceBuffer renderShadowDebug(const Scene& scene, const View& view, NodeId light,
-                                    int width, int height);
+    SurfaceBuffer renderShadowDebug(const Scene& scene, const View& view, NodeId light, int width,
+                                    int height);
 
     // Draws `node`'s meshes as an outline (wireframe over what is there), for the editor.
     void drawOutline(const Scene& scene, const View& view, RenderTarget& target, NodeId node,
                      glm::vec4 color);
 
-    float time = 0.0f;           // seconds, for loom_Time
+    float time = 0.0f;  // seconds, for loom_Time
     ShadowTuning shadows;
-    bool scissorLights = true;   // limit light passes to the light's screen rectangle
+    bool scissorLights = true;  // limit light passes to the light's screen rectangle
     // ... and, on a target with a stencil buffer, to the pixels inside a point or spot
     // light's volume (its range sphere, a spot's cone)
     bool stencilLights = true;
@@ -103,7 +103,7 @@ public:
     // their transforms, meshes, materials and keywords; the time when a caster moves its
     // vertices), as engines cache static shadows.
     bool cacheShadowMaps = true;
-    bool recordDraws = false;    // fill `draws()` each frame
+    bool recordDraws = false;  // fill `draws()` each frame
     // Count the pixels Light passes shade (FrameStats::lightSamples), with occlusion queries
     // that make the frame wait for the GPU: for tests and benchmarks.
     bool countLightSamples = false;

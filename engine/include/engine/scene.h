@@ -70,12 +70,12 @@ struct Light {
     LightType type = LightType::Point;
     glm::vec3 color{1.0f};
     float intensity = 1.0f;
-    float range = 0.0f;               // 0: infinite
-    float innerConeAngle = 0.0f;      // radians, spot only
+    float range = 0.0f;           // 0: infinite
+    float innerConeAngle = 0.0f;  // radians, spot only
     float outerConeAngle = 0.7853982f;
     bool castShadows = true;
     int shadowResolution = 1024;
-    float shadowBias = 1.0f;          // scale on the engine's default bias
+    float shadowBias = 1.0f;  // scale on the engine's default bias
 };
 
 // The shadow map's memory (16-bit depth; a point light's is a cube of six faces): what
@@ -84,10 +84,10 @@ size_t shadowMapBytes(const Light& light);
 
 struct Camera {
     bool perspective = true;
-    float yfov = 0.8f;        // radians
-    float aspectRatio = 0.0f; // as authored (0: none); projection() uses the viewport's
+    float yfov = 0.8f;         // radians
+    float aspectRatio = 0.0f;  // as authored (0: none); projection() uses the viewport's
     float znear = 0.05f;
-    float zfar = 0.0f;        // 0: infinite
+    float zfar = 0.0f;               // 0: infinite
     float xmag = 1.0f, ymag = 1.0f;  // orthographic half extents
     glm::mat4 projection(float viewportAspect) const;
 };

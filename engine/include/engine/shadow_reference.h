@@ -32,7 +32,7 @@ struct SurfaceBuffer {
 // The light as the comparison needs it.
 struct ShadowLight {
     LightType type = LightType::Point;
-    glm::vec3 position{0.0f};   // point, spot
+    glm::vec3 position{0.0f};                // point, spot
     glm::vec3 direction{0.0f, 0.0f, -1.0f};  // where it shines (spot, directional); unit
 };
 
@@ -64,11 +64,11 @@ private:
 };
 
 struct ShadowComparison {
-    long coveredPixels = 0;     // surface pixels the light reaches: the ones compared
+    long coveredPixels = 0;  // surface pixels the light reaches: the ones compared
     long wrongPixels = 0;
-    long falseShadow = 0;       // GPU shadowed, reference lit
-    long falseLit = 0;          // GPU lit, reference shadowed
-    long outsideBandPixels = 0; // wrong pixels farther than `bandPixels` from a reference edge
+    long falseShadow = 0;        // GPU shadowed, reference lit
+    long falseLit = 0;           // GPU lit, reference shadowed
+    long outsideBandPixels = 0;  // wrong pixels farther than `bandPixels` from a reference edge
     int bandPixels = 1;
     double mismatchPercent = 0.0;  // wrong / covered * 100
     double iou = 1.0;              // of the shadowed sets (1 when both are empty)

@@ -60,17 +60,17 @@ private:
 // [SECTION] Compiled stages
 struct UniformInfo {
     std::string name;
-    int glType = 0;     // GL_FLOAT_VEC4, GL_SAMPLER_2D, ...
+    int glType = 0;  // GL_FLOAT_VEC4, GL_SAMPLER_2D, ...
     int arraySize = 1;
 };
 
 // One stage of one variant, after glslang and spirv-opt.
 struct StageProgram {
     uint8_t stage = kVertexStage;
-    std::string glsl;              // the complete source given to glslang (and to GL)
-    std::vector<uint32_t> spirv;   // optimised (spirv-opt -O)
-    int instructions = 0;          // executable instructions in the optimised SPIR-V
-    int interpolatorSlots = 0;     // vertex stage: vec4 slots its outputs occupy
+    std::string glsl;                   // the complete source given to glslang (and to GL)
+    std::vector<uint32_t> spirv;        // optimised (spirv-opt -O)
+    int instructions = 0;               // executable instructions in the optimised SPIR-V
+    int interpolatorSlots = 0;          // vertex stage: vec4 slots its outputs occupy
     std::vector<UniformInfo> uniforms;  // reflection: uniforms and samplers, by name
     std::vector<Diagnostic> problems;   // mapped to effect-file lines
     bool ok = false;
@@ -129,7 +129,6 @@ private:
 
 // Compiles one stage of `pass` with the given keywords defined (no caching).
 std::shared_ptr<StageProgram> compileStage(const Pass& pass, uint8_t stage,
-                                           const std::vector<std::string>& defines,
-                                           bool optimize);
+                                           const std::vector<std::string>& defines, bool optimize);
 
 }  // namespace loom

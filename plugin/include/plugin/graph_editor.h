@@ -1,7 +1,7 @@
 #pragma once
 // The graph editor: a Dear ImGui widget that draws one material's graph and turns mouse and
-// keyboard input into sg operations applied through a GraphSession (DESIGN.md §7, thesis
-// §5.1, §6.1, fig. 5.1). It holds only view state (where each scope is panned and zoomed,
+// keyboard input into sg operations applied through a GraphSession (docs/graph-editor.md,
+// thesis §5.1, §6.1, fig. 5.1). It holds only view state (where each scope is panned and zoomed,
 // the selection, the group being looked into, what is being dragged); the document and its
 // undo history live in the session, and everything the compiler knows — cost, diagnostics,
 // previews, the generated code — comes from the host through a GraphView.

@@ -21,7 +21,8 @@ void registerGraphMaterials();
 
 // The node library for graphs under `folder`: the built-in nodes plus the data-file nodes of
 // the "nodes" folder at their project root (content/nodes for content/materials). Cached.
-const sg::NodeLibrary& libraryFor(const std::filesystem::path& folder, sg::Diagnostics* problems = nullptr);
+const sg::NodeLibrary& libraryFor(const std::filesystem::path& folder,
+                                  sg::Diagnostics* problems = nullptr);
 
 // The project root of the files in `folder` (docs/project.md): graph texture paths may not
 // leave it.

@@ -1,5 +1,6 @@
 #pragma once
-// What a graph editor edits: one graph material's document, with undo and redo (DESIGN.md §7).
+// What a graph editor edits: one graph material's document, with undo and redo
+// (docs/graph-editor.md).
 // No ImGui, no GL: the session is tested headless, and the graph editor widget (graph_editor.h)
 // only turns input into operations applied here, so every edit undoes.
 //

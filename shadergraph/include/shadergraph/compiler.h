@@ -1,21 +1,23 @@
 #pragma once
-// The shader graph compiler (thesis §5.4, §6.3; DESIGN.md §6): a graph becomes an effect file
-// the engine loads like a hand-written one, plus a source map from the generated lines to
-// the nodes that wrote them. It works on the compile graph (groups expanded, conversions
-// inserted, unused nodes pruned) and never changes the user's graph.
+// The shader graph compiler (thesis §5.4, §6.3; docs/architecture.md): a graph becomes an
+// effect file the engine loads like a hand-written one, plus a source map from the generated
+// lines to the nodes that wrote them. It works on the compile graph (groups expanded,
+// conversions inserted, unused nodes pruned) and never changes the user's graph.
 //
-// Phases, in order (src/compiler.cpp):
+// Phases, in order (each in its own file of src/):
 //   1. optimise the compile graph: transforms that cancel go, constants fold, identical
-//      nodes are shared (each value is computed once);
+//      nodes are shared (each value is computed once) (optimise.cpp);
 //   2. per pass (Base: ambient + emission; Light: once per light) the values it needs: the
-//      nodes' snippets for that pass and the built-in values they read;
+//      nodes' snippets for that pass and the built-in values they read (compile_passes.cpp);
 //   3. stage placement: a value goes to the vertex stage only when interpolating it is exact
 //      (linear in per-vertex values) or the user forces it; texture reads and everything
 //      else run per fragment (Placement::Thesis: the thesis's "vertex unless it reads a
-//      fragment value", for comparison);
-//   4. the vertex-to-fragment values packed into as few vec4 slots as fit (thesis fig. 5.5);
+//      fragment value", for comparison) (compile_placement.cpp);
+//   4. the vertex-to-fragment values packed into as few vec4 slots as fit (thesis fig. 5.5)
+//      (compile_interpolators.cpp);
 //   5. emission: Properties from published slots and textures, render state from the Output
-//      node, keyword lines only where a value needs them, then the GLSL.
+//      node, keyword lines only where a value needs them, then the GLSL
+//      (compile_effect_writer.cpp, whose Compiler runs the phases in this order).
 //
 //     sg::CompiledEffect effect = sg::compileGraph(doc.graph, library, {.name = "Silver"});
 //     if (effect.ok()) write(effect.text);
@@ -40,7 +42,7 @@ enum class Placement {
 struct CompilerOptions {
     std::string name = "Graph";  // the effect is "Graph/<name>"
     Placement placement = Placement::Exact;
-    NodeId preview = kNoNode;  // compile this node's subgraph (its first output as the color)
+    NodeId preview = kNoNode;   // compile this node's subgraph (its first output as the color)
     int maxInterpolators = 15;  // vec4 slots between the stages (GL 4.5 guarantees 15 + position)
 };
 
@@ -52,8 +54,8 @@ struct SourceMap {
 
 // Where each value of a pass was placed, for tests and the editor's code view.
 struct PlacedValue {
-    NodeId node = kNoNode;  // kNoNode for built-in values
-    std::string name;       // the GLSL variable
+    NodeId node = kNoNode;        // kNoNode for built-in values
+    std::string name;             // the GLSL variable
     Stage stage = Stage::Either;  // Either: depends on uniforms only (emitted where it is read)
     bool interpolated = false;    // computed per vertex and read per fragment
 };

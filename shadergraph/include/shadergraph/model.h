@@ -1,5 +1,6 @@
 #pragma once
-// The shader graph model (DESIGN.md §6, thesis §5.2–5.3, §6.2): plain data, no GL, no editor.
+// The shader graph model (docs/shadergraph.md, thesis §5.2–5.3, §6.2): plain data, no GL, no
+// editor.
 //
 // A Graph holds Nodes; a Node holds input and output Slots; a connection is stored on the
 // input slot that reads it (one source per input, any number of readers per output). A group

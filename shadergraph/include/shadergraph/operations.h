@@ -1,5 +1,5 @@
 #pragma once
-// Every edit is an operation (DESIGN.md §6): a plain struct that apply() carries out on a
+// Every edit is an operation (docs/shadergraph.md): a plain struct that apply() carries out on a
 // Document. apply() returns the operation that undoes it, so applying an operation and then
 // its inverse gives back an identical document; applying the inverse's inverse redoes it.
 // A refused operation changes nothing and says why, with every problem it found.
