@@ -28,7 +28,7 @@ loom_library(engine
     PRIVATE_DEPS
         Threads::Threads
         TinyGLTF::TinyGLTF
-        PkgConfig::OIIO
+        ${CMAKE_DL_LIBS}
         glslang::glslang
         glslang::SPIRV
         glslang::glslang-default-resource-limits
@@ -40,3 +40,20 @@ loom_library(engine
         PkgConfig::IMGUI
 )
 target_compile_definitions(engine PRIVATE LOOM_ENGINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# The image module: OpenImageIO and the libraries it links, loaded the first time an image is
+# read or written (src/image_module.h), so that a command that touches no image never loads
+# them. It is written beside the programs (build/bin) and installed to lib/loom; where the
+# engine looks for it: docs/textures.md.
+add_library(loom_image_oiio MODULE image_oiio/image_oiio.cpp)
+target_include_directories(loom_image_oiio PRIVATE src)
+target_link_libraries(loom_image_oiio PRIVATE PkgConfig::OIIO)
+set_target_properties(loom_image_oiio PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+    CXX_VISIBILITY_PRESET hidden)
+loom_warnings(loom_image_oiio)
+add_dependencies(engine loom_image_oiio)
+target_compile_definitions(engine PRIVATE
+    LOOM_IMAGE_MODULE_FILE="$<TARGET_FILE_NAME:loom_image_oiio>"
+    LOOM_IMAGE_MODULE_BUILD_PATH="$<TARGET_FILE:loom_image_oiio>")
+install(TARGETS loom_image_oiio LIBRARY DESTINATION lib/loom)

@@ -2,7 +2,9 @@
 loom_test(effect_parser_test SOURCES engine/effect_parser_test.cpp DEPS engine)
 loom_test(scene_test SOURCES engine/scene_test.cpp DEPS engine)
 loom_test(gltf_validate_test SOURCES engine/gltf_validate_test.cpp DEPS shadergraph_plugin)
-loom_test(material_test SOURCES engine/material_test.cpp DEPS engine)
+# It writes test images with OpenImageIO directly.
+loom_test(material_test SOURCES engine/material_test.cpp DEPS engine PkgConfig::OIIO)
+loom_test(image_module_test SOURCES engine/image_module_test.cpp DEPS engine)
 loom_test(keywords_test SOURCES engine/keywords_test.cpp DEPS engine)
 loom_test(variants_test SOURCES engine/variants_test.cpp DEPS engine)
 loom_test(render_test SOURCES engine/render_test.cpp DEPS engine)

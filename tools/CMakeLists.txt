@@ -15,3 +15,6 @@ add_executable(loom
 target_link_libraries(loom PRIVATE engine shadergraph_plugin CLI11::CLI11 glfw)
 target_compile_definitions(loom PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 loom_warnings(loom)
+# Installed beside the image module's lib/loom (the engine looks in ../lib/loom from the
+# program's folder: docs/textures.md).
+install(TARGETS loom RUNTIME DESTINATION bin)

@@ -1,7 +1,6 @@
 #include "engine/image.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <array>
@@ -12,10 +11,63 @@
 
 #include "content_file.h"
 #include "engine/limits.h"
+#include "image_module.h"
 
 namespace loom {
 
 namespace {
+
+// [SECTION] The image module, loaded on first use (image_module.h)
+struct ModuleLoad {
+    const LoomImageModule* module = nullptr;
+    std::string error;  // why there is none
+};
+
+// Where the module is looked for, in order: beside the program (the build tree puts every
+// binary and the module in build/bin), in ../lib/loom from it (installed), and where this build
+// wrote it (a program linked elsewhere, such as a fuzz target).
+std::vector<std::filesystem::path> moduleCandidates() {
+    std::vector<std::filesystem::path> candidates;
+    std::error_code ec;
+    std::filesystem::path program = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        candidates.push_back(program.parent_path() / LOOM_IMAGE_MODULE_FILE);
+        candidates.push_back(program.parent_path() / "../lib/loom" / LOOM_IMAGE_MODULE_FILE);
+    }
+    candidates.push_back(LOOM_IMAGE_MODULE_BUILD_PATH);
+    return candidates;
+}
+
+ModuleLoad loadModule() {
+    ModuleLoad load;
+    load.error = "the image module " LOOM_IMAGE_MODULE_FILE " was not found (docs/textures.md)";
+    for (const std::filesystem::path& candidate : moduleCandidates()) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(candidate, ec)) continue;
+        void* library = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
+        if (!library) {
+            const char* why = dlerror();
+            load.error = "cannot load the image module " + candidate.string() + ": " +
+                         (why ? why : "unknown error");
+            continue;
+        }
+        auto entry =
+            reinterpret_cast<LoomImageModuleEntry>(dlsym(library, LOOM_IMAGE_MODULE_ENTRY));
+        const LoomImageModule* module = entry ? entry() : nullptr;
+        if (module && module->version == LOOM_IMAGE_MODULE_VERSION) {
+            load.module = module;  // stays loaded for the life of the process
+            return load;
+        }
+        load.error = "the image module " + candidate.string() + " is of another version";
+        dlclose(library);
+    }
+    return load;
+}
+
+const ModuleLoad& imageModule() {
+    static const ModuleLoad load = loadModule();  // once, thread-safe
+    return load;
+}
 
 // [SECTION] Decoding
 // OpenImageIO's errors can span lines; a diagnostic's message is one.
@@ -24,14 +76,6 @@ Diagnostic problem(DiagnosticCode code, const std::string& file, std::string mes
     for (size_t at = message.find('\n'); at != std::string::npos; at = message.find('\n', at))
         message.replace(at, 1, "; ");
     return makeDiagnostic(code, Severity::Error, file, {}, 0, 0, std::move(message));
-}
-
-// Textures keep alpha as the file stores it (PNG: straight), so OpenImageIO must neither
-// premultiply on reading nor divide on writing.
-OIIO::ImageSpec straightAlpha() {
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    return config;
 }
 
 // Any channel count to RGBA: 1 = gray, 2 = gray + alpha, 3 = RGB, 4+ = RGBA (extra dropped).
@@ -50,9 +94,19 @@ Image toRgba(const std::vector<uint8_t>& pixels, int width, int height, int chan
     return image;
 }
 
-std::optional<Image> readOpened(OIIO::ImageInput& input, const std::string& name,
+// An image opened by the module, closed when it goes.
+struct OpenedImage {
+    const LoomImageModule* module;
+    void* handle;
+    LoomImageHeader spec;
+    ~OpenedImage() {
+        if (handle) module->close(handle);
+    }
+};
+
+std::optional<Image> readOpened(const OpenedImage& input, const std::string& name,
                                 std::vector<Diagnostic>& problems) {
-    const OIIO::ImageSpec& spec = input.spec();
+    const LoomImageHeader& spec = input.spec;
     // The header's claim, before a pixel is allocated: a few-KB PNG may say 30000 x 30000.
     if (spec.width > limits::kImageSide || spec.height > limits::kImageSide ||
         size_t(std::max(spec.width, 0)) * size_t(std::max(spec.height, 0)) > limits::kImagePixels) {
@@ -63,24 +117,25 @@ std::optional<Image> readOpened(OIIO::ImageInput& input, const std::string& name
                                        std::to_string(limits::kImagePixels >> 20) + " Mpixels"));
         return std::nullopt;
     }
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.nchannels > 16 ||
+    if (spec.width <= 0 || spec.height <= 0 || spec.channels <= 0 || spec.channels > 16 ||
         spec.depth > 1) {
         problems.push_back(problem(DiagnosticCode::TextureBadImage, name,
                                    "unsupported image shape (" + std::to_string(spec.width) + "x" +
                                        std::to_string(spec.height) + ", " +
-                                       std::to_string(spec.nchannels) + " channels)"));
+                                       std::to_string(spec.channels) + " channels)"));
         return std::nullopt;
     }
-    std::vector<uint8_t> pixels(size_t(spec.width) * spec.height * spec.nchannels);
-    if (!input.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, pixels.data())) {
+    std::vector<uint8_t> pixels(size_t(spec.width) * spec.height * spec.channels);
+    char error[512] = "";
+    if (!input.module->read(input.handle, pixels.data(), error, sizeof(error))) {
         problems.push_back(problem(DiagnosticCode::TextureBadImage, name,
-                                   "cannot decode image: " + input.geterror()));
+                                   std::string("cannot decode image: ") + error));
         return std::nullopt;
     }
-    return toRgba(pixels, spec.width, spec.height, spec.nchannels);
+    return toRgba(pixels, spec.width, spec.height, spec.channels);
 }
 
-// OpenImageIO picks a reader by file extension; memory has none, so guess it from the magic.
+// The module's reader is picked by file extension; memory has none, so guess it from the magic.
 // Files are decoded from memory too, so that no reader opens anything but the bytes given
 // (a video or playlist reader could open other files); TGA has no magic, only its extension.
 std::string formatHint(const uint8_t* bytes, size_t size, std::string_view extension = {}) {
@@ -161,7 +216,7 @@ std::vector<Image> resampleEquirect(const Image& panorama) {
         for (int y = 0; y < size; ++y) {
             for (int x = 0; x < size; ++x) {
                 auto [dx, dy, dz] = cubeFaceDirection(face, 2.0f * (x + 0.5f) / size - 1.0f,
-                                                  2.0f * (y + 0.5f) / size - 1.0f);
+                                                      2.0f * (y + 0.5f) / size - 1.0f);
                 float length = std::sqrt(dx * dx + dy * dy + dz * dz);
                 float u = 0.5f + std::atan2(dx, -dz) / (2.0f * std::numbers::pi_v<float>);
                 float v = 0.5f - std::asin(dy / length) / std::numbers::pi_v<float>;
@@ -222,42 +277,39 @@ Image solid(uint8_t r, uint8_t g, uint8_t b, uint8_t a) {
 // (OpenGL spec table "Selection of cube map images", inverted).
 std::array<float, 3> cubeFaceDirection(int face, float s, float t) {
     switch (face) {
-        case 0:
-            return {1.0f, -t, -s};
-        case 1:
-            return {-1.0f, -t, s};
-        case 2:
-            return {s, 1.0f, t};
-        case 3:
-            return {s, -1.0f, -t};
-        case 4:
-            return {s, -t, 1.0f};
-        default:
-            return {-s, -t, -1.0f};
+        case 0: return {1.0f, -t, -s};
+        case 1: return {-1.0f, -t, s};
+        case 2: return {s, 1.0f, t};
+        case 3: return {s, -1.0f, -t};
+        case 4: return {s, -t, 1.0f};
+        default: return {-s, -t, -1.0f};
     }
 }
 
-
 // [SECTION] Public API
 static std::optional<Image> decodeAs(const uint8_t* bytes, size_t size, const std::string& name,
-                              std::string_view extension, std::vector<Diagnostic>& problems) {
+                                     std::string_view extension,
+                                     std::vector<Diagnostic>& problems) {
     if (bytes == nullptr || size == 0) {
         problems.push_back(problem(DiagnosticCode::TextureBadImage, name, "image has no data"));
         return std::nullopt;
     }
-    OIIO::Filesystem::IOMemReader memory(bytes, size);
-    // OpenImageIO 2.4's ImageInput::open(name, config, proxy) ignores the proxy when given a
-    // config, so the reader is created, pointed at the memory and opened in three steps.
-    std::string hint = formatHint(bytes, size, extension);
-    auto input = OIIO::ImageInput::create(hint, false, nullptr, &memory);
-    OIIO::ImageSpec spec;
-    if (!input || !input->set_ioproxy(&memory) || !input->open(hint, spec, straightAlpha())) {
-        std::string why = input ? input->geterror() : OIIO::geterror();
+    const ModuleLoad& load = imageModule();
+    if (!load.module) {
         problems.push_back(
-            problem(DiagnosticCode::TextureBadImage, name, "cannot decode image: " + why));
+            problem(DiagnosticCode::TextureBadImage, name, "cannot decode image: " + load.error));
         return std::nullopt;
     }
-    return readOpened(*input, name, problems);
+    std::string hint = formatHint(bytes, size, extension);
+    OpenedImage input{load.module, nullptr, {}};
+    char error[512] = "";
+    input.handle = load.module->open(bytes, size, hint.c_str(), &input.spec, error, sizeof(error));
+    if (!input.handle) {
+        problems.push_back(problem(DiagnosticCode::TextureBadImage, name,
+                                   std::string("cannot decode image: ") + error));
+        return std::nullopt;
+    }
+    return readOpened(input, name, problems);
 }
 
 std::optional<Image> loadImage(const std::string& path, std::vector<Diagnostic>& problems) {
@@ -282,13 +334,9 @@ bool writePng(const std::string& path, const Image& image) {
     if (image.width <= 0 || image.height <= 0 ||
         image.rgba.size() != size_t(image.width) * image.height * 4)
         return false;
-    auto output = OIIO::ImageOutput::create("png");
-    if (!output) return false;
-    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:UnassociatedAlpha", 1);
-    if (!output->open(path, spec)) return false;
-    bool ok = output->write_image(OIIO::TypeDesc::UINT8, image.rgba.data());
-    return output->close() && ok;
+    const ModuleLoad& load = imageModule();
+    return load.module &&
+           load.module->writePng(path.c_str(), image.width, image.height, image.rgba.data());
 }
 
 std::shared_ptr<Texture> loadTexture(const std::string& path, ColorSpace colorSpace,

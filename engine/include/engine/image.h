@@ -1,8 +1,11 @@
 #pragma once
-// CPU-side images and textures, loaded with OpenImageIO. GPU upload is the renderer's job.
+// CPU-side images and textures, decoded with OpenImageIO in the image module that the engine
+// loads the first time an image is read or written (docs/textures.md). GPU upload is the
+// renderer's job.
 //
 //     std::vector<loom::Diagnostic> problems;
-//     auto tex = loom::loadTexture("content/textures/brick-color.png", loom::ColorSpace::Srgb, problems);
+//     auto tex = loom::loadTexture("content/textures/brick-color.png",
+//                                  loom::ColorSpace::Srgb, problems);
 #include <array>
 #include <cstdint>
 #include <memory>
