@@ -6,6 +6,7 @@ loom_library(engine
         src/effect_parser.cpp
         src/image.cpp
         src/mesh.cpp
+        src/scene_edit.cpp
         src/material_asset.cpp
         src/gltf_loader.cpp
         src/gltf_validate.cpp

@@ -1,6 +1,7 @@
 # Each TEST() is its own ctest (gtest_discover_tests). Corpus files live in tests/corpus.
 loom_test(effect_parser_test SOURCES engine/effect_parser_test.cpp DEPS engine)
 loom_test(scene_test SOURCES engine/scene_test.cpp DEPS engine)
+loom_test(scene_edit_test SOURCES engine/scene_edit_test.cpp DEPS engine)
 loom_test(gltf_validate_test SOURCES engine/gltf_validate_test.cpp DEPS shadergraph_plugin)
 # It writes test images with OpenImageIO directly.
 loom_test(material_test SOURCES engine/material_test.cpp DEPS engine PkgConfig::OIIO)

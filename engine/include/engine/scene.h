@@ -76,6 +76,8 @@ struct Light {
     bool castShadows = true;
     int shadowResolution = 1024;
     float shadowBias = 1.0f;  // scale on the engine's default bias
+
+    bool operator==(const Light&) const = default;
 };
 
 // The shadow map's memory (16-bit depth; a point light's is a cube of six faces): what
@@ -90,6 +92,7 @@ struct Camera {
     float zfar = 0.0f;               // 0: infinite
     float xmag = 1.0f, ymag = 1.0f;  // orthographic half extents
     glm::mat4 projection(float viewportAspect) const;
+    bool operator==(const Camera&) const = default;
 };
 
 // One glTF primitive drawn with one material.
@@ -99,12 +102,16 @@ struct MeshRenderer {
     bool castShadows = true;
     bool receiveShadows = true;
     int sourcePrimitive = -1;  // the glTF primitive it was loaded from (for saving)
+
+    bool operator==(const MeshRenderer&) const = default;  // the same mesh and material objects
 };
 
 // A behaviour named in a node's `extras.behaviours`: {"type": "...", ...parameters}.
 struct BehaviourSpec {
     std::string type;
     nlohmann::json parameters;
+
+    bool operator==(const BehaviourSpec&) const = default;
 };
 
 // [SECTION] Nodes and scene
@@ -116,6 +123,7 @@ struct Transform {
     glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
     glm::vec3 scale{1.0f};
     glm::mat4 matrix() const;
+    bool operator==(const Transform&) const = default;
 };
 
 struct Node {
@@ -128,6 +136,9 @@ struct Node {
     std::optional<Light> light;
     std::optional<Camera> camera;
     std::vector<BehaviourSpec> behaviours;
+
+    // Every field equal (an undo step is a change of any); meshes and materials by object.
+    bool operator==(const Node&) const = default;
 };
 
 class Scene {

@@ -1,0 +1,229 @@
+// Creating, duplicating and deleting scene nodes, and the undo history (scene_edit.h).
+#include "engine/scene_edit.h"
+
+#include <glm/gtc/quaternion.hpp>
+
+#include <algorithm>
+#include <functional>
+
+namespace loom {
+
+// [SECTION] Meshes made in code
+namespace {
+
+// A quad of two triangles facing `normal`, its corners `origin`, +u, +u+v, +v (counter-
+// clockwise seen from the front), UVs 0..1 along u and v.
+void addQuad(Mesh& mesh, glm::vec3 origin, glm::vec3 u, glm::vec3 v) {
+    glm::vec3 normal = glm::normalize(glm::cross(u, v));
+    glm::vec4 tangent(glm::normalize(u), 1.0f);
+    const uint32_t first = uint32_t(mesh.vertices.size());
+    const glm::vec2 uvs[] = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+    const glm::vec3 corners[] = {origin, origin + u, origin + u + v, origin + v};
+    for (int i = 0; i < 4; ++i) {
+        Vertex vertex;
+        vertex.position = corners[i];
+        vertex.normal = normal;
+        vertex.tangent = tangent;
+        vertex.uv0 = uvs[i];
+        mesh.vertices.push_back(vertex);
+    }
+    mesh.indices.insert(mesh.indices.end(),
+                        {first, first + 1, first + 2, first, first + 2, first + 3});
+}
+
+std::shared_ptr<Mesh> makeCube(float size) {
+    auto mesh = std::make_shared<Mesh>();
+    mesh->name = "cube";
+    const float h = size * 0.5f;
+    const glm::vec3 x(size, 0, 0), y(0, size, 0), z(0, 0, size);
+    addQuad(*mesh, {-h, -h, h}, x, y);   // +Z
+    addQuad(*mesh, {h, -h, -h}, -x, y);  // -Z
+    addQuad(*mesh, {h, -h, h}, -z, y);   // +X
+    addQuad(*mesh, {-h, -h, -h}, z, y);  // -X
+    addQuad(*mesh, {-h, h, h}, x, -z);   // +Y
+    addQuad(*mesh, {-h, -h, -h}, x, z);  // -Y
+    mesh->computeBounds();
+    return mesh;
+}
+
+std::shared_ptr<Mesh> makePlane(float size) {
+    auto mesh = std::make_shared<Mesh>();
+    mesh->name = "plane";
+    const float h = size * 0.5f;
+    addQuad(*mesh, {-h, 0, h}, {size, 0, 0}, {0, 0, -size});
+    mesh->computeBounds();
+    return mesh;
+}
+
+Light lightOf(LightType type) {
+    Light light;
+    light.type = type;
+    light.intensity = type == LightType::Directional ? 2.0f : 10.0f;
+    light.range = type == LightType::Directional ? 0.0f : 10.0f;
+    light.innerConeAngle = 0.35f;
+    light.outerConeAngle = 0.6f;
+    return light;
+}
+
+}  // namespace
+
+const char* createKindName(CreateKind kind) {
+    switch (kind) {
+        case CreateKind::PointLight: return "Point Light";
+        case CreateKind::SpotLight: return "Spot Light";
+        case CreateKind::DirectionalLight: return "Directional Light";
+        case CreateKind::Cube: return "Cube";
+        case CreateKind::Sphere: return "Sphere";
+        case CreateKind::Plane: return "Plane";
+        case CreateKind::Empty: return "Empty";
+    }
+    return "Node";
+}
+
+std::string uniqueName(const Scene& scene, const std::string& base) {
+    if (scene.find(base) == kNoNode) return base;
+    for (int n = 2;; ++n) {
+        std::string name = base + " " + std::to_string(n);
+        if (scene.find(name) == kNoNode) return name;
+    }
+}
+
+// [SECTION] Creating
+NodeId createNode(Scene& scene, AssetCache& assets, CreateKind kind, glm::vec3 position) {
+    Node node;
+    node.name = uniqueName(scene, createKindName(kind));
+    node.local.translation = position;
+    const glm::quat down = glm::angleAxis(glm::radians(-90.0f), glm::vec3(1, 0, 0));
+    std::shared_ptr<Mesh> mesh;
+    switch (kind) {
+        case CreateKind::PointLight: node.light = lightOf(LightType::Point); break;
+        case CreateKind::SpotLight:
+            node.light = lightOf(LightType::Spot);
+            node.local.rotation = down;
+            break;
+        case CreateKind::DirectionalLight:
+            node.light = lightOf(LightType::Directional);
+            // As a sun: 50 degrees up, from the side (Unity's default directional light).
+            node.local.rotation = glm::quat(glm::radians(glm::vec3(-50.0f, -30.0f, 0.0f)));
+            break;
+        case CreateKind::Cube: mesh = makeCube(1.0f); break;
+        case CreateKind::Sphere: mesh = makeSphere(0.5f, 24, 48); break;
+        case CreateKind::Plane: mesh = makePlane(10.0f); break;
+        case CreateKind::Empty: break;
+    }
+    if (mesh) {
+        MeshRenderer renderer;
+        renderer.mesh = mesh;
+        renderer.material = std::make_shared<Material>();
+        renderer.material->name = "Default";
+        renderer.material->effect = assets.builtinEffect("Default");
+        node.renderers.push_back(renderer);
+    }
+    return scene.add(std::move(node));
+}
+
+// [SECTION] Duplicating and deleting
+static std::string copyName(const Scene& scene, const std::string& name) {
+    for (int n = 1;; ++n) {
+        std::string copy = name + " (" + std::to_string(n) + ")";
+        if (scene.find(copy) == kNoNode) return copy;
+    }
+}
+
+NodeId duplicateNode(Scene& scene, NodeId node) {
+    if (node >= scene.nodes.size()) return kNoNode;
+    // Copies the subtree depth first; each copy is a new node for saving.
+    std::function<NodeId(NodeId, NodeId)> copy = [&](NodeId from, NodeId parent) {
+        Node n = scene.node(from);
+        n.sourceIndex = -1;
+        for (MeshRenderer& r : n.renderers) r.sourcePrimitive = -1;
+        std::vector<NodeId> children = n.children;
+        NodeId id = scene.add(std::move(n), parent);
+        for (NodeId child : children) copy(child, id);
+        return id;
+    };
+    const NodeId parent = scene.node(node).parent;
+    NodeId top = copy(node, parent);
+    scene.node(top).name = copyName(scene, scene.node(node).name);
+    // Beside the original in its parent's list (or the roots), not at the end.
+    std::vector<NodeId>& siblings = parent == kNoNode ? scene.roots : scene.node(parent).children;
+    siblings.pop_back();
+    auto at = std::find(siblings.begin(), siblings.end(), node);
+    siblings.insert(at == siblings.end() ? at : at + 1, top);
+    return top;
+}
+
+void deleteNode(Scene& scene, NodeId node) {
+    if (node >= scene.nodes.size()) return;
+    std::vector<bool> gone(scene.nodes.size(), false);
+    std::function<void(NodeId)> mark = [&](NodeId id) {
+        gone[id] = true;
+        for (NodeId child : scene.node(id).children) mark(child);
+    };
+    mark(node);
+    std::vector<NodeId> remap(scene.nodes.size(), kNoNode);
+    std::vector<Node> kept;
+    for (NodeId id = 0; id < scene.nodes.size(); ++id)
+        if (!gone[id]) remap[id] = NodeId(kept.size()), kept.push_back(std::move(scene.nodes[id]));
+    auto remapList = [&](std::vector<NodeId>& ids) {
+        std::vector<NodeId> out;
+        for (NodeId id : ids)
+            if (id < remap.size() && remap[id] != kNoNode) out.push_back(remap[id]);
+        ids = std::move(out);
+    };
+    for (Node& n : kept) {
+        n.parent = n.parent < remap.size() ? remap[n.parent] : kNoNode;
+        remapList(n.children);
+    }
+    remapList(scene.roots);
+    scene.nodes = std::move(kept);
+}
+
+// [SECTION] Undo history
+SceneState SceneState::of(const Scene& scene) {
+    return {scene.nodes, scene.roots, scene.ambient};
+}
+
+void SceneState::applyTo(Scene& scene) const {
+    scene.nodes = nodes;
+    scene.roots = roots;
+    scene.ambient = ambient;
+}
+
+bool SceneState::matches(const Scene& scene) const {
+    return scene.ambient == ambient && scene.roots == roots && scene.nodes == nodes;
+}
+
+SceneHistory::SceneHistory(const Scene& scene) : mCurrent(SceneState::of(scene)) {}
+
+bool SceneHistory::record(const Scene& scene, const std::string& what) {
+    if (mCurrent.matches(scene)) return false;
+    Step step{what, std::move(mCurrent), SceneState::of(scene), mNextSerial++};
+    mCurrent = step.after;
+    mUndo.push_back(std::move(step));
+    if (mUndo.size() > kMaxSteps) mUndo.erase(mUndo.begin());
+    mRedo.clear();
+    return true;
+}
+
+bool SceneHistory::undo(Scene& scene) {
+    record(scene);  // an edit not recorded yet is a step of its own, undone first
+    if (mUndo.empty()) return false;
+    mUndo.back().before.applyTo(scene);
+    mCurrent = mUndo.back().before;
+    mRedo.push_back(std::move(mUndo.back()));
+    mUndo.pop_back();
+    return true;
+}
+
+bool SceneHistory::redo(Scene& scene) {
+    if (record(scene)) return false;  // an edit since the undo: it dropped what was undone
+    if (mRedo.empty()) return false;
+    mRedo.back().after.applyTo(scene);
+    mCurrent = mRedo.back().after;
+    mUndo.push_back(std::move(mRedo.back()));
+    mRedo.pop_back();
+    return true;
+}
+
+}  // namespace loom
