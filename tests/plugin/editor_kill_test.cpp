@@ -3,7 +3,6 @@
 // frame (so it saves all the time), and is killed with SIGKILL at a random moment, many times.
 #include <gtest/gtest.h>
 
-#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,23 +22,27 @@ namespace {
 using namespace loom::test;
 namespace fs = std::filesystem;
 
-// The child: the editor on `scene` with its floor selected, moving a node of the floor's
-// graph every frame; every move is saved (at most every 100 ms, as the editor does). It writes
-// one byte to `started` when its first edit is made.
-[[noreturn]] void editForever(const fs::path& scene, int started) {
+// The child: the editor on `scene` with its floor selected, editing the floor's graph every
+// frame; every edit is saved (at most every 100 ms, as the editor does). Its first edit names
+// the first node after `round`, so that its first save differs from every earlier round's file.
+[[noreturn]] void editForever(const fs::path& scene, int round) {
     plugin::registerGraphEditor();
     EditorOptions o;
     o.scene = scene.string();
     o.width = 640;
     o.height = 360;
     o.select = "Floor";
-    o.script = [started, told = false](EditorContext&, EditorInput&, int frame) mutable {
+    o.script = [round, named = false](EditorContext&, EditorInput&, int frame) mutable {
         auto* plugin = plugin::GraphEditorPlugin::instance();
         if (!plugin || !plugin->session()) return true;
         const auto& nodes = plugin->session()->document().graph.nodes;
-        if (nodes.empty()) return true;
-        if (!told) told = write(started, "1", 1) == 1;
-        const sg::Node& node = nodes[size_t(frame) % nodes.size()];
+        if (nodes.size() < 2) return true;
+        if (!named) {
+            plugin->session()->apply(sg::op::Rename{nodes[0].id, "round " + std::to_string(round)});
+            named = true;
+            return true;
+        }
+        const sg::Node& node = nodes[1 + size_t(frame) % (nodes.size() - 1)];
         plugin->session()->apply(
             sg::op::Move{node.id, {double(frame % 97) * 3.0, double(frame % 89) * 5.0}});
         // A long name every other frame: the file grows to ~20 kB and shrinks again, so a kill
@@ -53,6 +56,16 @@ namespace fs = std::filesystem;
     _exit(runEditor(o));
 }
 
+// Waits until `file` no longer reads `before` (the editor has saved), at most `limit`.
+bool waitForChange(const fs::path& file, const std::string& before, std::chrono::seconds limit) {
+    auto until = std::chrono::steady_clock::now() + limit;
+    while (std::chrono::steady_clock::now() < until) {
+        if (readText(file) != before) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+}
+
 TEST(EditorKill, AMaterialSavedWhileTheEditorIsKilledAlwaysLoads) {
     if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
     fs::path dir = scratchDir("editor-kill");
@@ -64,26 +77,16 @@ TEST(EditorKill, AMaterialSavedWhileTheEditorIsKilledAlwaysLoads) {
     library.loadDirectory(dir / "content" / "nodes");
 
     std::mt19937 random(12345);
-    // The kill lands at a random moment after the editor has started editing: how long it takes
-    // to get there depends on the machine's load, not on the test.
-    std::uniform_int_distribution<int> delayMs(200, 2500);
+    std::uniform_int_distribution<int> delayMs(0, 2500);
     const int kRounds = 12;
-    int changed = 0;
     for (int round = 0; round < kRounds; ++round) {
-        int started[2];
-        ASSERT_EQ(pipe(started), 0);
         pid_t child = fork();
         ASSERT_GE(child, 0);
-        if (child == 0) {
-            close(started[0]);
-            editForever(scene, started[1]);
-        }
-        close(started[1]);
-        pollfd ready{started[0], POLLIN, 0};
-        char byte = 0;
-        bool editing = poll(&ready, 1, 120000) == 1 && read(started[0], &byte, 1) == 1;
-        close(started[0]);
-        EXPECT_TRUE(editing) << "round " << round << ": the editor did not start editing in 120 s";
+        if (child == 0) editForever(scene, round);
+        // The kill lands at a random moment after the editor's first save: how long it takes
+        // to get there depends on the machine's load, not on the test.
+        bool saving = waitForChange(material, original, std::chrono::seconds(120));
+        EXPECT_TRUE(saving) << "round " << round << ": the editor did not save in 120 s";
         std::this_thread::sleep_for(std::chrono::milliseconds(delayMs(random)));
         ASSERT_EQ(kill(child, SIGKILL), 0);
         int status = 0;
@@ -102,12 +105,8 @@ TEST(EditorKill, AMaterialSavedWhileTheEditorIsKilledAlwaysLoads) {
         sg::MaterialAsset asset = sg::parseMaterial(text, library, load, problems);
         EXPECT_FALSE(sg::hasErrors(problems)) << "round " << round << ":\n" << text.substr(0, 400);
         EXPECT_FALSE(asset.document.graph.nodes.empty()) << "round " << round;
-        changed += text != original;
         original = text;
     }
-    // The editor really was saving when it was killed (the file changed between kills).
-    EXPECT_GE(changed, kRounds / 2)
-        << "the file changed between only " << changed << " of " << kRounds << " kills";
 }
 
 }  // namespace
