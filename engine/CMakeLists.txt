@@ -20,6 +20,7 @@ loom_library(engine
         src/shadow_maps.cpp
         src/renderer_shadows.cpp
         src/editor.cpp
+        src/editor_gizmos.cpp
         src/check.cpp
         src/behaviour.cpp
         src/shadow_reference.cpp

@@ -15,6 +15,7 @@ loom_test(behaviour_test SOURCES engine/behaviour_test.cpp DEPS engine)
 loom_test(shadow_reference_test SOURCES engine/shadow_reference_test.cpp DEPS engine)
 loom_test(shadow_test SOURCES engine/shadow_test.cpp DEPS engine)
 loom_test(editor_test SOURCES engine/editor_test.cpp DEPS shadergraph_plugin glfw)
+loom_test(editor_scene_test SOURCES engine/editor_scene_test.cpp DEPS shadergraph_plugin glfw)
 
 # The `loom` command as a user runs it: exit status and what it prints.
 function(loom_cli_test name status regex)

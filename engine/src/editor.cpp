@@ -13,10 +13,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <vector>
 
+#include "editor_gizmos.h"
 #include "engine/behaviour.h"
+#include "engine/scene_edit.h"
 
 namespace loom {
 
@@ -99,21 +102,60 @@ struct EditorState {
     std::unique_ptr<PlayMode> play;
     glm::vec2 viewOrigin{0.0f}, viewSize{0.0f};
     EulerAngles euler;  // the inspector's rotation field
+    GLFWwindow* window = nullptr;
+    // Scene undo: a change becomes a step once nothing is being dragged (scene_edit.h).
+    std::unique_ptr<SceneHistory> history;
+    std::string stepName = "Edit";  // what the next recorded step is called
+    gizmo::TransformGizmo gizmo;
+    bool gizmoHot = false;  // the mouse is over a gizmo handle or drags one
+    // The first plugin panel's window, as this frame saw it: scene shortcuts leave the keys
+    // to it while the mouse is over it (the graph keeps its own undo).
+    bool panelHovered = false, panelFocused = false;
+    std::string title;                     // the window's, as last set
+    bool askToQuit = false, quit = false;  // closing with unsaved changes asks first
+    // Edits that change the node list wait until the panels are drawn (the hierarchy holds
+    // references into it while it draws).
+    std::vector<std::function<void()>> afterUi;
 };
+
+// The last item drawn, remembered under its label for scripts (EditorContext::widgets).
+bool remembered(EditorState& s, const char* label, bool clicked);
+
+// Makes what changed since the last step one undo step (not while playing: Stop puts the
+// scene back, and Play changes are no edit).
+void recordStep(EditorState& s, const std::string& what) {
+    if (s.context->playing) return;
+    if (s.history->record(*s.scene, what)) s.context->sceneUnsaved = s.history->unsaved();
+    s.stepName = "Edit";
+}
+
+bool remembered(EditorState& s, const char* label, bool clicked) {
+    ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    s.context->widgets[label] = {(a.x + b.x) * 0.5f, (a.y + b.y) * 0.5f};
+    return clicked;
+}
 
 void select(EditorState& s, NodeId node) {
     s.context->selection = node;
     for (auto& p : s.plugins) p->onSelect(*s.context, node);
 }
 
+// A selection that an undo or a delete left pointing past the nodes is cleared.
+void keepSelectionValid(EditorState& s) {
+    if (s.context->selection != kNoNode && s.context->selection >= s.scene->nodes.size())
+        select(s, kNoNode);
+}
+
 void setPlaying(EditorState& s, bool playing) {
     if (playing == s.context->playing) return;
     if (playing) {
+        recordStep(s, s.stepName);  // what was edited before Play is a step of its own
         std::vector<Diagnostic> problems;
         s.play->play(problems);
         s.context->log.insert(s.context->log.end(), problems.begin(), problems.end());
     } else {
         s.play->stop();  // every scene object as before Play; material asset edits stay
+        s.history->resync(*s.scene);
     }
     s.context->playing = playing;
     for (auto& p : s.plugins) p->onPlay(*s.context, playing);
@@ -121,24 +163,126 @@ void setPlaying(EditorState& s, bool playing) {
 
 // [SECTION] Panels
 // Saves the scene over the file it came from (not while playing: Play changes are temporary).
-void saveScene(EditorState& s) {
+bool saveScene(EditorState& s) {
     if (s.context->playing) {
         s.context->message("stop playing to save the scene");
+        return false;
+    }
+    recordStep(s, s.stepName);
+    std::vector<Diagnostic> problems;
+    bool saved = saveGltfScene(*s.scene, s.scene->path, problems);
+    if (saved) {
+        s.history->markSaved();
+        s.context->sceneUnsaved = false;
+        s.context->message("saved " + s.scene->path);
+    }
+    s.context->log.insert(s.context->log.end(), problems.begin(), problems.end());
+    return saved;
+}
+
+// [SECTION] Scene edits: undo, create, duplicate, delete, frame
+void undoScene(EditorState& s, bool redo) {
+    if (s.context->playing) {
+        s.context->message("stop playing to undo scene edits");
         return;
     }
-    std::vector<Diagnostic> problems;
-    if (saveGltfScene(*s.scene, s.scene->path, problems))
-        s.context->message("saved " + s.scene->path);
-    s.context->log.insert(s.context->log.end(), problems.begin(), problems.end());
+    bool done = redo ? s.history->redo(*s.scene) : s.history->undo(*s.scene);
+    if (!done) return;
+    s.context->sceneUnsaved = s.history->unsaved();
+    keepSelectionValid(s);
+    select(s, s.context->selection);  // plugins look at the node again (its material may differ)
+}
+
+// A new node where the scene view looks (Unity puts it at the view's pivot), selected.
+void createInScene(EditorState& s, CreateKind kind) {
+    recordStep(s, s.stepName);
+    NodeId id = createNode(*s.scene, s.assets, kind, s.camera.target);
+    recordStep(s, std::string("Create ") + createKindName(kind));
+    select(s, id);
+}
+
+void duplicateSelection(EditorState& s) {
+    if (s.context->selection == kNoNode) return;
+    recordStep(s, s.stepName);
+    NodeId copy = duplicateNode(*s.scene, s.context->selection);
+    recordStep(s, "Duplicate");
+    select(s, copy);
+}
+
+void deleteSelection(EditorState& s) {
+    if (s.context->selection == kNoNode) return;
+    recordStep(s, s.stepName);
+    deleteNode(*s.scene, s.context->selection);
+    select(s, kNoNode);
+    recordStep(s, "Delete");
+}
+
+// The world box of a node's meshes, or a small one around its position (a light, an empty).
+Bounds worldBounds(const Scene& scene, NodeId id) {
+    glm::mat4 world = scene.worldMatrix(id);
+    glm::vec3 at(world[3]);
+    Bounds b{at - 0.5f, at + 0.5f};
+    bool any = false;
+    for (const MeshRenderer& r : scene.node(id).renderers) {
+        if (!r.mesh) continue;
+        Bounds m = r.mesh->bounds.transformed(world);
+        b = any ? Bounds{glm::min(b.min, m.min), glm::max(b.max, m.max)} : m;
+        any = true;
+    }
+    return b;
+}
+
+// F: the orbit camera turns around the selection, close enough that it fills the view.
+void frameSelection(EditorState& s) {
+    if (s.context->selection == kNoNode) return;
+    Bounds b = worldBounds(*s.scene, s.context->selection);
+    float radius = std::max(0.25f, glm::length(b.max - b.min) * 0.5f);
+    s.camera.target = b.center();
+    s.camera.distance = radius / std::sin(s.camera.fov * 0.5f) * 1.1f;
+}
+
+void drawCreateMenu(EditorState& s) {
+    for (CreateKind kind :
+         {CreateKind::PointLight, CreateKind::SpotLight, CreateKind::DirectionalLight,
+          CreateKind::Cube, CreateKind::Sphere, CreateKind::Plane, CreateKind::Empty}) {
+        if (kind == CreateKind::Cube || kind == CreateKind::Empty) ImGui::Separator();
+        if (remembered(s, createKindName(kind), ImGui::MenuItem(createKindName(kind))))
+            s.afterUi.push_back([&s, kind] { createInScene(s, kind); });
+    }
 }
 
 void drawToolbar(EditorState& s) {
-    if (ImGui::Button(s.context->playing ? "Stop" : "Play")) setPlaying(s, !s.context->playing);
+    const char* play = s.context->playing ? "Stop" : "Play";
+    if (remembered(s, play, ImGui::Button(play))) setPlaying(s, !s.context->playing);
     ImGui::SameLine();
-    bool ctrlS = ImGui::GetIO().KeyCtrl && ImGui::IsKeyPressed(GLFW_KEY_S);
-    if (ImGui::Button("Save") || ctrlS) saveScene(s);
+    if (remembered(s, "Save", ImGui::Button("Save"))) saveScene(s);
     ImGui::SameLine();
-    ImGui::TextDisabled("%s", s.scene->path.c_str());
+    ImGui::BeginDisabled(s.context->playing || !s.history->canUndo());
+    if (remembered(s, "Undo", ImGui::Button("Undo")))
+        s.afterUi.push_back([&s] { undoScene(s, false); });
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::BeginDisabled(s.context->playing || !s.history->canRedo());
+    if (remembered(s, "Redo", ImGui::Button("Redo")))
+        s.afterUi.push_back([&s] { undoScene(s, true); });
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    if (remembered(s, "Create", ImGui::Button("Create"))) ImGui::OpenPopup("create");
+    if (ImGui::BeginPopup("create")) {
+        drawCreateMenu(s);
+        ImGui::EndPopup();
+    }
+    ImGui::SameLine();
+    const char* modes[] = {"Move (W)", "Rotate (E)", "Scale (R)"};
+    for (int m = 0; m < 3; ++m) {
+        ImGui::SameLine();
+        if (ImGui::RadioButton(modes[m], s.context->gizmoMode == GizmoMode(m)))
+            s.context->gizmoMode = GizmoMode(m);
+    }
+    ImGui::SameLine();
+    ImGui::Checkbox("Local", &s.context->gizmoLocal);
+    ImGui::SameLine();
+    ImGui::TextDisabled("%s%s", s.scene->path.c_str(), s.context->sceneUnsaved ? " *" : "");
 }
 
 void drawHierarchyNode(EditorState& s, NodeId id) {
@@ -150,6 +294,13 @@ void drawHierarchyNode(EditorState& s, NodeId id) {
     bool open = ImGui::TreeNodeEx(reinterpret_cast<void*>(uintptr_t(id) + 1), flags, "%s%s",
                                   node.name.c_str(), kind);
     if (ImGui::IsItemClicked()) select(s, id);
+    if (ImGui::BeginPopupContextItem()) {
+        select(s, id);
+        if (ImGui::MenuItem("Duplicate", "Ctrl+D"))
+            s.afterUi.push_back([&s] { duplicateSelection(s); });
+        if (ImGui::MenuItem("Delete", "Delete")) s.afterUi.push_back([&s] { deleteSelection(s); });
+        ImGui::EndPopup();
+    }
     if (!open) return;
     for (NodeId child : node.children) drawHierarchyNode(s, child);
     ImGui::TreePop();
@@ -233,9 +384,9 @@ void drawProblems(EditorState& s) {
 
 // Orbit with the right mouse button, pan with the middle, zoom with the wheel; a left click
 // picks the object under the cursor.
-void handleSceneInput(EditorState& s) {
+void handleSceneInput(EditorState& s, bool hovered) {
     ImGuiIO& io = ImGui::GetIO();
-    if (!ImGui::IsItemHovered()) return;
+    if (!hovered) return;
     OrbitCamera& c = s.camera;
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Right)) {
         c.yaw -= io.MouseDelta.x * 0.01f;
@@ -252,7 +403,7 @@ void handleSceneInput(EditorState& s) {
     if (io.MouseWheel != 0.0f)
         c.distance = std::max(0.05f, c.distance * std::pow(0.9f, io.MouseWheel));
     bool click = ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
-                 io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < 16.0f;
+                 io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < 16.0f && !s.gizmoHot;
     if (click) {
         glm::vec2 local = (glm::vec2(io.MousePos.x, io.MousePos.y) - s.viewOrigin) / s.viewSize;
         glm::vec2 ndc(local.x * 2.0f - 1.0f, 1.0f - local.y * 2.0f);
@@ -263,6 +414,31 @@ void handleSceneInput(EditorState& s) {
         glm::vec3 from = glm::vec3(a) / a.w, to = glm::vec3(b) / b.w;
         select(s, pickNode(*s.scene, from, glm::normalize(to - from)));
     }
+}
+
+// The selection's light gizmo and its transform gizmo, over the image just drawn; a drag
+// starts only with the mouse over the view, and goes on wherever the mouse goes.
+void drawGizmos(EditorState& s, const View& view, bool hovered) {
+    gizmo::ViewPlace place{view, s.viewOrigin, s.viewSize};
+    NodeId node = s.context->selection;
+    s.context->gizmo = {};
+    s.gizmoHot = false;
+    if (node == kNoNode || node >= s.scene->nodes.size()) return;
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    draw->PushClipRect(ImVec2(s.viewOrigin.x, s.viewOrigin.y),
+                       ImVec2(s.viewOrigin.x + s.viewSize.x, s.viewOrigin.y + s.viewSize.y));
+    gizmo::drawLight(*s.scene, node, place, draw);
+    GizmoMode mode = s.context->gizmoMode;
+    bool local = s.context->gizmoLocal;
+    s.context->gizmo = gizmo::handlesOf(*s.scene, node, place, mode, local);
+    bool grabbable = hovered || s.gizmo.dragging();
+    s.gizmoHot =
+        s.gizmo.update(*s.scene, node, place, mode, local, ImGui::GetIO().KeyCtrl, grabbable, draw);
+    if (s.gizmo.dragging())
+        s.stepName = mode == GizmoMode::Translate ? "Move"
+                     : mode == GizmoMode::Rotate  ? "Rotate"
+                                                  : "Scale";
+    draw->PopClipRect();
 }
 
 void drawSceneView(EditorState& s) {
@@ -285,7 +461,61 @@ void drawSceneView(EditorState& s) {
     s.context->sceneView = &s.sceneTarget;
     ImGui::Image(reinterpret_cast<ImTextureID>(uintptr_t(s.sceneTarget.displayTexture())),
                  ImVec2(float(w), float(h)), ImVec2(0, 1), ImVec2(1, 0));
-    handleSceneInput(s);
+    bool hovered = ImGui::IsItemHovered();
+    drawGizmos(s, view, hovered);
+    handleSceneInput(s, hovered);
+}
+
+// [SECTION] Keys, the title and closing
+// Ctrl+S saves from anywhere; the scene's other keys act unless a text field has the keys or
+// the graph panel does (the mouse over it, or it focused with the mouse over no window).
+void handleShortcuts(EditorState& s) {
+    ImGuiIO& io = ImGui::GetIO();
+    if (io.WantTextInput) return;
+    auto pressed = [](int key) { return ImGui::IsKeyPressed(key, false); };
+    if (io.KeyCtrl && pressed(GLFW_KEY_S)) s.afterUi.push_back([&s] { saveScene(s); });
+    bool graphHasKeys =
+        s.panelHovered || (s.panelFocused && !ImGui::IsWindowHovered(ImGuiHoveredFlags_AnyWindow));
+    if (graphHasKeys) return;
+    if (io.KeyCtrl && pressed(GLFW_KEY_Z))
+        s.afterUi.push_back([&s, redo = io.KeyShift] { undoScene(s, redo); });
+    if (io.KeyCtrl && pressed(GLFW_KEY_Y)) s.afterUi.push_back([&s] { undoScene(s, true); });
+    if (io.KeyCtrl && pressed(GLFW_KEY_D)) s.afterUi.push_back([&s] { duplicateSelection(s); });
+    if (pressed(GLFW_KEY_DELETE)) s.afterUi.push_back([&s] { deleteSelection(s); });
+    if (io.KeyCtrl || io.KeyShift) return;
+    if (pressed(GLFW_KEY_F)) frameSelection(s);
+    if (pressed(GLFW_KEY_W)) s.context->gizmoMode = GizmoMode::Translate;
+    if (pressed(GLFW_KEY_E)) s.context->gizmoMode = GizmoMode::Rotate;
+    if (pressed(GLFW_KEY_R)) s.context->gizmoMode = GizmoMode::Scale;
+}
+
+// Closing the window with unsaved scene changes asks, as every editor does.
+void drawQuitPrompt(EditorState& s) {
+    if (s.askToQuit) ImGui::OpenPopup("Unsaved changes");
+    s.askToQuit = false;
+    if (!ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize))
+        return;
+    ImGui::Text("Save the changes to %s before closing?", s.scene->path.c_str());
+    if (remembered(s, "Save and close", ImGui::Button("Save"))) {
+        s.quit = saveScene(s);  // a failed save stays open, its problems shown
+        ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (remembered(s, "Don't Save", ImGui::Button("Don't Save"))) {
+        s.quit = true;
+        ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (remembered(s, "Cancel", ImGui::Button("Cancel"))) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+}
+
+// "Loom editor - scenes/entrance.gltf *" while the scene has unsaved changes.
+void updateTitle(EditorState& s) {
+    std::string title = "Loom editor - " + s.scene->path + (s.context->sceneUnsaved ? " *" : "");
+    if (title == s.title) return;
+    s.title = title;
+    glfwSetWindowTitle(s.window, title.c_str());
 }
 
 // Fixed layout: toolbar on top, hierarchy left, inspector right, problems below, the scene
@@ -306,6 +536,11 @@ void drawLayout(EditorState& s, int width, int height) {
     place(0, toolbar, left, H - toolbar);
     ImGui::Begin("Hierarchy", nullptr, fixed);
     for (NodeId root : s.scene->roots) drawHierarchyNode(s, root);
+    if (ImGui::BeginPopupContextWindow(
+            "hierarchy", ImGuiPopupFlags_MouseButtonRight | ImGuiPopupFlags_NoOpenOverItems)) {
+        drawCreateMenu(s);
+        ImGui::EndPopup();
+    }
     ImGui::End();
     place(W - right, toolbar, right, H - toolbar);
     ImGui::Begin("Inspector", nullptr, fixed);
@@ -325,6 +560,8 @@ void drawLayout(EditorState& s, int width, int height) {
     if (panel) {
         place(left + sceneW, toolbar, centerW - sceneW, centerH);
         ImGui::Begin(panel->name(), nullptr, fixed);
+        s.panelHovered = ImGui::IsWindowHovered(ImGuiHoveredFlags_ChildWindows);
+        s.panelFocused = ImGui::IsWindowFocused(ImGuiFocusedFlags_ChildWindows);
         panel->drawPanel(*s.context);
         ImGui::End();
     }
@@ -401,6 +638,7 @@ static bool loadScene(EditorState& s, const std::string& path) {
     s.context->log = problems;
     for (auto& make : pluginFactories()) s.plugins.push_back(make());
     s.camera.frame(*s.scene);
+    s.history = std::make_unique<SceneHistory>(*s.scene);
     return true;
 }
 
@@ -454,7 +692,15 @@ static bool buildUi(EditorState& s, const EditorOptions& o, EditorInput& input, 
         applyInput(input);
     }
     ImGui::NewFrame();
+    s.context->widgets.clear();
     drawLayout(s, width, height);
+    handleShortcuts(s);
+    drawQuitPrompt(s);
+    std::vector<std::function<void()>> edits;
+    edits.swap(s.afterUi);
+    for (const auto& edit : edits) edit();
+    if (!ImGui::IsAnyItemActive() && !s.gizmo.dragging()) recordStep(s, s.stepName);
+    updateTitle(s);
     ImGui::Render();
     return scriptGoesOn;
 }
@@ -479,8 +725,14 @@ static void writeScreenshot(const std::string& path, int width, int height) {
 static void runFrames(GpuContext& gpu, EditorState& s, const EditorOptions& o) {
     EditorInput input;
     auto last = std::chrono::steady_clock::now();
-    for (int frame = 0; !glfwWindowShouldClose(gpu.window()); ++frame) {
+    for (int frame = 0; !s.quit; ++frame) {
         glfwPollEvents();
+        if (glfwWindowShouldClose(gpu.window())) {
+            glfwSetWindowShouldClose(gpu.window(), GLFW_FALSE);
+            bool ask = s.context->sceneUnsaved && !o.script && o.frames == 0;
+            if (!ask) break;
+            s.askToQuit = true;
+        }
         auto now = std::chrono::steady_clock::now();
         advanceTime(s, std::chrono::duration<float>(now - last).count());
         last = now;
@@ -505,6 +757,7 @@ int runEditor(const EditorOptions& o) {
         return 1;
     }
     EditorState s;
+    s.window = gpu->window();
     if (!loadScene(s, o.scene)) return 1;
     startImGui(gpu->window());
     applyStartOptions(s, o);

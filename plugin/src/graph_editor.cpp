@@ -140,8 +140,11 @@ GraphEditor::~GraphEditor() = default;
 void GraphEditor::draw(GraphSession& session, const GraphView& view) {
     GraphEditorState& s = *mState;
     syncWithDocument(s, session.document());
+    // The keys are the graph's with the mouse over it, or with it focused and the mouse over
+    // no other window (the scene view's keys act while the mouse is over the scene).
     s.panelActive = ImGui::IsWindowHovered(ImGuiHoveredFlags_ChildWindows) ||
-                    ImGui::IsWindowFocused(ImGuiFocusedFlags_ChildWindows);
+                    (ImGui::IsWindowFocused(ImGuiFocusedFlags_ChildWindows) &&
+                     !ImGui::IsWindowHovered(ImGuiHoveredFlags_AnyWindow));
     if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) ++s.pressCount;
     ui::drawHeader(s, session, view);
     ImVec2 size = ImGui::GetContentRegionAvail();

@@ -11,6 +11,7 @@
 //     };
 //     loom::registerEditorPlugin([] { return std::make_unique<Stats>(); });
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +21,18 @@
 #include "engine/scene.h"
 
 namespace loom {
+
+// The scene view's transform gizmo: W moves, E rotates, R scales (as in Unity and Godot).
+enum class GizmoMode { Translate, Rotate, Scale };
+
+// Where a transform gizmo draws its handles, in window pixels: its centre and, per axis (x, y,
+// z), the end of the axis (move, scale) or the point of its ring that crosses the next axis
+// (rotate). Scripts drag them as a user would. Not visible when the node is behind the camera.
+struct GizmoHandles {
+    glm::vec2 center{0.0f};
+    glm::vec2 axis[3] = {};
+    bool visible = false;
+};
 
 // What plugins see of the running editor.
 struct EditorContext {
@@ -35,6 +48,17 @@ struct EditorContext {
     View view;
     glm::vec2 viewOrigin{0.0f}, viewSize{0.0f};
     RenderTarget* sceneView = nullptr;
+    // The transform gizmo: its mode, whether it follows the node's own axes (else the
+    // world's), and where it drew the selection's handles this frame.
+    GizmoMode gizmoMode = GizmoMode::Translate;
+    bool gizmoLocal = false;
+    GizmoHandles gizmo;
+    // The scene has changes that are not saved (the window's title shows a '*').
+    bool sceneUnsaved = false;
+    // Where the editor's own buttons and menu items were last drawn (their centres, window
+    // pixels), by label ("Play", "Create", "Spot Light", "Don't Save"): scripts click them as
+    // a user would.
+    std::map<std::string, glm::vec2> widgets;
 };
 
 // Scripted input through the editor's own input layer (tests, benchmarks): what the script

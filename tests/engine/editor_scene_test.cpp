@@ -1,0 +1,239 @@
+// Editing the scene in the real editor window under Xvfb, driven through the editor's input
+// layer as a user would: the transform gizmo, Create, Play / Stop, duplicate and delete, and
+// scene undo / redo. One editor per test (each test runs as its own process).
+#include <engine/editor.h>
+#include <engine/scene_edit.h>
+#include <gtest/gtest.h>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <cstdlib>
+#include <functional>
+
+#include "render_support.h"
+
+#include <plugin/graph_materials.h>
+
+// The content has graph materials: load them as `loom` does.
+static const bool kGraphMaterials = (loom::plugin::registerGraphMaterials(), true);
+
+namespace loom {
+namespace {
+
+using namespace loom::test;
+
+// A script as a list of steps; each runs once a frame until it returns true, then the next
+// one starts. The editor closes after the last, or after `limit` frames (a step that never
+// finishes fails the test by what it did not get to).
+struct Steps {
+    std::vector<std::function<bool(EditorContext&, EditorInput&)>> steps;
+    size_t at = 0;
+    int waited = 0;
+
+    void then(std::function<bool(EditorContext&, EditorInput&)> step) {
+        steps.push_back(std::move(step));
+    }
+    // Some frames with nothing pressed (programs build, the view settles).
+    void wait(int frames) {
+        then([this, frames](EditorContext&, EditorInput& in) {
+            in.buttons[0] = false;
+            in.keys.clear();
+            in.ctrl = in.shift = false;
+            return ++waited >= frames ? (waited = 0, true) : false;
+        });
+    }
+    // A key pressed for one frame and released the next, with Ctrl / Shift held.
+    void key(int key, bool ctrl = false, bool shift = false) {
+        then([key, ctrl, shift](EditorContext& e, EditorInput& in) {
+            in.mouse = e.viewOrigin + e.viewSize * 0.5f;  // over the scene view
+            in.keys = {key};
+            in.ctrl = ctrl;
+            in.shift = shift;
+            return true;
+        });
+        wait(2);
+    }
+    // A click on one of the editor's buttons or menu items, by its label.
+    void click(const std::string& label) {
+        then([label](EditorContext& e, EditorInput& in) {
+            auto it = e.widgets.find(label);
+            if (it == e.widgets.end()) return false;  // not drawn yet
+            in.mouse = it->second;
+            return true;
+        });
+        then([](EditorContext&, EditorInput& in) { return in.buttons[0] = true; });
+        then([](EditorContext&, EditorInput& in) { return !(in.buttons[0] = false); });
+        wait(2);
+    }
+    EditorScript script(int limit = 600) {
+        return [this, limit](EditorContext& e, EditorInput& in, int frame) {
+            if (at >= steps.size() || frame >= limit) return false;
+            if (steps[at](e, in)) ++at;
+            return true;
+        };
+    }
+    bool finished() const { return at == steps.size(); }
+};
+
+EditorOptions editorOn(const std::string& scene, const std::string& select) {
+    EditorOptions o;
+    o.scene = sourcePath(scene);
+    o.width = 1280;
+    o.height = 720;
+    o.fitScreen = false;
+    o.select = select;
+    return o;
+}
+
+// Pixels of two images of the scene view that differ by more than 2 in any channel.
+int differingPixels(const Image& a, const Image& b) {
+    if (a.width != b.width || a.height != b.height) return -1;
+    int count = 0;
+    for (size_t i = 0; i + 3 < a.rgba.size(); i += 4)
+        for (size_t c = 0; c < 3; ++c)
+            if (std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c])) > 2) {
+                ++count;
+                break;
+            }
+    return count;
+}
+
+TEST(EditorScene, TheGizmoMovesThePointLightAndCtrlZPutsItBackExactly) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    EditorOptions o = editorOn("content/scenes/entrance.gltf", "Point");
+    Steps s;
+    glm::vec3 before{0.0f}, moved{0.0f}, undone{0.0f};
+    Image imageBefore, imageMoved, imageUndone;
+    NodeId light = kNoNode;
+    s.wait(6);
+    s.then([&](EditorContext& e, EditorInput& in) {
+        if (!e.gizmo.visible || !e.sceneView) return false;
+        light = e.scene.find("Point");
+        before = e.scene.node(light).local.translation;
+        imageBefore = e.sceneView->readPixels();
+        in.mouse = e.gizmo.center + (e.gizmo.axis[0] - e.gizmo.center) * 0.8f;  // the x arrow
+        return true;
+    });
+    s.then([](EditorContext&, EditorInput& in) { return in.buttons[0] = true; });
+    for (int i = 0; i < 8; ++i)  // dragged 120 px to the right over 8 frames
+        s.then([](EditorContext&, EditorInput& in) {
+            in.mouse.x += 15.0f;
+            return true;
+        });
+    s.then([](EditorContext&, EditorInput& in) { return !(in.buttons[0] = false); });
+    s.wait(4);
+    s.then([&](EditorContext& e, EditorInput&) {
+        moved = e.scene.node(light).local.translation;
+        imageMoved = e.sceneView->readPixels();
+        return true;
+    });
+    s.key('Z', true);
+    s.wait(4);
+    s.then([&](EditorContext& e, EditorInput&) {
+        undone = e.scene.node(light).local.translation;
+        imageUndone = e.sceneView->readPixels();
+        return true;
+    });
+    o.script = s.script();
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.finished()) << "stopped at step " << s.at;
+    // The drag moved the light along x only, by a good way.
+    EXPECT_GT(moved.x - before.x, 0.5f);
+    EXPECT_EQ(moved.y, before.y);
+    EXPECT_EQ(moved.z, before.z);
+    // The floor and the wall are lit differently.
+    EXPECT_GT(differingPixels(imageBefore, imageMoved), 1000);
+    // One Ctrl+Z: the whole drag was one step.
+    EXPECT_EQ(undone, before);
+    EXPECT_EQ(differingPixels(imageBefore, imageUndone), 0);
+}
+
+TEST(EditorScene, ACreatedSpotLightOutlivesPlayAndStopAndThePlayChangesDoNot) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    EditorOptions o = editorOn("content/scenes/entrance.gltf", "");
+    Steps s;
+    size_t opened = 0;
+    bool created = false, playing = false, stillThere = false, undoneAfterStop = false;
+    SceneState beforePlay;
+    glm::vec3 pointBefore{0.0f}, playedAt{0.0f};
+    s.wait(4);
+    s.then([&](EditorContext& e, EditorInput&) { return opened = e.scene.nodes.size(), true; });
+    s.click("Create");
+    s.click("Spot Light");
+    s.then([&](EditorContext& e, EditorInput&) {
+        NodeId spot = e.scene.find("Spot Light");
+        created = spot != kNoNode && e.scene.node(spot).light &&
+                  e.scene.node(spot).light->type == LightType::Spot && e.selection == spot;
+        beforePlay = SceneState::of(e.scene);
+        pointBefore = e.scene.node(e.scene.find("Point")).local.translation;
+        return true;
+    });
+    s.click("Play");
+    s.then([&](EditorContext& e, EditorInput&) {
+        playing = e.playing;
+        // While playing, the user moves the new light and an old one: Stop undoes both.
+        e.scene.node(e.scene.find("Spot Light")).local.translation += glm::vec3(0, 1, 0);
+        e.scene.node(e.scene.find("Point")).local.translation += glm::vec3(1, 0, 0);
+        playedAt = e.scene.node(e.scene.find("Point")).local.translation;
+        return true;
+    });
+    s.wait(3);
+    s.click("Stop");
+    s.then([&](EditorContext& e, EditorInput&) {
+        stillThere = !e.playing && beforePlay.matches(e.scene);
+        return true;
+    });
+    // Play / Stop left the history as it was: the next undo takes the created light away.
+    s.key('Z', true);
+    s.then([&](EditorContext& e, EditorInput&) {
+        undoneAfterStop = e.scene.find("Spot Light") == kNoNode && e.scene.nodes.size() == opened;
+        return true;
+    });
+    o.script = s.script();
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.finished()) << "stopped at step " << s.at;
+    EXPECT_TRUE(created) << "Create > Spot Light made and selected a spot light";
+    EXPECT_TRUE(playing);
+    EXPECT_NE(playedAt, pointBefore);
+    EXPECT_TRUE(stillThere) << "after Stop, the scene is exactly as before Play";
+    EXPECT_TRUE(undoneAfterStop);
+}
+
+TEST(EditorScene, DuplicateThenDeleteTheCopyUndoBothRedoBoth) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    EditorOptions o = editorOn("content/scenes/entrance.gltf", "Pedestal");
+    Steps s;
+    std::vector<std::string> seen;  // after each key: is there a copy, and how many nodes
+    auto look = [&](EditorContext& e, EditorInput&) {
+        seen.push_back(std::to_string(e.scene.nodes.size()) +
+                       (e.scene.find("Pedestal (1)") != kNoNode ? " copy" : " no copy"));
+        return true;
+    };
+    s.wait(4);
+    s.then(look);
+    s.key('D', true);  // Ctrl+D
+    s.then(look);
+    s.key(GLFW_KEY_DELETE);  // the copy is selected: it goes
+    s.then(look);
+    s.key('Z', true);
+    s.then(look);
+    s.key('Z', true);
+    s.then(look);
+    s.key('Z', true, true);  // Ctrl+Shift+Z
+    s.then(look);
+    s.key('Y', true);  // Ctrl+Y redoes too
+    s.then(look);
+    o.script = s.script();
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.finished()) << "stopped at step " << s.at;
+    int n = 0;
+    ASSERT_FALSE(seen.empty());
+    n = std::stoi(seen[0]);
+    std::string with = std::to_string(n + 1) + " copy", without = std::to_string(n) + " no copy";
+    EXPECT_EQ(seen,
+              (std::vector<std::string>{without, with, without, with, without, with, without}));
+}
+
+}  // namespace
+}  // namespace loom
