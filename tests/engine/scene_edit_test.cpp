@@ -2,10 +2,10 @@
 // (engine/src/scene_edit.cpp), on the content's entrance scene.
 #include <gtest/gtest.h>
 
+#include "../test_support.h"
 #include "engine/assets.h"
 #include "engine/scene_edit.h"
 #include "render_support.h"
-#include "../test_support.h"
 
 namespace loom {
 namespace {
