@@ -10,6 +10,7 @@ loom_library(engine
         src/gltf_loader.cpp
         src/gltf_validate.cpp
         src/gltf_writer.cpp
+        src/gltf_json_writer.cpp
         src/assets.cpp
         src/keywords.cpp
         src/variant_compiler.cpp

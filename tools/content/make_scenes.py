@@ -165,13 +165,14 @@ class GltfBuilder:
         bin_path = path.with_suffix(".bin")
         bin_path.write_bytes(bytes(self.bin))
         self.doc["buffers"] = [{"uri": bin_path.name, "byteLength": len(self.bin)}]
-        path.write_text(to_json(self.doc) + "\n")
+        path.write_text(to_json(self.doc) + "\n", encoding="utf-8")
         return path
 
 
 def to_json(doc):
-    """Indented JSON with lists of numbers kept on one line."""
-    text = json.dumps(doc, indent=1)
+    """Loom's canonical glTF layout (docs/scene-files.md), which Loom's own saves write too:
+    one-space indents, lists of numbers kept on one line, strings as UTF-8."""
+    text = json.dumps(doc, indent=1, ensure_ascii=False)
     number_list = re.compile(r"\[\s*(-?[\d.e+-]+(?:,\s*-?[\d.e+-]+)*)\s*\]")
     return number_list.sub(lambda m: "[" + re.sub(r"\s+", "", m.group(1)).replace(",", ", ") + "]",
                            text)
