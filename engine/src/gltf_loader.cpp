@@ -20,6 +20,7 @@
 #include "engine/limits.h"
 #include "engine/project.h"
 #include "engine/scene.h"
+#include "gltf_transform.h"
 #include "gltf_validate.h"
 
 namespace loom {
@@ -754,9 +755,10 @@ Node GltfReader::readNode(int index) {
     node.name = gltf.name.empty() ? "Node " + std::to_string(index) : gltf.name;
     node.sourceIndex = index;
     node.local = localTransform(gltf, index);
-    if (gltf.mesh >= 0 && size_t(gltf.mesh) < mModel.meshes.size())
+    if (gltf.mesh >= 0 && size_t(gltf.mesh) < mModel.meshes.size()) {
         node.renderers = renderersFor(gltf.mesh);
-    else if (gltf.mesh >= 0 || gltf.mesh < -1)
+        node.sourceMesh = gltf.mesh;
+    } else if (gltf.mesh >= 0 || gltf.mesh < -1)
         error(DiagnosticCode::GltfBadMesh, "node \"" + node.name + "\" uses mesh " +
                                                std::to_string(gltf.mesh) + ", but the file has " +
                                                std::to_string(mModel.meshes.size()));
@@ -769,16 +771,9 @@ Node GltfReader::readNode(int index) {
 Transform GltfReader::localTransform(const tinygltf::Node& gltf, int index) {
     Transform t;
     if (gltf.matrix.size() == 16) {
-        glm::mat4 m(1.0f);
-        for (int i = 0; i < 16; ++i) m[i / 4][i % 4] = float(gltf.matrix[size_t(i)]);
-        t.translation = glm::vec3(m[3]);
-        glm::mat3 basis(m);
-        t.scale = glm::vec3(glm::length(basis[0]), glm::length(basis[1]), glm::length(basis[2]));
-        if (glm::determinant(basis) < 0.0f) t.scale.x = -t.scale.x;
-        for (int c = 0; c < 3; ++c)
-            if (t.scale[c] != 0.0f) basis[c] /= t.scale[c];
-        t.rotation = glm::normalize(glm::quat_cast(basis));
-        return t;
+        double m[16];
+        std::copy(gltf.matrix.begin(), gltf.matrix.end(), m);
+        return decomposeGltfMatrix(m);
     }
     bool ok = (gltf.matrix.empty() || gltf.matrix.size() == 16) &&
               (gltf.translation.empty() || gltf.translation.size() == 3) &&
@@ -791,8 +786,7 @@ Transform GltfReader::localTransform(const tinygltf::Node& gltf, int index) {
     if (gltf.scale.size() == 3) t.scale = toVec3(gltf.scale);
     if (gltf.rotation.size() == 4) {
         const auto& r = gltf.rotation;  // glTF: x, y, z, w
-        glm::quat q{float(r[3]), float(r[0]), float(r[1]), float(r[2])};
-        t.rotation = glm::length(q) > 0.0f ? glm::normalize(q) : glm::quat(1, 0, 0, 0);
+        t.rotation = gltfRotation(r[0], r[1], r[2], r[3]);
     }
     return t;
 }

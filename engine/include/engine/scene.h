@@ -121,6 +121,9 @@ struct Transform {
 struct Node {
     std::string name;
     int sourceIndex = -1;  // the glTF node it was loaded from (for saving); -1: made in code
+    // The glTF mesh it was loaded with (for saving); -1: none, or its meshes were made in code.
+    // A duplicate keeps it and gets sourceIndex -1: it is saved as a new node drawing that mesh.
+    int sourceMesh = -1;
     Transform local;
     NodeId parent = kNoNode;
     std::vector<NodeId> children;
