@@ -10,6 +10,8 @@ loom_library(engine
         src/gltf_loader.cpp
         src/gltf_validate.cpp
         src/gltf_writer.cpp
+        src/gltf_value_writer.cpp
+        src/gltf_mesh_writer.cpp
         src/gltf_json_writer.cpp
         src/assets.cpp
         src/keywords.cpp

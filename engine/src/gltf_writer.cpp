@@ -1,17 +1,348 @@
-// Saving a scene back to glTF: the source file's JSON, updated with what the editor can
-// change (names, transforms, lights, shadow flags, material assignments), written
-// atomically. Meshes, buffers and images are referenced, not rewritten.
-#include <filesystem>
+// Saving a scene back to glTF (docs/scene-files.md): the source file's JSON, read with its key
+// order and its numbers' texts (gltf_json.h), updated with what the scene changed, written in
+// the canonical layout, atomically. What the scene did not change stays byte for byte as the
+// source has it. Nodes added in the editor are appended, deleted ones dropped and every node
+// index renumbered. A node's values: gltf_value_writer.cpp; meshes, materials and geometry
+// made in code: gltf_mesh_writer.cpp.
+#include <algorithm>
 #include <fstream>
-#include <sstream>
+#include <set>
 
+#include "engine/limits.h"
 #include "engine/scene.h"
+#include "gltf_save.h"
 
 namespace loom {
 
 namespace fs = std::filesystem;
-using Json = nlohmann::json;
+using gltfjson::indexValue;
+using gltfjson::Json;
 
+namespace gltfsave {
+
+namespace {
+
+// Relative URIs of buffers and images, and the `.mat` paths of materials, are relative to
+// the file: rebase them when saving somewhere else.
+void rebasePaths(Json& root, const fs::path& from, const fs::path& to) {
+    if (from == to) return;
+    auto rebase = [&](Json& holder, const char* key) {
+        Json* value = holder.is_object() && holder.contains(key) ? &holder[key] : nullptr;
+        if (!value || !value->is_string()) return;
+        std::string uri = *value;
+        if (uri.rfind("data:", 0) == 0 || uri.find("://") != std::string::npos) return;
+        *value = fs::relative(from / uri, to).generic_string();
+    };
+    for (const char* list : {"buffers", "images", "materials"}) {
+        if (!root.contains(list) || !root[list].is_array()) continue;
+        for (Json& item : root[list])
+            if (std::string(list) != "materials")
+                rebase(item, "uri");
+            else if (item.is_object() && item.contains("extras"))
+                rebase(item["extras"], "material");
+    }
+}
+
+// The nodes the loader read: those reached from the default scene's roots, depth first.
+std::vector<bool> loadedNodes(const Json& nodes, const std::vector<long long>& roots) {
+    std::vector<bool> reached(nodes.size(), false);
+    std::vector<long long> pending(roots.rbegin(), roots.rend());
+    while (!pending.empty()) {
+        long long i = pending.back();
+        pending.pop_back();
+        if (i < 0 || size_t(i) >= nodes.size() || reached[size_t(i)]) continue;
+        reached[size_t(i)] = true;
+        if (const Json* children = member(nodes[size_t(i)], "children");
+            children && children->is_array())
+            for (const Json& child : *children) pending.push_back(indexValue(child));
+    }
+    return reached;
+}
+
+std::vector<long long> indexList(const Json* list) {
+    std::vector<long long> out;
+    if (list && list->is_array())
+        for (const Json& item : *list) out.push_back(indexValue(item));
+    return out;
+}
+
+}  // namespace
+
+// [SECTION] The plan: which source nodes stay, where every node goes
+void SceneWriter::refuse(DiagnosticCode code, std::string message) {
+    mProblems.push_back(makeDiagnostic(code, Severity::Error, mTarget.string(), "", 0, 0,
+                                       "not saved: " + std::move(message)));
+    mRefused = true;
+}
+
+void SceneWriter::warn(DiagnosticCode code, std::string message) {
+    mProblems.push_back(
+        makeDiagnostic(code, Severity::Warning, mTarget.string(), "", 0, 0, std::move(message)));
+}
+
+// A source node stays when a scene node was loaded from it, or when the loader never read it
+// (it is in no scene the editor showed). The first scene node that names a source node is
+// saved there; any other, and every node made in code, is appended.
+void SceneWriter::plan(const std::vector<bool>& reached) {
+    size_t sources = reached.size(), count = 0;
+    mOwner.assign(sources, kNoNode);
+    for (NodeId id = 0; id < mScene.nodes.size(); ++id) {
+        int s = mScene.nodes[id].sourceIndex;
+        if (s >= 0 && size_t(s) < sources && mOwner[size_t(s)] == kNoNode) mOwner[size_t(s)] = id;
+    }
+    mSourceTo.assign(sources, -1);
+    for (size_t i = 0; i < sources; ++i)
+        if (mOwner[i] != kNoNode || !reached[i]) mSourceTo[i] = (long long)count++;
+    for (NodeId id = 0; id < mScene.nodes.size(); ++id) {
+        int s = mScene.nodes[id].sourceIndex;
+        bool mine = s >= 0 && size_t(s) < sources && mOwner[size_t(s)] == id;
+        mFresh.push_back(!mine);
+        mOutput.push_back(mine ? mSourceTo[size_t(s)] : (long long)count++);
+    }
+    mRenumbered =
+        count != sources || std::find(mSourceTo.begin(), mSourceTo.end(), -1) != mSourceTo.end();
+}
+
+// A list of source node indices, renumbered: deleted nodes dropped; an index the source did
+// not have (an error the loader reported) is kept unless the numbers move under it.
+Json SceneWriter::remapNodes(const Json& list) const {
+    if (!mRenumbered || !list.is_array()) return list;
+    Json out = Json::array();
+    for (const Json& item : list) {
+        long long i = indexValue(item);
+        if (i >= 0 && size_t(i) < mSourceTo.size() && mSourceTo[size_t(i)] >= 0)
+            out.push_back(mSourceTo[size_t(i)]);
+    }
+    return out;
+}
+
+// A node's children or a scene's roots as the scene holds them (`wanted`): the renumbered
+// source list while it holds those in that order (it may hold more: nodes the loader skipped
+// as a second parent's), else `wanted`. An empty list is left out, as glTF asks.
+void SceneWriter::writeNodeList(Json& object, const std::string& key,
+                                const std::vector<NodeId>& wanted) {
+    std::vector<long long> want;
+    for (NodeId id : wanted) want.push_back(mOutput[id]);
+    const Json* source = member(object, key);
+    Json list = source ? remapNodes(*source) : Json::array();
+    std::set<long long> wantSet(want.begin(), want.end());
+    std::vector<long long> kept;
+    for (long long i : indexList(&list))
+        if (wantSet.count(i)) kept.push_back(i);
+    if (kept != want) list = want;
+    if (list.empty())
+        object.erase(key);
+    else
+        slot(object, key) = std::move(list);
+}
+
+// [SECTION] Nodes
+void SceneWriter::writeNodes() {
+    Json& source = mRoot["nodes"];
+    Json nodes = Json::array();
+    for (size_t i = 0; i < mSourceTo.size(); ++i) {
+        if (mSourceTo[i] < 0) continue;
+        nodes.push_back(std::move(source[i]));
+        Json& node = nodes.back();
+        if (mOwner[i] == kNoNode && member(node, "children"))  // a node of another scene
+            node["children"] = remapNodes(node["children"]);
+    }
+    for (NodeId id = 0; id < mScene.nodes.size(); ++id)
+        if (mFresh[id]) nodes.push_back(Json::object());
+    // Written into `nodes` apart from the root: adding a key to the root moves its members.
+    for (NodeId id = 0; id < mScene.nodes.size(); ++id) writeNode(nodes[size_t(mOutput[id])], id);
+    mRoot["nodes"] = std::move(nodes);
+}
+
+void SceneWriter::writeNode(Json& json, NodeId id) {
+    const Node& n = mScene.nodes[id];
+    bool fresh = mFresh[id];
+    const Json* name = member(json, "name");
+    std::string loadedName = fresh ? "" : name && name->is_string() ? name->get<std::string>() : "";
+    if (!fresh && loadedName.empty()) loadedName = "Node " + std::to_string(n.sourceIndex);
+    if (n.name != loadedName) slot(json, "name") = n.name;
+    writeTransform(json, n.local);
+    writeShadowFlags(json, n);
+    const Json* mesh = member(json, "mesh");
+    long long current = mesh ? indexValue(*mesh) : -1;
+    long long now = meshFor(n, fresh, current);
+    if (now >= 0 && now != current)
+        slot(json, "mesh") = now;
+    else if (now < 0 && current >= 0)
+        json.erase("mesh");
+    writeNodeLight(json, n);
+    if (fresh) writeFreshParts(json, n);
+    writeNodeList(json, "children", n.children);
+}
+
+// The light a node's KHR_lights_punctual names, made the scene's; a new entry for a node that
+// had none; the reference dropped when the scene's node has no light any more.
+void SceneWriter::writeNodeLight(Json& json, const Node& n) {
+    const Json* ext = member(json, "extensions");
+    const Json* ref = ext ? member(*ext, "KHR_lights_punctual") : nullptr;
+    const Json* light = ref ? member(*ref, "light") : nullptr;
+    long long index = light ? indexValue(*light) : -1;
+    const Json* rootExt = member(mRoot, "extensions");
+    const Json* khr = rootExt ? member(*rootExt, "KHR_lights_punctual") : nullptr;
+    const Json* lights = khr ? member(*khr, "lights") : nullptr;
+    if (!lights || !lights->is_array() || index >= (long long)lights->size()) index = -1;
+    if (!n.light) {
+        const Json* type = index >= 0 ? member((*lights)[size_t(index)], "type") : nullptr;
+        static const std::set<std::string> kLoadable{"directional", "point", "spot"};
+        if (!type || !type->is_string() || !kLoadable.count(type->get<std::string>())) return;
+        json["extensions"].erase("KHR_lights_punctual");  // the editor removed it
+        if (json["extensions"].empty()) json.erase("extensions");
+        return;
+    }
+    if (index < 0) {
+        // Before the list is taken: adding a key to the root moves its members.
+        Json& used = slot(mRoot, "extensionsUsed");
+        if (!used.is_array()) used = Json::array();
+        if (std::find(used.begin(), used.end(), Json("KHR_lights_punctual")) == used.end())
+            used.push_back("KHR_lights_punctual");
+        Json& list = slot(slot(slot(mRoot, "extensions"), "KHR_lights_punctual"), "lights");
+        if (!list.is_array()) list = Json::array();
+        index = (long long)list.size();
+        list.push_back({{"name", n.name}});
+        slot(slot(json, "extensions"), "KHR_lights_punctual") = {{"light", index}};
+    }
+    writeLight(mRoot["extensions"]["KHR_lights_punctual"]["lights"][size_t(index)], *n.light);
+}
+
+// What only a new node writes: its camera and its behaviours (a loaded node keeps its own).
+void SceneWriter::writeFreshParts(Json& json, const Node& n) {
+    if (n.camera) {
+        Json& cameras = slot(mRoot, "cameras");
+        if (!cameras.is_array()) cameras = Json::array();
+        cameras.push_back(cameraEntry(n));
+        slot(json, "camera") = cameras.size() - 1;
+    }
+    if (n.behaviours.empty()) return;
+    Json& list = extrasOf(json)["behaviours"] = Json::array();
+    for (const BehaviourSpec& spec : n.behaviours) {
+        Json item = {{"type", spec.type}};
+        if (spec.parameters.is_object())
+            for (const auto& [key, value] : spec.parameters.items()) item[key] = Json(value);
+        list.push_back(std::move(item));
+    }
+}
+
+// [SECTION] Scenes, skins, animations, ambient
+void SceneWriter::remapScenesSkinsAnimations() {
+    if (Json* scenes = mRoot.contains("scenes") ? &mRoot["scenes"] : nullptr;
+        scenes && scenes->is_array())
+        for (size_t s = 0; s < scenes->size(); ++s) {
+            Json& scene = (*scenes)[s];
+            if ((long long)s == mSceneIndex)
+                writeNodeList(scene, "nodes", mScene.roots);
+            else if (member(scene, "nodes"))
+                scene["nodes"] = remapNodes(scene["nodes"]);
+        }
+    if (!mRenumbered) return;
+    if (Json* skins = mRoot.contains("skins") ? &mRoot["skins"] : nullptr;
+        skins && skins->is_array())
+        for (size_t s = 0; s < skins->size(); ++s) {
+            Json& skin = (*skins)[s];
+            if (const Json* joints = member(skin, "joints")) {
+                Json remapped = remapNodes(*joints);
+                if (remapped.size() != joints->size())
+                    refuse(DiagnosticCode::GltfUnsupported,
+                           "a deleted node is a joint of skin " + std::to_string(s));
+                skin["joints"] = std::move(remapped);
+            }
+            if (const Json* skeleton = member(skin, "skeleton")) {
+                Json remapped = remapNodes(Json::array({*skeleton}));
+                if (remapped.empty())
+                    skin.erase("skeleton");
+                else
+                    skin["skeleton"] = remapped[0];
+            }
+        }
+    Json* animations = mRoot.contains("animations") ? &mRoot["animations"] : nullptr;
+    if (!animations || !animations->is_array()) return;
+    Json kept = Json::array();
+    for (Json& animation : *animations) {
+        Json* channels = animation.contains("channels") ? &animation["channels"] : nullptr;
+        if (channels && channels->is_array()) {
+            Json left = Json::array();
+            for (Json& channel : *channels) {
+                Json* target = channel.contains("target") ? &channel["target"] : nullptr;
+                const Json* node = target ? member(*target, "node") : nullptr;
+                if (node) {
+                    Json remapped = remapNodes(Json::array({*node}));
+                    if (remapped.empty()) continue;  // its node was deleted
+                    (*target)["node"] = remapped[0];
+                }
+                left.push_back(std::move(channel));
+            }
+            if (left.empty()) continue;  // glTF wants one channel at least
+            *channels = std::move(left);
+        }
+        kept.push_back(std::move(animation));
+    }
+    if (kept.empty())
+        mRoot.erase("animations");
+    else
+        *animations = std::move(kept);
+}
+
+// Where the loader found the ambient (the scene's extras, the asset's, the root's), or the
+// scene's extras when it found none.
+void SceneWriter::writeAmbient() {
+    std::vector<Json*> holders;
+    if (mSceneIndex >= 0) holders.push_back(&mRoot["scenes"][size_t(mSceneIndex)]);
+    if (mRoot.contains("asset")) holders.push_back(&mRoot["asset"]);
+    holders.push_back(&mRoot);
+    Json* holder = holders.front();
+    std::vector<float> loaded{0.03f, 0.03f, 0.03f};
+    for (Json* h : holders) {
+        const Json* extras = member(*h, "extras");
+        if (auto v = floatsOf(extras ? member(*extras, "ambient") : nullptr, 3)) {
+            holder = h;
+            loaded = *v;
+            break;
+        }
+    }
+    std::vector<float> now = components(mScene.ambient);
+    if (now != loaded) writeFloats(extrasOf(*holder), "ambient", now, loaded);
+}
+
+bool SceneWriter::write() {
+    Json& nodes = mRoot["nodes"];
+    if (!nodes.is_array()) nodes = Json::array();
+    const Json* scenes = member(mRoot, "scenes");
+    std::vector<long long> roots;
+    if (scenes && scenes->is_array() && !scenes->empty()) {
+        const Json* index = member(mRoot, "scene");
+        mSceneIndex = index ? indexValue(*index) : 0;
+        if (mSceneIndex < 0 || size_t(mSceneIndex) >= scenes->size()) mSceneIndex = 0;
+        roots = indexList(member((*scenes)[size_t(mSceneIndex)], "nodes"));
+    } else {  // no scene: every node that is nobody's child is a root
+        std::set<long long> children;
+        for (const Json& node : nodes)
+            for (long long c : indexList(member(node, "children"))) children.insert(c);
+        for (size_t i = 0; i < nodes.size(); ++i)
+            if (!children.count((long long)i)) roots.push_back((long long)i);
+    }
+    plan(loadedNodes(nodes, roots));
+    for (NodeId id = 0; id < mScene.nodes.size(); ++id) {
+        int m = mScene.nodes[id].sourceMesh;
+        if (m >= 0) ++mMeshUsers[m];
+    }
+    for (size_t i = 0; i < mSourceTo.size(); ++i)
+        if (mSourceTo[i] >= 0 && mOwner[i] == kNoNode)
+            if (const Json* mesh = member(nodes[i], "mesh")) ++mMeshUsers[indexValue(*mesh)];
+    fs::path from = fs::absolute(mScene.path).parent_path().lexically_normal();
+    rebasePaths(mRoot, from, fs::absolute(mDir).lexically_normal());
+    writeNodes();
+    remapScenesSkinsAnimations();
+    writeAmbient();
+    return finishBuffer() && !mRefused;
+}
+
+}  // namespace gltfsave
+
+// [SECTION] The file
 namespace {
 
 void fail(std::vector<Diagnostic>& problems, DiagnosticCode code, const std::string& path,
@@ -19,136 +350,66 @@ void fail(std::vector<Diagnostic>& problems, DiagnosticCode code, const std::str
     problems.push_back(makeDiagnostic(code, Severity::Error, path, "", 0, 0, message));
 }
 
-void writeTransform(Json& node, const Transform& t) {
-    node.erase("matrix");
-    node["translation"] = {t.translation.x, t.translation.y, t.translation.z};
-    node["rotation"] = {t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w};
-    node["scale"] = {t.scale.x, t.scale.y, t.scale.z};
-}
-
-void writeLight(Json& light, const Light& l) {
-    static const char* kType[] = {"directional", "point", "spot"};
-    light["type"] = kType[int(l.type)];
-    light["color"] = {l.color.r, l.color.g, l.color.b};
-    light["intensity"] = l.intensity;
-    if (l.range > 0.0f)
-        light["range"] = l.range;
-    else
-        light.erase("range");
-    if (l.type == LightType::Spot)
-        light["spot"] = {{"innerConeAngle", l.innerConeAngle},
-                         {"outerConeAngle", l.outerConeAngle}};
-    else
-        light.erase("spot");
-    Json& extras = light["extras"];
-    if (!extras.is_object()) extras = Json::object();
-    extras["castShadows"] = l.castShadows;
-    extras["shadowResolution"] = l.shadowResolution;
-    extras["shadowBias"] = l.shadowBias;
-}
-
-// The `.mat` a primitive uses, written as the glTF material's `extras.material`.
-void writeMaterial(Json& root, Json& primitive, const Material& material, const fs::path& dir) {
-    if (material.path.empty() || fs::path(material.path).extension() != ".mat") return;
-    std::string relative = fs::relative(material.path, dir).generic_string();
-    Json& materials = root["materials"];
-    if (!materials.is_array()) materials = Json::array();
-    int index = primitive.value("material", -1);
-    if (index < 0 || size_t(index) >= materials.size()) {
-        index = int(materials.size());
-        materials.push_back({{"name", material.name}});
-        primitive["material"] = index;
-    }
-    Json& extras = materials[size_t(index)]["extras"];
-    if (!extras.is_object()) extras = Json::object();
-    extras["material"] = relative;
-}
-
-void writeNode(Json& root, Json& node, const Node& n, const fs::path& dir) {
-    node["name"] = n.name;
-    writeTransform(node, n.local);
-    if (!n.renderers.empty()) {
-        Json& extras = node["extras"];
-        if (!extras.is_object()) extras = Json::object();
-        extras["castShadows"] = n.renderers.front().castShadows;
-        extras["receiveShadows"] = n.renderers.front().receiveShadows;
-        int mesh = node.value("mesh", -1);
-        if (mesh >= 0 && root.contains("meshes") && size_t(mesh) < root["meshes"].size()) {
-            Json& primitives = root["meshes"][size_t(mesh)]["primitives"];
-            for (const MeshRenderer& r : n.renderers)
-                if (r.material && r.sourcePrimitive >= 0 &&
-                    size_t(r.sourcePrimitive) < primitives.size())
-                    writeMaterial(root, primitives[size_t(r.sourcePrimitive)], *r.material, dir);
-        }
-    }
-    if (n.light) {
-        auto& ext = node["extensions"]["KHR_lights_punctual"];
-        int index = ext.is_object() ? ext.value("light", -1) : -1;
-        Json& lights = root["extensions"]["KHR_lights_punctual"]["lights"];
-        if (index >= 0 && lights.is_array() && size_t(index) < lights.size())
-            writeLight(lights[size_t(index)], *n.light);
-    }
-}
-
-// Relative URIs of buffers and images are relative to the file: rebase them when saving
-// somewhere else.
-void rebaseUris(Json& root, const fs::path& from, const fs::path& to) {
-    if (from == to) return;
-    for (const char* key : {"buffers", "images"}) {
-        if (!root.contains(key) || !root[key].is_array()) continue;
-        for (Json& item : root[key]) {
-            if (!item.contains("uri") || !item["uri"].is_string()) continue;
-            std::string uri = item["uri"];
-            if (uri.rfind("data:", 0) == 0 || uri.find("://") != std::string::npos) continue;
-            item["uri"] = fs::relative(from / uri, to).generic_string();
-        }
-    }
-}
-
-}  // namespace
-
-static bool writeScene(const Scene& scene, const std::string& path,
-                       std::vector<Diagnostic>& problems) {
-    if (fs::path(scene.path).extension() != ".gltf" || fs::path(path).extension() != ".gltf") {
-        fail(problems, DiagnosticCode::GltfUnsupported, path,
-             "scenes are saved from and to .gltf files (this one came from '" + scene.path + "')");
-        return false;
-    }
-    std::ifstream in(scene.path, std::ios::binary);
-    Json root = Json::parse(in, nullptr, false);
-    if (root.is_discarded() || !root.is_object() || !root.contains("nodes")) {
-        fail(problems, DiagnosticCode::GltfParse, scene.path, "cannot re-read the scene's source");
-        return false;
-    }
-    fs::path sourceDir = fs::absolute(scene.path).parent_path();
-    fs::path targetDir = fs::absolute(path).parent_path();
-    Json& nodes = root["nodes"];
-    for (const Node& n : scene.nodes)
-        if (n.sourceIndex >= 0 && size_t(n.sourceIndex) < nodes.size())
-            writeNode(root, nodes[size_t(n.sourceIndex)], n, targetDir);
-    Json& extras = root["scenes"][size_t(root.value("scene", 0))]["extras"];
-    if (!extras.is_object()) extras = Json::object();
-    extras["ambient"] = {scene.ambient.r, scene.ambient.g, scene.ambient.b};
-    rebaseUris(root, sourceDir.lexically_normal(), targetDir.lexically_normal());
-
-    std::string text = root.dump(2) + '\n';
+// Written beside, then renamed: a crash leaves the old file or the new one.
+bool writeAtomically(const fs::path& path, std::string_view bytes,
+                     std::vector<Diagnostic>& problems) {
     fs::path temporary = fs::path(path).concat(".saving");
     {
         std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        out << text;
+        out.write(bytes.data(), std::streamsize(bytes.size()));
         if (!out.flush()) {
-            fail(problems, DiagnosticCode::FileUnreadable, path, "cannot write the scene");
+            fail(problems, DiagnosticCode::FileUnreadable, path.string(), "cannot write the file");
             return false;
         }
     }
     std::error_code ec;
     fs::rename(temporary, path, ec);
-    if (ec) fail(problems, DiagnosticCode::FileUnreadable, path, "cannot replace: " + ec.message());
+    if (ec)
+        fail(problems, DiagnosticCode::FileUnreadable, path.string(),
+             "cannot replace: " + ec.message());
     return !ec;
 }
 
-// A source whose JSON has other types where a scene has its nodes, meshes and lights (or a
-// name that is not UTF-8) is not saved over: nlohmann's exceptions become a problem.
+std::optional<Json> readSource(const std::string& path, std::vector<Diagnostic>& problems) {
+    std::ifstream in(path, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string why;
+    std::optional<Json> root =
+        in.bad() ? std::nullopt : gltfjson::parse(text, why, limits::kJsonDepth);
+    if (root && root->is_object() && root->contains("nodes")) return root;
+    fail(problems, DiagnosticCode::GltfParse, path,
+         "cannot re-read the scene's source" + (why.empty() ? "" : " (" + why + ")"));
+    return std::nullopt;
+}
+
+bool writeScene(const Scene& scene, const std::string& path, std::vector<Diagnostic>& problems) {
+    if (fs::path(scene.path).extension() != ".gltf" || fs::path(path).extension() != ".gltf") {
+        fail(problems, DiagnosticCode::GltfUnsupported, path,
+             "scenes are saved from and to .gltf files (this one came from '" + scene.path + "')");
+        return false;
+    }
+    std::optional<Json> root = readSource(scene.path, problems);
+    if (!root) return false;
+    gltfsave::SceneWriter writer(*root, scene, fs::absolute(path), problems);
+    if (!writer.write()) return false;
+    std::string why;
+    std::optional<std::string> text = gltfjson::write(*root, why);
+    if (!text) {
+        fail(problems, DiagnosticCode::GltfParse, path, "not saved: " + why);
+        return false;
+    }
+    const std::vector<uint8_t>& bytes = writer.bufferBytes();
+    if (!bytes.empty() &&
+        !writeAtomically(writer.bufferFile(),
+                         {reinterpret_cast<const char*>(bytes.data()), bytes.size()}, problems))
+        return false;
+    return writeAtomically(path, *text, problems);
+}
+
+}  // namespace
+
+// A source whose JSON has other types where a scene has its nodes, meshes and lights is not
+// saved over: nlohmann's exceptions become a problem.
 bool saveGltfScene(const Scene& scene, const std::string& path, std::vector<Diagnostic>& problems) {
     try {
         return writeScene(scene, path, problems);

@@ -153,11 +153,16 @@ public:
 std::unique_ptr<Scene> loadGltfScene(const std::string& path, AssetCache& assets,
                                      std::vector<Diagnostic>& problems);
 
-// Writes the scene back as glTF (`.gltf` with its buffers referenced, not copied): the
-// file it was loaded from, with every loaded node's name, transform, light and shadow flags,
-// and the `.mat` assignment of its primitives, as they are now. Atomic: written beside,
-// then renamed, so a crash leaves the old or the new file. Nodes made in code are not
-// written. Returns false (with problems) when it cannot.
+// Writes the scene back as glTF (`.gltf` with its buffers referenced, not copied), in the
+// canonical layout (docs/scene-files.md): the file it was loaded from, with its key order
+// and every number the scene did not change as the file wrote it, so an unchanged scene saves
+// to the same bytes and an edit changes only its own lines. Loaded nodes keep their glTF node
+// (name, transform, light, shadow flags and the `.mat` of their primitives as they are now);
+// a source node no scene node comes from any more is deleted and every node index
+// renumbered; a node with sourceIndex -1 is added (its mesh: sourceMesh, or a copy of it when
+// it draws other `.mat`s, or its geometry made in code in `<stem>.editor.bin`; its light,
+// camera, behaviours and children too). Atomic: written beside, then renamed, so a crash
+// leaves the old or the new file. Returns false (with problems) when it cannot.
 bool saveGltfScene(const Scene& scene, const std::string& path, std::vector<Diagnostic>& problems);
 
 }  // namespace loom

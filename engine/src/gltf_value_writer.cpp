@@ -1,0 +1,220 @@
+// The values a save writes into a node and a light (gltf_save.h): each number the source
+// holds stays as it is written while the scene's value is still what the loader made of it;
+// a key the source lacks is added only when the scene's value is not what its absence means.
+#include <algorithm>
+
+#include "gltf_save.h"
+#include "gltf_transform.h"
+
+namespace loom::gltfsave {
+
+using gltfjson::floatNumber;
+using gltfjson::indexValue;
+
+// [SECTION] Editing JSON the way the source wrote it
+// One order for every kind of object, each kind's keys in make_scenes.py's order: a node's
+// name, translation, rotation, scale, extras, mesh, camera, extensions, children; the root's
+// asset, scene, scenes, nodes, meshes, ... buffers, extensions, extensionsUsed, cameras; a
+// light's name, type, color, intensity, range, spot, extras. A key not listed goes last.
+namespace {
+
+// clang-format off
+const std::vector<std::string> kKeyOrder = {
+    "asset", "scene", "scenes", "name", "type", "color", "intensity", "range", "spot",
+    "translation", "rotation", "scale", "matrix", "pbrMetallicRoughness",
+    "nodes", "meshes", "materials", "accessors", "bufferViews", "buffers",
+    "extras", "mesh", "camera", "skin", "extensions", "extensionsUsed", "cameras", "children"};
+// clang-format on
+
+}  // namespace
+
+const Json* member(const Json& object, const std::string& key) {
+    if (!object.is_object()) return nullptr;
+    auto it = object.find(key);
+    return it == object.end() ? nullptr : &*it;
+}
+
+Json& slot(Json& object, const std::string& key) {
+    if (object.is_null()) object = Json::object();
+    if (!object.is_object() || object.contains(key)) return object[key];  // a non-object throws
+    auto rank = [](const std::string& k) {
+        return size_t(std::find(kKeyOrder.begin(), kKeyOrder.end(), k) - kKeyOrder.begin());
+    };
+    size_t mine = rank(key);
+    Json rebuilt = Json::object();
+    for (auto& [k, v] : object.items()) {
+        if (!rebuilt.contains(key) && mine < kKeyOrder.size() && rank(k) > mine &&
+            rank(k) < kKeyOrder.size())
+            rebuilt[key] = nullptr;
+        rebuilt[k] = std::move(v);
+    }
+    object = std::move(rebuilt);
+    return object[key];
+}
+
+Json& extrasOf(Json& object) {
+    Json& extras = slot(object, "extras");
+    if (!extras.is_object()) extras = Json::object();
+    return extras;
+}
+
+namespace {
+
+float floatOf(const Json& object, const std::string& key, float fallback) {
+    const Json* value = member(object, key);
+    std::optional<double> v = value ? gltfjson::numberValue(*value) : std::nullopt;
+    return v ? float(*v) : fallback;
+}
+
+bool boolOf(const Json* object, const std::string& key, bool fallback) {
+    const Json* value = object ? member(*object, key) : nullptr;
+    return value && value->is_boolean() ? value->get<bool>() : fallback;
+}
+
+void writeFloat(Json& object, const std::string& key, float now, float loaded) {
+    if (now != loaded) slot(object, key) = floatNumber(now);
+}
+
+std::vector<float> components(glm::quat q) {
+    return {q.x, q.y, q.z, q.w};  // glTF's order
+}
+
+// What the loader made of the node's transform, for a node that has translation, rotation and
+// scale (or none of them).
+Transform loadedTransform(const Json& node) {
+    Transform t;
+    if (auto v = floatsOf(member(node, "translation"), 3))
+        t.translation = {(*v)[0], (*v)[1], (*v)[2]};
+    if (auto v = floatsOf(member(node, "scale"), 3)) t.scale = {(*v)[0], (*v)[1], (*v)[2]};
+    const Json* r = member(node, "rotation");
+    if (floatsOf(r, 4)) {
+        auto at = [&](size_t i) { return *gltfjson::numberValue((*r)[i]); };
+        t.rotation = gltfRotation(at(0), at(1), at(2), at(3));
+    }
+    return t;
+}
+
+bool sameTransform(const Transform& a, const Transform& b) {
+    return a.translation == b.translation && a.rotation == b.rotation && a.scale == b.scale;
+}
+
+const char* lightType(LightType type) {
+    static const char* kType[] = {"directional", "point", "spot"};
+    return kType[int(type)];
+}
+
+}  // namespace
+
+// `count` numbers as the loader reads them (float32), or nullopt when `array` is not that.
+std::optional<std::vector<float>> floatsOf(const Json* array, size_t count) {
+    if (!array || !array->is_array() || array->size() != count) return std::nullopt;
+    std::vector<float> out;
+    for (const Json& item : *array) {
+        std::optional<double> v = gltfjson::numberValue(item);
+        if (!v) return std::nullopt;
+        out.push_back(float(*v));
+    }
+    return out;
+}
+
+// `object[key]` made `now`, where the loader read `loaded`: a number the source holds stays
+// as it is written while its value is still the scene's, and an unchanged array the source
+// lacks is not added.
+void writeFloats(Json& object, const std::string& key, const std::vector<float>& now,
+                 const std::vector<float>& loaded) {
+    if (now == loaded) return;
+    bool fresh = !floatsOf(member(object, key), now.size());
+    Json& array = slot(object, key);
+    if (fresh) array = Json::array();
+    for (size_t i = 0; i < now.size(); ++i)
+        if (fresh)
+            array.push_back(floatNumber(now[i]));
+        else if (now[i] != loaded[i])
+            array[i] = floatNumber(now[i]);
+}
+
+std::vector<float> components(glm::vec3 v) {
+    return {v.x, v.y, v.z};
+}
+
+void writeTransform(Json& node, const Transform& now) {
+    if (const Json* m = member(node, "matrix"); floatsOf(m, 16)) {
+        double values[16];
+        for (size_t i = 0; i < 16; ++i) values[i] = *gltfjson::numberValue((*m)[i]);
+        if (sameTransform(decomposeGltfMatrix(values), now)) return;
+        for (const char* key : {"matrix", "translation", "rotation", "scale"}) node.erase(key);
+    }
+    Transform loaded = loadedTransform(node);
+    writeFloats(node, "translation", components(now.translation), components(loaded.translation));
+    writeFloats(node, "rotation", components(now.rotation), components(loaded.rotation));
+    writeFloats(node, "scale", components(now.scale), components(loaded.scale));
+}
+
+// The node extras the loader reads into every renderer.
+void writeShadowFlags(Json& node, const Node& n) {
+    if (n.renderers.empty()) return;
+    const MeshRenderer& first = n.renderers.front();
+    for (auto [key, now] : {std::pair{"castShadows", first.castShadows},
+                            std::pair{"receiveShadows", first.receiveShadows}})
+        if (now != boolOf(member(node, "extras"), key, true)) extrasOf(node)[key] = now;
+}
+
+// A KHR_lights_punctual light made `now`, where the loader read it (tinygltf's defaults for
+// what the light lacks, Loom's for its extras).
+void writeLight(Json& light, const Light& now) {
+    const Json* type = member(light, "type");
+    if (!type || !type->is_string() || type->get<std::string>() != lightType(now.type))
+        slot(light, "type") = lightType(now.type);
+    auto color = floatsOf(member(light, "color"), 3);
+    writeFloats(light, "color", components(now.color),
+                color ? *color : std::vector<float>{1, 1, 1});
+    writeFloat(light, "intensity", now.intensity, floatOf(light, "intensity", 1.0f));
+    if (now.range != floatOf(light, "range", 0.0f)) {
+        if (now.range > 0.0f)
+            slot(light, "range") = floatNumber(now.range);
+        else
+            light.erase("range");  // 0: infinite, which glTF says by leaving it out
+    }
+    if (now.type != LightType::Spot) {
+        light.erase("spot");
+    } else {
+        const Json* spot = member(light, "spot");
+        float inner = spot ? floatOf(*spot, "innerConeAngle", 0.0f) : 0.0f;
+        float outer = spot ? floatOf(*spot, "outerConeAngle", 0.7853981634f) : 0.7853981634f;
+        if (now.innerConeAngle != inner || now.outerConeAngle != outer) {
+            Json& cone = slot(light, "spot");
+            if (!cone.is_object()) cone = Json::object();
+            writeFloat(cone, "innerConeAngle", now.innerConeAngle, inner);
+            writeFloat(cone, "outerConeAngle", now.outerConeAngle, outer);
+        }
+    }
+    const Json* extras = member(light, "extras");
+    if (now.castShadows != boolOf(extras, "castShadows", true))
+        extrasOf(light)["castShadows"] = now.castShadows;
+    const Json* resolution = extras ? member(*extras, "shadowResolution") : nullptr;
+    long long loadedResolution = resolution ? indexValue(*resolution) : -1;
+    if (loadedResolution < 1 || loadedResolution > 16384) loadedResolution = 1024;
+    if (now.shadowResolution != loadedResolution)
+        extrasOf(light)["shadowResolution"] = now.shadowResolution;
+    float bias = extras ? floatOf(*extras, "shadowBias", 1.0f) : 1.0f;
+    if (now.shadowBias != bias) extrasOf(light)["shadowBias"] = floatNumber(now.shadowBias);
+}
+
+Json cameraEntry(const Node& n) {
+    const Camera& c = *n.camera;
+    Json camera = {{"name", n.name}, {"type", c.perspective ? "perspective" : "orthographic"}};
+    Json& p = camera[c.perspective ? "perspective" : "orthographic"];
+    if (c.perspective) {
+        p = {{"yfov", floatNumber(c.yfov)}, {"znear", floatNumber(c.znear)}};
+        if (c.zfar > c.znear) p["zfar"] = floatNumber(c.zfar);
+        if (c.aspectRatio > 0.0f) p["aspectRatio"] = floatNumber(c.aspectRatio);
+    } else {
+        p = {{"xmag", floatNumber(c.xmag)},
+             {"ymag", floatNumber(c.ymag)},
+             {"znear", floatNumber(c.znear)},
+             {"zfar", floatNumber(c.zfar)}};
+    }
+    return camera;
+}
+
+}  // namespace loom::gltfsave
