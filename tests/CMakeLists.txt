@@ -2,6 +2,9 @@
 loom_test(effect_parser_test SOURCES engine/effect_parser_test.cpp DEPS engine)
 loom_test(scene_test SOURCES engine/scene_test.cpp DEPS engine)
 loom_test(gltf_validate_test SOURCES engine/gltf_validate_test.cpp DEPS shadergraph_plugin)
+# It checks the serializer's number layout (engine/src/gltf_json.h) and saves graph materials.
+loom_test(scene_save_test SOURCES engine/scene_save_test.cpp DEPS shadergraph_plugin)
+target_include_directories(scene_save_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 # It writes test images with OpenImageIO directly.
 loom_test(material_test SOURCES engine/material_test.cpp DEPS engine PkgConfig::OIIO)
 loom_test(image_module_test SOURCES engine/image_module_test.cpp DEPS engine)
