@@ -135,8 +135,7 @@ NodeId duplicateNode(Scene& scene, NodeId node) {
     // Copies the subtree depth first; each copy is a new node for saving.
     std::function<NodeId(NodeId, NodeId)> copy = [&](NodeId from, NodeId parent) {
         Node n = scene.node(from);
-        n.sourceIndex = -1;
-        for (MeshRenderer& r : n.renderers) r.sourcePrimitive = -1;
+        n.sourceIndex = -1;  // saved as a new glTF node; sourceMesh and sourcePrimitive stay
         std::vector<NodeId> children = n.children;
         NodeId id = scene.add(std::move(n), parent);
         for (NodeId child : children) copy(child, id);

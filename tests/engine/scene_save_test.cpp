@@ -22,6 +22,7 @@
 #include "engine/assets.h"
 #include "engine/check.h"
 #include "engine/scene.h"
+#include "engine/scene_edit.h"
 #include "gltf_json.h"  // engine/src: the serializer's number and string layout
 #include "plugin/graph_materials.h"
 #include "test_files.h"
@@ -122,13 +123,13 @@ std::unique_ptr<Scene> without(const Scene& scene, NodeId gone) {
     return out;
 }
 
-// A copy of node `id` as the editor's duplicate makes it: the same mesh, a new glTF node.
+// A copy of node `id` made by the editor's duplicate (the same mesh, a new glTF node), renamed
+// and moved.
 NodeId duplicate(Scene& scene, NodeId id, const std::string& name, glm::vec3 by) {
-    Node copy = scene.node(id);
-    copy.name = name;
-    copy.sourceIndex = -1;
-    copy.local.translation += by;
-    return scene.add(copy, copy.parent);
+    NodeId copy = duplicateNode(scene, id);
+    scene.node(copy).name = name;
+    scene.node(copy).local.translation += by;
+    return copy;
 }
 
 std::string materialFile(const Node& n, size_t renderer = 0) {
