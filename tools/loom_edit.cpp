@@ -10,7 +10,10 @@ Run addEdit(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "edit",
         "Open the editor on a scene: scene view (right-drag orbits, middle-drag pans, "
-        "wheel zooms, click selects), hierarchy, inspector, problems, Play / Stop. A "
+        "wheel zooms, click selects; W / E / R move, rotate, scale with the gizmo, F "
+        "frames the selection), hierarchy, inspector, problems, Play / Stop, Create; "
+        "Ctrl+D duplicates, Delete deletes, Ctrl+Z / Ctrl+Shift+Z undo and redo scene "
+        "edits, Ctrl+S saves (docs/editor.md). A "
         "scene with errors opens all the same, its problems in the Problems panel, so "
         "that they can be fixed there; exit status 1 only when it cannot be read.");
     cmd->add_option("scene", o->scene, ".gltf or .glb file (default: the demo scene)")
