@@ -104,8 +104,10 @@ GizmoHandles handlesOf(const Scene& scene, NodeId node, const ViewPlace& place, 
     Frame f = frameOf(scene, node, place, local);
     h.visible = place.toScreen(f.position, h.center);
     for (int i = 0; i < 3; ++i) {
-        // A ring is grabbed where it crosses the next axis; an axis at its end.
-        glm::vec3 at = mode == GizmoMode::Rotate ? f.position + f.axes[(i + 1) % 3] * f.length
+        // A ring is grabbed halfway between the two axes in its plane (a point no other ring
+        // passes through); an axis at its end.
+        glm::vec3 between = (f.axes[(i + 1) % 3] + f.axes[(i + 2) % 3]) * 0.70710678f;
+        glm::vec3 at = mode == GizmoMode::Rotate ? f.position + between * f.length
                                                  : f.position + f.axes[i] * f.length;
         h.visible = place.toScreen(at, h.axis[i]) && h.visible;
     }

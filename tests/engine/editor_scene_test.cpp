@@ -149,6 +149,78 @@ TEST(EditorScene, TheGizmoMovesThePointLightAndCtrlZPutsItBackExactly) {
     EXPECT_EQ(differingPixels(imageBefore, imageUndone), 0);
 }
 
+// Drags handle `axis` of the selection's gizmo by `by` pixels over 8 frames, Ctrl held when
+// `snap`.
+void dragHandle(Steps& s, int axis, glm::vec2 by, bool snap) {
+    s.then([axis, snap](EditorContext& e, EditorInput& in) {
+        if (!e.gizmo.visible) return false;
+        in.mouse = axis < 3 ? e.gizmo.axis[axis] : e.gizmo.center;
+        in.ctrl = snap;
+        return true;
+    });
+    s.then([](EditorContext&, EditorInput& in) { return in.buttons[0] = true; });
+    for (int i = 0; i < 8; ++i)
+        s.then([by](EditorContext&, EditorInput& in) {
+            in.mouse += by / 8.0f;
+            return true;
+        });
+    s.then([](EditorContext&, EditorInput& in) { return !(in.buttons[0] = false); });
+    s.wait(2);
+}
+
+TEST(EditorScene, RotateAndScaleGizmosSnapWithCtrlAndEachDragIsOneUndoStep) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    EditorOptions o = editorOn("content/scenes/entrance.gltf", "Pedestal");
+    if (const char* images = std::getenv("LOOM_TEST_IMAGES"))  // the scale gizmo, last frame
+        o.screenshot = std::string(images) + "/editor-scale-gizmo.png";
+    Steps s;
+    Transform before, rotated, scaled, undone;
+    NodeId pedestal = kNoNode;
+    s.wait(4);
+    s.then([&](EditorContext& e, EditorInput&) {
+        pedestal = e.scene.find("Pedestal");
+        before = e.scene.node(pedestal).local;
+        return true;
+    });
+    s.key('E');                             // rotate
+    dragHandle(s, 1, {90.0f, 0.0f}, true);  // the ring about y, sideways, snapping
+    s.then([&](EditorContext& e, EditorInput&) {
+        rotated = e.scene.node(pedestal).local;
+        return true;
+    });
+    s.key('R');                               // scale
+    dragHandle(s, 0, {-60.0f, 0.0f}, false);  // the x axis, towards the centre: smaller
+    s.then([&](EditorContext& e, EditorInput&) {
+        scaled = e.scene.node(pedestal).local;
+        return true;
+    });
+    s.key('Z', true);
+    s.key('Z', true);
+    s.then([&](EditorContext& e, EditorInput&) {
+        undone = e.scene.node(pedestal).local;
+        return true;
+    });
+    o.script = s.script();
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.finished()) << "stopped at step " << s.at;
+    // Turned about the vertical axis only, by a whole number of 15-degree steps (not 0).
+    glm::quat turn = rotated.rotation * glm::inverse(before.rotation);
+    glm::vec3 up = turn * glm::vec3(0, 1, 0);
+    EXPECT_NEAR(up.y, 1.0f, 1e-4f);
+    float degrees = glm::degrees(2.0f * std::acos(std::min(1.0f, std::abs(turn.w))));
+    EXPECT_GT(degrees, 7.5f);
+    EXPECT_NEAR(std::fmod(degrees + 7.5f, 15.0f), 7.5f, 0.01f) << degrees << " degrees";
+    EXPECT_EQ(rotated.translation, before.translation);
+    EXPECT_EQ(rotated.scale, before.scale);
+    // Scaled down along x only.
+    EXPECT_LT(scaled.scale.x, before.scale.x * 0.9f);
+    EXPECT_EQ(scaled.scale.y, before.scale.y);
+    EXPECT_EQ(scaled.scale.z, before.scale.z);
+    EXPECT_EQ(scaled.rotation, rotated.rotation);
+    // Two steps undone: exactly as opened.
+    EXPECT_EQ(undone, before);
+}
+
 TEST(EditorScene, ACreatedSpotLightOutlivesPlayAndStopAndThePlayChangesDoNot) {
     if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
     EditorOptions o = editorOn("content/scenes/entrance.gltf", "");

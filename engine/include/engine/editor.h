@@ -26,8 +26,9 @@ namespace loom {
 enum class GizmoMode { Translate, Rotate, Scale };
 
 // Where a transform gizmo draws its handles, in window pixels: its centre and, per axis (x, y,
-// z), the end of the axis (move, scale) or the point of its ring that crosses the next axis
-// (rotate). Scripts drag them as a user would. Not visible when the node is behind the camera.
+// z), the end of the axis (move, scale) or the point of its ring halfway between the other
+// two axes (rotate). Scripts drag them as a user would. Not visible when the node is behind the
+// camera.
 struct GizmoHandles {
     glm::vec2 center{0.0f};
     glm::vec2 axis[3] = {};
