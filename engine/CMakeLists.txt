@@ -24,6 +24,7 @@ loom_library(engine
         src/renderer_shadows.cpp
         src/editor.cpp
         src/editor_gizmos.cpp
+        src/editor_materials.cpp
         src/check.cpp
         src/behaviour.cpp
         src/shadow_reference.cpp

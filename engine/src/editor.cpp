@@ -18,7 +18,9 @@
 #include <vector>
 
 #include "editor_gizmos.h"
+#include "editor_materials.h"
 #include "engine/behaviour.h"
+#include "engine/project.h"
 #include "engine/scene_edit.h"
 
 namespace loom {
@@ -107,6 +109,7 @@ struct EditorState {
     std::unique_ptr<SceneHistory> history;
     std::string stepName = "Edit";  // what the next recorded step is called
     gizmo::TransformGizmo gizmo;
+    editor::MaterialPicker materialPicker;
     bool gizmoHot = false;  // the mouse is over a gizmo handle or drags one
     // The first plugin panel's window, as this frame saw it: scene shortcuts leave the keys
     // to it while the mouse is over it (the graph keeps its own undo).
@@ -328,6 +331,26 @@ void drawLightInspector(Light& light) {
     ImGui::DragFloat("Shadow bias", &light.shadowBias, 0.01f, 0.0f, 20.0f);
 }
 
+// "Change..." opens the project's materials with a search field; the one clicked is assigned
+// to this primitive (one undo step), and plugins look at the node again.
+void drawMaterialPicker(EditorState& s, NodeId id, MeshRenderer& r, size_t primitive) {
+    std::string label = "Change material " + std::to_string(primitive);
+    std::filesystem::path root = projectRootOf(s.scene->path);
+    if (remembered(s, label.c_str(), ImGui::Button("Change..."))) {
+        s.materialPicker.open(root);
+        ImGui::OpenPopup("pick material");
+    }
+    if (!ImGui::BeginPopup("pick material")) return;
+    std::string chosen = s.materialPicker.draw(s.context->widgets);
+    if (!chosen.empty()) {
+        r.material = s.assets.material((root / chosen).string());
+        s.stepName = "Assign material";
+        s.afterUi.push_back([&s, id] { select(s, id); });
+        ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+}
+
 void drawInspector(EditorState& s) {
     NodeId id = s.context->selection;
     if (id == kNoNode || id >= s.scene->nodes.size()) {
@@ -348,11 +371,15 @@ void drawInspector(EditorState& s) {
     for (size_t i = 0; i < node.renderers.size(); ++i) {
         MeshRenderer& r = node.renderers[i];
         ImGui::PushID(int(i));
-        if (ImGui::CollapsingHeader("Renderer", ImGuiTreeNodeFlags_DefaultOpen)) {
+        std::string header = node.renderers.size() > 1
+                                 ? "Renderer (primitive " + std::to_string(i) + ")###renderer"
+                                 : std::string("Renderer###renderer");
+        if (ImGui::CollapsingHeader(header.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
             std::string material =
                 r.material ? (r.material->path.empty() ? r.material->name : r.material->path)
                            : "(none)";
             ImGui::TextWrapped("Material: %s", material.c_str());
+            drawMaterialPicker(s, id, r, i);
             if (r.material && r.material->effect && r.material->effect->effect)
                 ImGui::TextDisabled("Effect: %s", r.material->effect->effect->name.c_str());
             ImGui::Checkbox("Cast shadows", &r.castShadows);

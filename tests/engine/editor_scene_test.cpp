@@ -10,7 +10,9 @@
 
 #include <cstdlib>
 #include <functional>
+#include <sstream>
 
+#include "../test_support.h"
 #include "render_support.h"
 
 #include <plugin/graph_materials.h>
@@ -219,6 +221,87 @@ TEST(EditorScene, RotateAndScaleGizmosSnapWithCtrlAndEachDragIsOneUndoStep) {
     EXPECT_EQ(scaled.rotation, rotated.rotation);
     // Two steps undone: exactly as opened.
     EXPECT_EQ(undone, before);
+}
+
+TEST(EditorScene, SilverPickedForThePedestalDrawsSavesAndUndoes) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    // A copy of the project: Ctrl+S writes the scene.
+    std::filesystem::path dir = scratchDir("editor-assign");
+    std::filesystem::copy(sourcePath("content"), dir / "content",
+                          std::filesystem::copy_options::recursive);
+    std::filesystem::path scenePath = dir / "content" / "scenes" / "entrance.gltf";
+    EditorOptions o = editorOn("content/scenes/entrance.gltf", "Pedestal");
+    o.scene = scenePath.string();
+    Steps s;
+    NodeId pedestal = kNoNode;
+    std::shared_ptr<Material> before, assigned, undone;
+    Image imageBefore, imageAssigned, imageUndone;
+    bool unsavedAfterAssign = false, unsavedAfterSave = true, unsavedAfterUndo = false;
+    s.wait(6);
+    s.then([&](EditorContext& e, EditorInput&) {
+        pedestal = e.scene.find("Pedestal");
+        before = e.scene.node(pedestal).renderers.at(0).material;
+        imageBefore = e.sceneView->readPixels();
+        return true;
+    });
+    s.click("Change material 0");
+    s.then([](EditorContext&, EditorInput& in) { return in.text = "silver", true; });
+    s.wait(2);
+    s.click("materials/silver.mat");
+    s.wait(10);  // the silver graph compiles, its programs build
+    s.then([&](EditorContext& e, EditorInput&) {
+        assigned = e.scene.node(pedestal).renderers.at(0).material;
+        imageAssigned = e.sceneView->readPixels();
+        unsavedAfterAssign = e.sceneUnsaved;
+        return true;
+    });
+    s.key('S', true);
+    s.then([&](EditorContext& e, EditorInput&) { return unsavedAfterSave = e.sceneUnsaved, true; });
+    s.key('Z', true);
+    s.wait(4);
+    s.then([&](EditorContext& e, EditorInput&) {
+        undone = e.scene.node(pedestal).renderers.at(0).material;
+        imageUndone = e.sceneView->readPixels();
+        unsavedAfterUndo = e.sceneUnsaved;
+        return true;
+    });
+    o.script = s.script();
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.finished()) << "stopped at step " << s.at;
+    ASSERT_TRUE(before && assigned && undone);
+    EXPECT_EQ(std::filesystem::path(assigned->path).filename(), "silver.mat");
+    EXPECT_GT(differingPixels(imageBefore, imageAssigned), 500) << "the pedestal looks silver";
+    EXPECT_TRUE(unsavedAfterAssign);
+    EXPECT_FALSE(unsavedAfterSave);
+    // Ctrl+Z: the old material object, and the very same pixels.
+    EXPECT_EQ(undone, before);
+    EXPECT_EQ(differingPixels(imageBefore, imageUndone), 0);
+    EXPECT_TRUE(unsavedAfterUndo);
+
+    // The saved file names silver.mat for the pedestal, and opens again identically: saved
+    // once more unchanged, it is the same bytes.
+    std::string saved = readText(scenePath);
+    AssetCache assets;
+    std::vector<Diagnostic> problems;
+    auto reopened = loadGltfScene(scenePath.string(), assets, problems);
+    ASSERT_TRUE(reopened);
+    EXPECT_FALSE(hasErrors(problems)) << describe(problems);
+    const Node& node = reopened->node(reopened->find("Pedestal"));
+    EXPECT_EQ(std::filesystem::path(node.renderers.at(0).material->path).filename(), "silver.mat");
+    ASSERT_TRUE(saveGltfScene(*reopened, scenePath.string(), problems)) << describe(problems);
+    EXPECT_EQ(readText(scenePath), saved);
+    // And only a few lines differ from the file before the edit.
+    std::string original = readText(sourcePath("content/scenes/entrance.gltf"));
+    auto lines = [](const std::string& text) {
+        std::vector<std::string> out;
+        std::stringstream in(text);
+        for (std::string line; std::getline(in, line);) out.push_back(line);
+        return out;
+    };
+    std::vector<std::string> a = lines(original), b = lines(saved);
+    int changed = std::abs(int(a.size()) - int(b.size()));
+    for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) changed += a[i] != b[i];
+    EXPECT_LE(changed, 12) << "lines changed by assigning one material";
 }
 
 TEST(EditorScene, ACreatedSpotLightOutlivesPlayAndStopAndThePlayChangesDoNot) {
