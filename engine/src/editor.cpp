@@ -669,13 +669,18 @@ static bool loadScene(EditorState& s, const std::string& path) {
     return true;
 }
 
-static void startImGui(GLFWwindow* window) {
+// A script's input is the only input (EditorOptions::script): the window's focus is not
+// passed on either. When another window takes the focus (tests run editors side by side on
+// one X server), ImGui 1.86 clears every key held at its next frame, and a scripted Ctrl+Z
+// in that frame was lost.
+static void startImGui(GLFWwindow* window, bool scripted) {
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;
     ImGui::StyleColorsDark();
     ImGui_ImplGlfw_InitForOpenGL(window, true);
     glfwSetKeyCallback(window, keyCallback);  // in place of the backend's, which it calls
+    if (scripted) glfwSetWindowFocusCallback(window, nullptr);
     gUnseenPress = false;
     gHeldReleases.clear();
     ImGui_ImplOpenGL3_Init("#version 450");
@@ -786,7 +791,7 @@ int runEditor(const EditorOptions& o) {
     EditorState s;
     s.window = gpu->window();
     if (!loadScene(s, o.scene)) return 1;
-    startImGui(gpu->window());
+    startImGui(gpu->window(), bool(o.script));
     applyStartOptions(s, o);
     runFrames(*gpu, s, o);
     stopImGui();
