@@ -109,7 +109,7 @@ void drawCanvas(GraphEditorState& s, GraphSession& session, const GraphView& vie
     }
     s.geometry = ui::layoutScope(session.document(), session.library(), inputs);
     s.view = s.scopeView();
-    if (firstLook) ui::frameNodes(s, false, 1.0f);  // a graph opens showing all of it
+    if (firstLook) ui::frameForReading(s);  // all of it, if readable
     s.view = s.scopeView();
     ImGui::SetWindowFontScale(s.view.zoom);
     ImGui::GetWindowDrawList()->AddRectFilled(s.canvas.min, s.canvas.max, kCanvasBackground);

@@ -466,6 +466,28 @@ void frameNodes(GraphEditorState& s, bool selectionOnly, float maxZoom) {
                 canvas.y * 0.5f - (lo.y + hi.y) * 0.5f * view.zoom};
 }
 
+void frameForReading(GraphEditorState& s) {
+    frameNodes(s, false, 1.0f);
+    // Node titles are drawn at the font's size times the zoom.
+    float baseFont = ImGui::GetFont()->FontSize * ImGui::GetIO().FontGlobalScale;
+    float readable = kReadableTitlePixels / std::max(baseFont, 1.0f);
+    ViewTransform& view = s.scopeView();
+    if (view.zoom >= readable) return;
+    view.zoom = readable;
+    // Too large to show whole at that zoom: centred on the Output node (else on the middle).
+    ImVec2 lo{FLT_MAX, FLT_MAX}, hi{-FLT_MAX, -FLT_MAX};
+    for (const auto& box : s.geometry.boxes) {
+        lo = {std::min(lo.x, box.position.x), std::min(lo.y, box.position.y)};
+        hi = {std::max(hi.x, box.max().x), std::max(hi.y, box.max().y)};
+    }
+    ImVec2 centre{(lo.x + hi.x) * 0.5f, (lo.y + hi.y) * 0.5f};
+    for (const auto& box : s.geometry.boxes)
+        if (box.category == "Output")
+            centre = {(box.position.x + box.max().x) * 0.5f, (box.position.y + box.max().y) * 0.5f};
+    ImVec2 canvas{s.canvas.max.x - s.canvas.min.x, s.canvas.max.y - s.canvas.min.y};
+    view.pan = {canvas.x * 0.5f - centre.x * view.zoom, canvas.y * 0.5f - centre.y * view.zoom};
+}
+
 void deleteSelection(GraphEditorState& s) {
     std::vector<sg::NodeId> ids = selectedNodes(s);
     if (ids.empty()) return;

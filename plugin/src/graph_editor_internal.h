@@ -35,7 +35,8 @@ inline constexpr float kSlotHitRadius = 8.0f;  // screen px around a slot that g
 inline constexpr float kSnapDistance = 15.0f;  // screen px: a wire snaps to inputs this close
 inline constexpr float kMarkerRadius = 5.0f;   // a hidden Transform on its wire
 inline constexpr float kMinZoom = 0.25f, kMaxZoom = 2.5f;
-inline constexpr float kMinEditorZoom = 0.5f;  // below it values show as text, not widgets
+inline constexpr float kReadableTitlePixels = 10.0f;  // a graph opens no smaller
+inline constexpr float kMinEditorZoom = 0.5f;         // below it values show as text, not widgets
 inline constexpr double kToastSeconds = 4.0;
 inline constexpr int kCodeMinLines = 2, kCodeMaxLines = 16;  // a code editor's height
 inline constexpr float kCodeMinWidth = 220.0f, kCodeMaxWidth = 440.0f;
@@ -270,6 +271,9 @@ void handleMouse(GraphEditorState& s, const GraphSession& session, const Hit& hi
                  bool canvasHovered);
 void handleKeys(GraphEditorState& s, const GraphSession& session);
 void frameNodes(GraphEditorState& s, bool selectionOnly, float maxZoom = 1.5f);
+// How a graph opens: all of it framed, but never below the zoom where node titles are
+// kReadableTitlePixels high; a graph too large for that opens centred on its Output node.
+void frameForReading(GraphEditorState& s);
 void deleteSelection(GraphEditorState& s);
 void duplicateSelection(GraphEditorState& s, const GraphSession& session);
 void copySelection(GraphEditorState& s, const GraphSession& session);

@@ -4,6 +4,7 @@
 // change in the scene view; undo and see it change back; Play lets the scene's game code
 // switch SHADOW, which changes the floor; Stop puts everything back.
 #include <gtest/gtest.h>
+#include <imgui.h>
 
 #include <GLFW/glfw3.h>
 
@@ -383,6 +384,32 @@ TEST(EditorGraph, ABrokenGraphFileIsNotOpenedForEditingUntilItIsFixed) {
     EXPECT_TRUE(keptTheFile);
     EXPECT_GT(nodesAfterFix, 5u);
     EXPECT_EQ(readText(file), good);
+}
+
+// A graph opens framed, but never so small that node titles are under 10 px high (the
+// editor's default font is 13 px, drawn at the zoom): at the default window size, the steel
+// wall's graph did not fit at a readable zoom and opened at about 4 px titles.
+TEST(EditorGraph, AGraphOpensAtAZoomWhereNodeTitlesAreReadable) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path content = contentCopy("editor-graph-zoom");
+    float zoom = 0.0f, font = 0.0f;
+    Script s;
+    s.then([&](EditorContext&, EditorInput&) {
+        auto* plugin = plugin::GraphEditorPlugin::instance();
+        if (!plugin || !plugin->session()) return false;
+        return true;
+    });
+    s.wait(2);  // drawn once: the view is framed
+    s.then([&](EditorContext&, EditorInput&) {
+        zoom = plugin::GraphEditorPlugin::instance()->editor().zoom();
+        font = ImGui::GetFont()->FontSize;
+        return true;
+    });
+    ASSERT_EQ(runScript(content, s, 1280, 720, "Steel Wall"), 0);
+    ASSERT_TRUE(s.steps.empty());
+    EXPECT_GE(zoom * font, 10.0f - 1e-3f) << "zoom " << zoom << ", font " << font << " px";
+    EXPECT_LE(zoom, 1.0f);
 }
 
 // A graph file written by someone else while its graph is open (a text editor, `git
