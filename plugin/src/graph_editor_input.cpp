@@ -393,7 +393,9 @@ void viewKeys(GraphEditorState& s) {
     if (pressedNamed(ImGuiKey_Home)) frameNodes(s, false);
     bool popupOpen = ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId);
     if (popupOpen || s.gesture.kind != GestureKind::None) return;
-    if (pressedNamed(ImGuiKey_Space) || pressedNamed(ImGuiKey_Tab)) {
+    // Shift+Space is the editor's (it maximizes the panel).
+    bool space = pressedNamed(ImGuiKey_Space) && !ImGui::GetIO().KeyShift;
+    if (space || pressedNamed(ImGuiKey_Tab)) {
         ImVec2 mouse = mousePos();
         bool inside = mouse.x >= s.canvas.min.x && mouse.y >= s.canvas.min.y &&
                       mouse.x <= s.canvas.max.x && mouse.y <= s.canvas.max.y;

@@ -304,6 +304,45 @@ TEST(EditorScene, SilverPickedForThePedestalDrawsSavesAndUndoes) {
     EXPECT_LE(changed, 12) << "lines changed by assigning one material";
 }
 
+TEST(EditorScene, SplitsDragAndShiftSpaceMaximizesTheSceneViewAndBack) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    EditorOptions o = editorOn("content/scenes/entrance.gltf", "");
+    Steps s;
+    glm::vec2 origin0{0.0f}, size0{0.0f}, origin1{0.0f}, size1{0.0f}, size2{0.0f}, size3{0.0f};
+    s.wait(3);
+    s.then([&](EditorContext& e, EditorInput& in) {
+        origin0 = e.viewOrigin;
+        size0 = e.viewSize;
+        in.mouse = {e.viewOrigin.x, e.viewOrigin.y + 100.0f};  // on the hierarchy's edge
+        return true;
+    });
+    s.then([](EditorContext&, EditorInput& in) { return in.buttons[0] = true; });
+    for (int i = 0; i < 5; ++i)
+        s.then([](EditorContext&, EditorInput& in) {
+            in.mouse.x += 20.0f;
+            return true;
+        });
+    s.then([](EditorContext&, EditorInput& in) { return !(in.buttons[0] = false); });
+    s.wait(2);
+    s.then([&](EditorContext& e, EditorInput&) {
+        origin1 = e.viewOrigin;
+        size1 = e.viewSize;
+        return true;
+    });
+    s.key(GLFW_KEY_SPACE, false, true);  // Shift+Space over the scene view
+    s.then([&](EditorContext& e, EditorInput&) { return size2 = e.viewSize, true; });
+    s.key(GLFW_KEY_SPACE, false, true);
+    s.then([&](EditorContext& e, EditorInput&) { return size3 = e.viewSize, true; });
+    o.script = s.script();
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.finished()) << "stopped at step " << s.at;
+    EXPECT_NEAR(origin1.x - origin0.x, 100.0f, 2.0f) << "the hierarchy grew by the drag";
+    EXPECT_NEAR(size1.x, size0.x - 100.0f, 2.0f);
+    EXPECT_NEAR(size2.x, float(o.width), 1.0f) << "maximized, the view is as wide as the window";
+    EXPECT_GT(size2.y, size1.y + 100.0f);
+    EXPECT_EQ(size3, size1) << "and back as it was";
+}
+
 TEST(EditorScene, ACreatedSpotLightOutlivesPlayAndStopAndThePlayChangesDoNot) {
     if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
     EditorOptions o = editorOn("content/scenes/entrance.gltf", "");

@@ -230,6 +230,15 @@ TEST(EditorGraph, EditTheSteelWallsGraphUndoAndPlayTest) {
         EXPECT_NE(source, sg::kNoNode);
         return true;
     });
+    // The graph opens at a readable zoom, centred on its Output node: Home with the mouse
+    // over the canvas shows all of it, as a user would before wiring across it.
+    s.move([] {
+        plugin::ScreenRect canvas = plugin::GraphEditorPlugin::instance()->editor().canvasRect();
+        return glm::vec2((canvas.min.x + canvas.max.x) * 0.5f,
+                         (canvas.min.y + canvas.max.y) * 0.5f);
+    });
+    s.keys({GLFW_KEY_HOME}, false);
+    s.wait(2);
     // Add a Multiply: right-click the canvas, type, Enter.
     s.click(
         [] {
