@@ -345,15 +345,14 @@ void drawLightInspector(Light& light) {
 // to this primitive (one undo step), and plugins look at the node again.
 void drawMaterialPicker(EditorState& s, NodeId id, MeshRenderer& r, size_t primitive) {
     std::string label = "Change material " + std::to_string(primitive);
-    std::filesystem::path root = projectRootOf(s.scene->path);
     if (remembered(s, label.c_str(), ImGui::Button("Change..."))) {
-        s.materialPicker.open(root);
+        s.materialPicker.open(projectRootOf(s.scene->path));  // looked up on a click only
         ImGui::OpenPopup("pick material");
     }
     if (!ImGui::BeginPopup("pick material")) return;
     std::string chosen = s.materialPicker.draw(s.context->widgets);
     if (!chosen.empty()) {
-        r.material = s.assets.material((root / chosen).string());
+        r.material = s.assets.material((s.materialPicker.root() / chosen).string());
         s.stepName = "Assign material";
         s.afterUi.push_back([&s, id] { select(s, id); });
         ImGui::CloseCurrentPopup();

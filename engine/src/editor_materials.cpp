@@ -30,6 +30,7 @@ static std::string lowered(std::string text) {
 }
 
 void MaterialPicker::open(const fs::path& root) {
+    mRoot = root;
     mMaterials = projectMaterials(root);
     mSearch[0] = '\0';
 }

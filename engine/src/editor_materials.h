@@ -24,8 +24,10 @@ public:
     // the one clicked (relative to the root), empty until then. Every item's centre goes into
     // `widgets` under its path, for scripts.
     std::string draw(std::map<std::string, glm::vec2>& widgets);
+    const std::filesystem::path& root() const { return mRoot; }  // as given to open()
 
 private:
+    std::filesystem::path mRoot;
     std::vector<std::string> mMaterials;
     char mSearch[128] = {};
 };

@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <functional>
+#include <iostream>
 #include <sstream>
 
 #include "../test_support.h"
@@ -288,6 +289,9 @@ TEST(EditorScene, SilverPickedForThePedestalDrawsSavesAndUndoes) {
     EXPECT_FALSE(hasErrors(problems)) << describe(problems);
     const Node& node = reopened->node(reopened->find("Pedestal"));
     EXPECT_EQ(std::filesystem::path(node.renderers.at(0).material->path).filename(), "silver.mat");
+    // The pillars share the pedestal's glTF material ("Concrete"): they keep it.
+    const Node& pillar = reopened->node(reopened->find("Pillar Left"));
+    EXPECT_EQ(pillar.renderers.at(0).material->name, "Concrete");
     ASSERT_TRUE(saveGltfScene(*reopened, scenePath.string(), problems)) << describe(problems);
     EXPECT_EQ(readText(scenePath), saved);
     // And only a few lines differ from the file before the edit.
@@ -302,6 +306,7 @@ TEST(EditorScene, SilverPickedForThePedestalDrawsSavesAndUndoes) {
     int changed = std::abs(int(a.size()) - int(b.size()));
     for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) changed += a[i] != b[i];
     EXPECT_LE(changed, 12) << "lines changed by assigning one material";
+    std::cout << "assigning silver.mat changed " << changed << " lines of entrance.gltf\n";
 }
 
 TEST(EditorScene, SplitsDragAndShiftSpaceMaximizesTheSceneViewAndBack) {
@@ -369,10 +374,15 @@ TEST(EditorScene, ACreatedSpotLightOutlivesPlayAndStopAndThePlayChangesDoNot) {
         // While playing, the user moves the new light and an old one: Stop undoes both.
         e.scene.node(e.scene.find("Spot Light")).local.translation += glm::vec3(0, 1, 0);
         e.scene.node(e.scene.find("Point")).local.translation += glm::vec3(1, 0, 0);
-        playedAt = e.scene.node(e.scene.find("Point")).local.translation;
         return true;
     });
     s.wait(3);
+    // Three frames of Play later the moved light is still moved: Play keeps its changes
+    // until Stop.
+    s.then([&](EditorContext& e, EditorInput&) {
+        playedAt = e.scene.node(e.scene.find("Point")).local.translation;
+        return true;
+    });
     s.click("Stop");
     s.then([&](EditorContext& e, EditorInput&) {
         stillThere = !e.playing && beforePlay.matches(e.scene);
