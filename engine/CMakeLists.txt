@@ -23,6 +23,9 @@ loom_library(engine
         src/shadow_maps.cpp
         src/renderer_shadows.cpp
         src/editor.cpp
+        src/editor_actions.cpp
+        src/editor_layout.cpp
+        src/editor_panels.cpp
         src/editor_gizmos.cpp
         src/editor_materials.cpp
         src/check.cpp

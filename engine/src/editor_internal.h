@@ -1,0 +1,131 @@
+#pragma once
+// What the editor's files share (editor.cpp: the window and the main loop; editor_actions.cpp:
+// scene edits, undo and keys; editor_panels.cpp: toolbar, hierarchy, inspector, problems and
+// the scene view; editor_layout.cpp: where they go): the orbit camera and the editor's state.
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "editor_gizmos.h"
+#include "editor_materials.h"
+#include "engine/behaviour.h"
+#include "engine/editor.h"
+#include "engine/scene_edit.h"
+
+struct GLFWwindow;
+
+namespace loom::editor {
+
+// [SECTION] Orbit camera
+
+struct OrbitCamera {
+    glm::vec3 target{0.0f};
+    float yaw = 0.0f, pitch = -0.4f, distance = 5.0f;
+    float fov = 0.8f;
+
+    glm::vec3 position() const {
+        glm::vec3 back(std::cos(pitch) * std::sin(yaw), -std::sin(pitch),
+                       std::cos(pitch) * std::cos(yaw));
+        return target + back * distance;
+    }
+    View view(float aspect) const {
+        View v;
+        v.position = position();
+        v.view = glm::lookAt(v.position, target, glm::vec3(0, 1, 0));
+        v.projection = glm::perspective(fov, aspect, std::max(0.01f, distance * 0.01f),
+                                        distance * 50.0f + 100.0f);
+        return v;
+    }
+    // Starts where the scene's camera looks, orbiting the point it looks at.
+    void frame(const Scene& scene) {
+        View v = sceneCameraView(scene, scene.firstCamera(), 1.0f);
+        glm::vec3 forward = -glm::vec3(glm::inverse(v.view)[2]);
+        glm::vec3 center(0.0f);
+        int count = 0;
+        for (NodeId id = 0; id < scene.nodes.size(); ++id)
+            for (const MeshRenderer& r : scene.node(id).renderers)
+                if (r.mesh)
+                    center += r.mesh->bounds.transformed(scene.worldMatrix(id)).center(), ++count;
+        if (count) center /= float(count);
+        distance = std::max(0.5f, glm::dot(center - v.position, forward));
+        target = v.position + forward * distance;
+        pitch = std::asin(std::clamp(forward.y, -1.0f, 1.0f));
+        yaw = std::atan2(-forward.x, -forward.z);
+    }
+};
+
+// [SECTION] Editor state
+enum class Maximized { None, Scene, Panel };
+
+// Where the splits between the panels are (pixels; the scene view's share of the centre).
+struct EditorLayout {
+    float left = 240, right = 320, bottom = 150, split = 0.5f;
+    Maximized maximized = Maximized::None;
+};
+
+struct EditorState {
+    std::unique_ptr<Scene> scene;
+    AssetCache assets;
+    std::unique_ptr<Renderer> renderer;
+    std::unique_ptr<EditorContext> context;
+    std::vector<std::unique_ptr<EditorPlugin>> plugins;
+    OrbitCamera camera;
+    RenderTarget sceneTarget{16, 16};
+    std::unique_ptr<PlayMode> play;
+    glm::vec2 viewOrigin{0.0f}, viewSize{0.0f};
+    EulerAngles euler;  // the inspector's rotation field
+    GLFWwindow* window = nullptr;
+    // Scene undo: a change becomes a step once nothing is being dragged (scene_edit.h).
+    std::unique_ptr<SceneHistory> history;
+    std::string stepName = "Edit";  // what the next recorded step is called
+    gizmo::TransformGizmo gizmo;
+    editor::MaterialPicker materialPicker;
+    bool gizmoHot = false;  // the mouse is over a gizmo handle or drags one
+    // The first plugin panel's window, as this frame saw it: scene shortcuts leave the keys
+    // to it while the mouse is over it (the graph keeps its own undo).
+    bool panelHovered = false, panelFocused = false;
+    std::string title;                     // the window's, as last set
+    bool askToQuit = false, quit = false;  // closing with unsaved changes asks first
+    EditorLayout layout;
+    bool sceneHovered = false;  // the mouse is over the scene view's window
+    // Edits that change the node list wait until the panels are drawn (the hierarchy holds
+    // references into it while it draws).
+    std::vector<std::function<void()>> afterUi;
+};
+
+// [SECTION] Actions (editor_actions.cpp)
+// The last item drawn, remembered under its label for scripts (EditorContext::widgets).
+bool remembered(EditorState& s, const char* label, bool clicked);
+// Makes what changed since the last step one undo step (not while playing: Stop puts the
+// scene back, and Play changes are no edit).
+void recordStep(EditorState& s, const std::string& what);
+void select(EditorState& s, NodeId node);
+void setPlaying(EditorState& s, bool playing);
+// Saves the scene over the file it came from (not while playing: Play changes are temporary).
+bool saveScene(EditorState& s);
+void undoScene(EditorState& s, bool redo);
+void createInScene(EditorState& s, CreateKind kind);
+void duplicateSelection(EditorState& s);
+void deleteSelection(EditorState& s);
+void frameSelection(EditorState& s);
+void handleShortcuts(EditorState& s);
+void updateTitle(EditorState& s);
+
+// [SECTION] Panels (editor_panels.cpp)
+void drawCreateMenu(EditorState& s);
+void drawToolbar(EditorState& s);
+void drawHierarchyNode(EditorState& s, NodeId id);
+void drawInspector(EditorState& s);
+void drawProblems(EditorState& s);
+void drawSceneView(EditorState& s);
+void drawQuitPrompt(EditorState& s);
+
+// [SECTION] Layout (editor_layout.cpp)
+void drawLayout(EditorState& s, int width, int height);
+
+}  // namespace loom::editor
