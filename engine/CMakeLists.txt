@@ -24,6 +24,8 @@ loom_library(engine
         src/renderer_shadows.cpp
         src/editor.cpp
         src/editor_actions.cpp
+        src/editor_browser.cpp
+        src/thumbnails.cpp
         src/editor_layout.cpp
         src/editor_panels.cpp
         src/editor_gizmos.cpp

@@ -11,7 +11,9 @@ Run addEdit(CLI::App& app) {
         "edit",
         "Open the editor on a scene: scene view (right-drag orbits, middle-drag pans, "
         "wheel zooms, click selects; W / E / R move, rotate, scale with the gizmo, F "
-        "frames the selection), hierarchy, inspector, problems, Play / Stop, Create; "
+        "frames the selection), hierarchy, inspector, the asset browser (drag a material "
+        "onto an object or a hierarchy row; double-click one to open its graph), problems, "
+        "Play / Stop, Create; "
         "Ctrl+D duplicates, Delete deletes, Ctrl+Z / Ctrl+Shift+Z undo and redo scene "
         "edits, Ctrl+S saves (docs/editor.md). A "
         "scene with errors opens all the same, its problems in the Problems panel, so "
@@ -29,6 +31,9 @@ Run addEdit(CLI::App& app) {
     cmd->add_option("--select", o->select,
                     "select the node with this name at start (its graph material opens in the "
                     "Shader Graph panel)");
+    cmd->add_option("--browse", o->browse,
+                    "the asset browser's folder at start, relative to the project root "
+                    "(e.g. materials)");
     return [o, cmd] {
         // The default size fits the screen; a size asked for is kept (scripts, screenshots).
         o->fitScreen = cmd->count("--width") == 0 && cmd->count("--height") == 0;

@@ -6,6 +6,7 @@
 #include "engine/variants.h"
 
 #include <algorithm>
+#include <set>
 #include <system_error>
 
 namespace loom {
@@ -144,12 +145,19 @@ std::shared_ptr<Material> AssetCache::material(const std::string& path) {
     std::string k = key(path);
     if (auto it = mMaterials.find(k); it != mMaterials.end()) return it->second;
     auto material = std::make_shared<Material>();
+    readMaterial(path, material);
+    return material;
+}
+
+// Reads `path` into `material` (which takes its key as path) and watches it.
+void AssetCache::readMaterial(const std::string& path, const std::shared_ptr<Material>& material) {
+    std::string k = key(path);
     material->path = k;
     std::vector<Diagnostic>& problems = mMaterialProblems[k];
     mMaterials[k] = material;
     // The key follows symlinks: whether the file lies in the project is asked of the path
     // as given. A material outside it stays empty and is never read or watched.
-    if (!checkOpenedFile(path, problems)) return material;
+    if (!checkOpenedFile(path, problems)) return;
     reloadMaterial(k, *this, *material, problems);
     Material* raw = material.get();
     watch(
@@ -160,7 +168,19 @@ std::shared_ptr<Material> AssetCache::material(const std::string& path) {
             return checkOpenedFile(k, reloaded) && reloadMaterial(k, *this, *raw, reloaded);
         },
         &problems);
-    return material;
+}
+
+bool AssetCache::renamed(const std::string& from, const std::string& to) {
+    std::string k = key(from);
+    auto it = mMaterials.find(k);
+    if (it == mMaterials.end()) return false;
+    std::shared_ptr<Material> material = it->second;
+    mMaterials.erase(it);
+    mMaterialProblems.erase(k);
+    mWatched.erase(k);
+    mDependencies.erase(k);
+    readMaterial(to, material);
+    return true;
 }
 
 // [SECTION] Textures
@@ -223,6 +243,18 @@ std::shared_ptr<Texture> AssetCache::cubeTexture(const std::vector<std::string>&
     };
     for (const auto& f : files) watch(f, reload, &problems);
     return texture;
+}
+
+// [SECTION] What the assets are made of
+std::vector<std::string> AssetCache::files() const {
+    std::set<std::string> all;
+    for (const auto& [path, entry] : mWatched) all.insert(path);
+    for (const auto& [material, files] : mDependencies) all.insert(files.begin(), files.end());
+    return {all.begin(), all.end()};
+}
+
+void AssetCache::dependsOn(const std::string& material, const std::vector<std::string>& files) {
+    mDependencies[key(material)] = files;
 }
 
 // [SECTION] Hot reload

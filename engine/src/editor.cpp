@@ -146,6 +146,7 @@ static void stopImGui() {
 // --play and --select: as if the user pressed Play and clicked the node.
 static void applyStartOptions(EditorState& s, const EditorOptions& o) {
     if (o.startPlaying) setPlaying(s, true);
+    s.browser.folder = o.browse;
     if (o.select.empty()) return;
     NodeId node = s.scene->find(o.select);
     if (node == kNoNode)
@@ -252,11 +253,17 @@ int runEditor(const EditorOptions& o) {
 // [SECTION] Picking
 // Moller-Trumbore against every triangle of every renderer: scenes an editor opens are small.
 NodeId pickNode(const Scene& scene, glm::vec3 origin, glm::vec3 direction) {
-    NodeId best = kNoNode;
+    return pickPrimitive(scene, origin, direction).node;
+}
+
+PickHit pickPrimitive(const Scene& scene, glm::vec3 origin, glm::vec3 direction) {
+    PickHit best;
     float nearest = 1e30f;
     for (NodeId id = 0; id < scene.nodes.size(); ++id) {
         glm::mat4 world = scene.worldMatrix(id);
-        for (const MeshRenderer& r : scene.node(id).renderers) {
+        const std::vector<MeshRenderer>& renderers = scene.node(id).renderers;
+        for (size_t primitive = 0; primitive < renderers.size(); ++primitive) {
+            const MeshRenderer& r = renderers[primitive];
             if (!r.mesh) continue;
             const auto& v = r.mesh->vertices;
             const auto& idx = r.mesh->indices;
@@ -276,7 +283,8 @@ NodeId pickNode(const Scene& scene, glm::vec3 origin, glm::vec3 direction) {
                 float w = glm::dot(direction, q) / det;
                 if (w < 0.0f || u + w > 1.0f) continue;
                 float distance = glm::dot(e2, q) / det;
-                if (distance > 0.0f && distance < nearest) nearest = distance, best = id;
+                if (distance > 0.0f && distance < nearest)
+                    nearest = distance, best = {id, int(primitive)};
             }
         }
     }

@@ -86,6 +86,17 @@ void createInScene(EditorState& s, CreateKind kind) {
     select(s, id);
 }
 
+void assignMaterial(EditorState& s, NodeId node, int primitive, const std::string& path) {
+    if (node == kNoNode || node >= s.scene->nodes.size()) return;
+    recordStep(s, s.stepName);
+    std::shared_ptr<Material> material = s.assets.material(path);
+    std::vector<MeshRenderer>& renderers = s.scene->node(node).renderers;
+    for (size_t i = 0; i < renderers.size(); ++i)
+        if (primitive < 0 || size_t(primitive) == i) renderers[i].material = material;
+    recordStep(s, "Assign material");
+    select(s, node);  // plugins look at the node again (the graph of its new material)
+}
+
 void duplicateSelection(EditorState& s) {
     if (s.context->selection == kNoNode) return;
     recordStep(s, s.stepName);

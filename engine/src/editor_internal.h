@@ -8,9 +8,11 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "editor_browser.h"
 #include "editor_gizmos.h"
 #include "editor_materials.h"
 #include "engine/behaviour.h"
@@ -64,7 +66,8 @@ enum class Maximized { None, Scene, Panel };
 
 // Where the splits between the panels are (pixels; the scene view's share of the centre).
 struct EditorLayout {
-    float left = 240, right = 320, bottom = 150, split = 0.5f;
+    float left = 240, right = 320, bottom = 210, split = 0.5f;
+    float assets = 0.62f;  // the asset browser's share of the bottom row (problems beside it)
     Maximized maximized = Maximized::None;
 };
 
@@ -96,6 +99,9 @@ struct EditorState {
     // Edits that change the node list wait until the panels are drawn (the hierarchy holds
     // references into it while it draws).
     std::vector<std::function<void()>> afterUi;
+    BrowserState browser;
+    // While a material is dragged over the scene view: the object under the mouse, outlined.
+    PickHit dropTarget, dropShown;  // this frame's, and the last frame's (outlined)
 };
 
 // [SECTION] Actions (editor_actions.cpp)
@@ -115,6 +121,15 @@ void deleteSelection(EditorState& s);
 void frameSelection(EditorState& s);
 void handleShortcuts(EditorState& s);
 void updateTitle(EditorState& s);
+
+// Puts the material file `path` on `node`'s primitive (every primitive for -1): one undo
+// step, and plugins look at the node again.
+void assignMaterial(EditorState& s, NodeId node, int primitive, const std::string& path);
+
+// [SECTION] The asset browser (editor_browser.cpp)
+// What a material dragged from the browser carries: its file's path (a C string).
+inline constexpr const char* kMaterialPayload = "LOOM_MATERIAL";
+void drawBrowser(EditorState& s);
 
 // [SECTION] Panels (editor_panels.cpp)
 void drawCreateMenu(EditorState& s);

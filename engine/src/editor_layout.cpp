@@ -30,9 +30,10 @@ void drawSplit(const char* id, ImVec2 at, ImVec2 size, bool vertical, float sign
     ImGui::PopStyleVar(2);
 }
 
-// Toolbar on top, hierarchy left, inspector right, problems below, the scene view in the
-// middle — split with the first plugin panel when a plugin has one. The splits can be
-// dragged; Shift+Space maximizes the scene view or the panel under the mouse, and back.
+// Toolbar on top, hierarchy left, inspector right, the asset browser and problems below,
+// the scene view in the middle — split with the first plugin panel when a plugin has one. The
+// splits can be dragged; Shift+Space maximizes the scene view or the panel under the mouse, and
+// back.
 void drawLayout(EditorState& s, int width, int height) {
     const float toolbar = 36;
     EditorLayout& l = s.layout;
@@ -63,7 +64,7 @@ void drawLayout(EditorState& s, int width, int height) {
                    : panel                           ? std::floor(centerW * l.split)
                                                      : centerW;
     if (!whole) {
-        place(0, toolbar, left, H - toolbar);
+        place(0, toolbar, left, centerH);
         ImGui::Begin("Hierarchy", nullptr, fixed);
         for (NodeId root : s.scene->roots) drawHierarchyNode(s, root);
         if (ImGui::BeginPopupContextWindow(
@@ -96,18 +97,30 @@ void drawLayout(EditorState& s, int width, int height) {
         panel->drawPanel(*s.context);
         ImGui::End();
     }
+    s.dropShown = s.dropTarget;  // the scene view drew it; the panels below set it anew
+    s.dropTarget = {};
     if (whole) return;
-    place(left, toolbar + centerH, centerW, bottom);
+    // The bottom row, under the hierarchy and the centre: the asset browser, problems beside.
+    float rowW = W - right, assetsW = std::floor(rowW * l.assets);
+    place(0, toolbar + centerH, assetsW, bottom);
+    ImGui::Begin("Assets", nullptr, fixed | ImGuiWindowFlags_NoScrollbar);
+    drawBrowser(s);
+    ImGui::End();
+    place(assetsW, toolbar + centerH, rowW - assetsW, bottom);
     ImGui::Begin("Problems", nullptr, fixed);
     drawProblems(s);
     ImGui::End();
     const float grip = 6.0f;
-    drawSplit("##split-left", {left - grip * 0.5f, toolbar}, {grip, H - toolbar}, true, 1.0f,
-              l.left, 120.0f, W * 0.35f);
+    drawSplit("##split-left", {left - grip * 0.5f, toolbar}, {grip, centerH}, true, 1.0f, l.left,
+              120.0f, W * 0.35f);
     drawSplit("##split-right", {W - right - grip * 0.5f, toolbar}, {grip, H - toolbar}, true, -1.0f,
               l.right, 200.0f, W * 0.45f);
-    drawSplit("##split-bottom", {left, toolbar + centerH - grip * 0.5f}, {centerW, grip}, false,
-              -1.0f, l.bottom, 60.0f, H * 0.5f);
+    drawSplit("##split-bottom", {0, toolbar + centerH - grip * 0.5f}, {rowW, grip}, false, -1.0f,
+              l.bottom, 60.0f, H * 0.5f);
+    float assetsSplit = assetsW;
+    drawSplit("##split-assets", {assetsW - grip * 0.5f, toolbar + centerH}, {grip, bottom}, true,
+              1.0f, assetsSplit, rowW * 0.2f, rowW * 0.9f);
+    l.assets = assetsSplit / std::max(rowW, 1.0f);
     if (panel) {
         float split = l.split * centerW;
         drawSplit("##split-panel", {left + sceneW - grip * 0.5f, toolbar}, {grip, centerH}, true,

@@ -9,6 +9,27 @@
 
 namespace loom::editor {
 
+PickHit pickAt(const EditorState& s, ImVec2 mouse);
+
+// A material dragged from the asset browser over the last item drawn (a hierarchy row:
+// `onto` that node; the scene view: nullopt, the primitive under the mouse) is outlined in
+// the scene view, and assigned when dropped.
+void acceptMaterialDrop(EditorState& s, std::optional<PickHit> onto) {
+    if (!ImGui::BeginDragDropTarget()) return;
+    const ImGuiPayload* payload = ImGui::AcceptDragDropPayload(
+        kMaterialPayload, ImGuiDragDropFlags_AcceptBeforeDelivery |
+                              (onto ? 0 : ImGuiDragDropFlags_AcceptNoDrawDefaultRect));
+    if (payload) {
+        PickHit hit = onto ? *onto : pickAt(s, ImGui::GetIO().MousePos);
+        s.dropTarget = hit;
+        std::string path(static_cast<const char*>(payload->Data));
+        if (payload->IsDelivery() && hit.node != kNoNode)
+            s.afterUi.push_back(
+                [&s, hit, path] { assignMaterial(s, hit.node, hit.primitive, path); });
+    }
+    ImGui::EndDragDropTarget();
+}
+
 void drawCreateMenu(EditorState& s) {
     for (CreateKind kind :
          {CreateKind::PointLight, CreateKind::SpotLight, CreateKind::DirectionalLight,
@@ -62,6 +83,7 @@ void drawHierarchyNode(EditorState& s, NodeId id) {
     bool open = ImGui::TreeNodeEx(reinterpret_cast<void*>(uintptr_t(id) + 1), flags, "%s%s",
                                   node.name.c_str(), kind);
     if (ImGui::IsItemClicked()) select(s, id);
+    acceptMaterialDrop(s, PickHit{id, -1});  // a row takes a material for every primitive
     if (ImGui::BeginPopupContextItem()) {
         select(s, id);
         if (ImGui::MenuItem("Duplicate", "Ctrl+D"))
@@ -98,7 +120,7 @@ void drawLightInspector(Light& light) {
 
 // "Change..." opens the project's materials with a search field; the one clicked is assigned
 // to this primitive (one undo step), and plugins look at the node again.
-void drawMaterialPicker(EditorState& s, NodeId id, MeshRenderer& r, size_t primitive) {
+void drawMaterialPicker(EditorState& s, NodeId id, size_t primitive) {
     std::string label = "Change material " + std::to_string(primitive);
     if (remembered(s, label.c_str(), ImGui::Button("Change..."))) {
         s.materialPicker.open(projectRootOf(s.scene->path));  // looked up on a click only
@@ -107,9 +129,9 @@ void drawMaterialPicker(EditorState& s, NodeId id, MeshRenderer& r, size_t primi
     if (!ImGui::BeginPopup("pick material")) return;
     std::string chosen = s.materialPicker.draw(s.context->widgets);
     if (!chosen.empty()) {
-        r.material = s.assets.material((s.materialPicker.root() / chosen).string());
-        s.stepName = "Assign material";
-        s.afterUi.push_back([&s, id] { select(s, id); });
+        std::string path = (s.materialPicker.root() / chosen).string();
+        s.afterUi.push_back(
+            [&s, id, primitive, path] { assignMaterial(s, id, int(primitive), path); });
         ImGui::CloseCurrentPopup();
     }
     ImGui::EndPopup();
@@ -143,7 +165,7 @@ void drawInspector(EditorState& s) {
                 r.material ? (r.material->path.empty() ? r.material->name : r.material->path)
                            : "(none)";
             ImGui::TextWrapped("Material: %s", material.c_str());
-            drawMaterialPicker(s, id, r, i);
+            drawMaterialPicker(s, id, i);
             if (r.material && r.material->effect && r.material->effect->effect)
                 ImGui::TextDisabled("Effect: %s", r.material->effect->effect->name.c_str());
             ImGui::Checkbox("Cast shadows", &r.castShadows);
@@ -173,6 +195,17 @@ void drawProblems(EditorState& s) {
     ImGui::PopTextWrapPos();
 }
 
+// What is under `mouse` (window pixels) in the scene view.
+PickHit pickAt(const EditorState& s, ImVec2 mouse) {
+    glm::vec2 local = (glm::vec2(mouse.x, mouse.y) - s.viewOrigin) / s.viewSize;
+    glm::vec2 ndc(local.x * 2.0f - 1.0f, 1.0f - local.y * 2.0f);
+    View v = s.camera.view(s.viewSize.x / s.viewSize.y);
+    glm::mat4 inverse = glm::inverse(v.projection * v.view);
+    glm::vec4 a = inverse * glm::vec4(ndc, -1.0f, 1.0f), b = inverse * glm::vec4(ndc, 1.0f, 1.0f);
+    glm::vec3 from = glm::vec3(a) / a.w, to = glm::vec3(b) / b.w;
+    return pickPrimitive(*s.scene, from, glm::normalize(to - from));
+}
+
 // Orbit with the right mouse button, pan with the middle, zoom with the wheel; a left click
 // picks the object under the cursor.
 void handleSceneInput(EditorState& s, bool hovered) {
@@ -195,16 +228,7 @@ void handleSceneInput(EditorState& s, bool hovered) {
         c.distance = std::max(0.05f, c.distance * std::pow(0.9f, io.MouseWheel));
     bool click = ImGui::IsMouseReleased(ImGuiMouseButton_Left) &&
                  io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < 16.0f && !s.gizmoHot;
-    if (click) {
-        glm::vec2 local = (glm::vec2(io.MousePos.x, io.MousePos.y) - s.viewOrigin) / s.viewSize;
-        glm::vec2 ndc(local.x * 2.0f - 1.0f, 1.0f - local.y * 2.0f);
-        View v = c.view(s.viewSize.x / s.viewSize.y);
-        glm::mat4 inverse = glm::inverse(v.projection * v.view);
-        glm::vec4 a = inverse * glm::vec4(ndc, -1.0f, 1.0f),
-                  b = inverse * glm::vec4(ndc, 1.0f, 1.0f);
-        glm::vec3 from = glm::vec3(a) / a.w, to = glm::vec3(b) / b.w;
-        select(s, pickNode(*s.scene, from, glm::normalize(to - from)));
-    }
+    if (click) select(s, pickAt(s, io.MousePos).node);
 }
 
 // The selection's light gizmo and its transform gizmo, over the image just drawn; a drag
@@ -241,6 +265,10 @@ void drawSceneView(EditorState& s) {
     if (s.context->selection != kNoNode && s.context->selection < s.scene->nodes.size())
         s.renderer->drawOutline(*s.scene, view, s.sceneTarget, s.context->selection,
                                 glm::vec4(1.0f, 0.55f, 0.1f, 1.0f));
+    NodeId drop = s.dropShown.node;  // where a dragged material would go (last frame's)
+    if (drop != kNoNode && drop < s.scene->nodes.size())
+        s.renderer->drawOutline(*s.scene, view, s.sceneTarget, drop,
+                                glm::vec4(0.3f, 0.85f, 1.0f, 1.0f));
     glDisable(GL_FRAMEBUFFER_SRGB);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     ImVec2 origin = ImGui::GetCursorScreenPos();
@@ -253,6 +281,7 @@ void drawSceneView(EditorState& s) {
     ImGui::Image(reinterpret_cast<ImTextureID>(uintptr_t(s.sceneTarget.displayTexture())),
                  ImVec2(float(w), float(h)), ImVec2(0, 1), ImVec2(1, 0));
     bool hovered = ImGui::IsItemHovered();
+    acceptMaterialDrop(s, std::nullopt);  // onto the primitive under the mouse
     drawGizmos(s, view, hovered);
     handleSceneInput(s, hovered);
 }

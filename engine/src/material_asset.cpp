@@ -254,6 +254,7 @@ std::shared_ptr<EffectAsset> MaterialReader::importEffect(const Json& root) {
         for (Diagnostic& d : problems) mProblems.push_back(std::move(d));
         if (!imported) return nullptr;
         mImported = imported->properties;
+        mAssets.dependsOn(mPath, imported->dependencies);
         std::shared_ptr<EffectAsset> asset = mAssets.generatedEffect(
             mPath + "#" + section, imported->text, std::move(imported->explain));
         for (const Diagnostic& d : asset->problems) mProblems.push_back(d);

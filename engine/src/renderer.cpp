@@ -201,8 +201,9 @@ static void bindTexture(GpuCache& gpu, const GpuProgram& p, const Property& prop
                         const std::shared_ptr<Texture>& texture) {
     const GpuUniform* u = p.find(prop.name);
     if (!u || u->unit < 0) return;
-    // One built-in per default name: static so the GL copy is made once.
-    static std::map<std::string, std::shared_ptr<Texture>> defaults;
+    // One built-in per default name and thread (a thumbnail worker draws too): kept so the GL
+    // copy is made once.
+    static thread_local std::map<std::string, std::shared_ptr<Texture>> defaults;
     const Texture* t = texture.get();
     if (!t) {
         auto& d = defaults[prop.texture + (prop.type == PropertyType::Cube ? "#cube" : "")];
@@ -367,8 +368,7 @@ static void drawPass(FrameContext& f, const DrawItem& item, size_t passIndex,
     EffectState& state = impl.stateFor(*item.asset);
     KeywordSwitches engine = engineKeywords(item, light);
     const Material& material = *item.renderer->material;
-    VariantKey key =
-        state.passes[passIndex].select({&material.keywords, &globalKeywords(), &engine});
+    VariantKey key = state.passes[passIndex].select({&material.keywords, f.globals, &engine});
     const GpuProgram* program = impl.program(*item.asset, passIndex, key);
     const Effect* effect = item.effect;
     LightMode mode = pass.lightMode;
@@ -700,6 +700,8 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
                    shadows,
                    cacheShadowMaps,
                    countLightSamples};
+    static const KeywordSwitches kNone;
+    if (!globalKeywordsApply) f.globals = &kNone;
     renderShadowMaps(f, items, lights);
     auto opaqueEnd = sortForDrawing(items);
 

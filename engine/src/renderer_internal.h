@@ -84,6 +84,8 @@ struct FrameContext {
     const ShadowTuning& tuning;
     bool cacheShadows = true;   // Renderer::cacheShadowMaps
     bool countSamples = false;  // Renderer::countLightSamples
+    // The global keywords every draw sees (none when Renderer::globalKeywordsApply is off).
+    const KeywordSwitches* globals = &globalKeywords();
 };
 
 // [SECTION] Shared helpers (renderer.cpp)

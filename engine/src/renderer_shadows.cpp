@@ -40,7 +40,7 @@ static void drawCaster(FrameContext& f, const DrawItem& item, const LightInfo& l
     EffectState& state = impl.stateFor(*asset);
     KeywordSwitches engine = engineKeywords(item, &light);
     const Material& material = *item.renderer->material;
-    VariantKey key = state.passes[*pass].select({&material.keywords, &globalKeywords(), &engine});
+    VariantKey key = state.passes[*pass].select({&material.keywords, f.globals, &engine});
     const GpuProgram* program = impl.program(*asset, *pass, key);
     if (!program) return;
     CullMode cull = casterCull(*asset->effect, *pass, *item.effect);
@@ -91,7 +91,7 @@ static uint64_t shadowSignature(const FrameContext& f, const std::vector<DrawIte
     for (int face = 0; face < map.projection.faces; ++face) s.add(map.projection.viewProj[face]);
     s.add(f.tuning.slopeFactor);
     s.add(f.tuning.slopeUnits);
-    for (const auto& [keyword, on] : globalKeywords()) {
+    for (const auto& [keyword, on] : *f.globals) {
         s.bytes(keyword.data(), keyword.size());
         s.add(on);
     }

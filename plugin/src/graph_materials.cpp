@@ -1,6 +1,7 @@
 // Graph materials: the "graph" importer and the helpers tools share with it.
 #include "plugin/graph_materials.h"
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -22,6 +23,18 @@ std::optional<fs::path> projectWithNodes(const fs::path& folder) {
     std::error_code ec;
     if (fs::is_directory(root / "nodes", ec) && insideRoot(root / "nodes", root)) return root;
     return std::nullopt;
+}
+
+// The project's node files a graph in `folder` is read with (libraryFor loads them), sorted.
+std::vector<std::string> nodeFiles(const fs::path& folder) {
+    std::vector<std::string> files;
+    std::optional<fs::path> project = projectWithNodes(folder);
+    if (!project) return files;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(*project / "nodes", ec))
+        if (entry.path().extension() == ".json") files.push_back(entry.path().string());
+    std::sort(files.begin(), files.end());
+    return files;
 }
 
 std::string title(const sg::Graph& graph, sg::NodeId id) {
@@ -83,6 +96,7 @@ std::optional<ImportedEffect> importGraph(const nlohmann::json& section, const s
     ImportedEffect imported;
     imported.text = effect->text;
     imported.properties = effect->textures;
+    imported.dependencies = nodeFiles(folder);
     imported.explain = [effect, document](Diagnostic& d) {
         pinOnNode(d, *effect, document->graph);
     };

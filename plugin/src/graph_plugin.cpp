@@ -101,6 +101,7 @@ void GraphEditorPlugin::onSelect(EditorContext& e, NodeId node) {
 
 void GraphEditorPlugin::onFrame(EditorContext& e, float) {
     GraphPluginState& s = *mState;
+    if (!s.reopen.empty()) s.open(e, e.assets.material(std::exchange(s.reopen, {})));
     s.reloadIfChanged(e);
     if (!s.session) return;
     s.previews.update(e, *s.session, s.view);
@@ -109,7 +110,38 @@ void GraphEditorPlugin::onFrame(EditorContext& e, float) {
     if (std::optional<GraphCounts> counts = s.compiler.takeCounts()) s.applyCounts(*counts);
 }
 
+// [SECTION] The asset browser's files
+std::string GraphEditorPlugin::createAsset(EditorContext& e, const std::string& kind,
+                                           const std::string& folder) {
+    if (kind != "Graph Material") return {};
+    fs::path file = writeTemplateMaterialIn(e, folder);
+    if (!file.empty()) e.message("new graph material " + file.string());
+    return file.string();
+}
+
+bool GraphEditorPlugin::openAsset(EditorContext& e, const std::string& file) {
+    if (fs::path(file).extension() != ".mat") return false;
+    return mState->open(e, e.assets.material(file));
+}
+
+// Called before the browser renames or deletes `from`: what is not saved yet goes into it,
+// and the graph opens again from where it went (`to`) once it is there.
+void GraphEditorPlugin::onAssetMoved(EditorContext& e, const std::string& from,
+                                     const std::string& to) {
+    GraphPluginState& s = *mState;
+    if (!s.material || fs::path(s.material->path) != fs::path(from)) return;
+    if (s.session && s.session->modified()) s.materialFile.save(e, *s.session);
+    s.session.reset();
+    s.material.reset();
+    s.startOverFromBrowser();
+    s.reopen = to;
+}
+
 // [SECTION] Opening a graph material
+void GraphPluginState::startOverFromBrowser() {
+    startOver();
+}
+
 void GraphPluginState::startOver() {
     editor.reset();
     lastBuild.reset();

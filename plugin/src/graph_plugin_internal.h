@@ -65,6 +65,9 @@ private:
 // (or the scene's own folder), named after the node. Empty when it could not be written:
 // the problems are in the log.
 std::filesystem::path writeTemplateMaterial(EditorContext& e, NodeId node);
+// The same in `folder`, named "new-graph-material.mat" (then "-2", ...).
+std::filesystem::path writeTemplateMaterialIn(EditorContext& e,
+                                              const std::filesystem::path& folder);
 
 // [SECTION] Previews (graph_plugin_previews.cpp)
 // One maximized node's preview, compiled and validated with glslang on a worker.
@@ -134,6 +137,7 @@ struct GraphPluginState {
     std::chrono::steady_clock::time_point drawnSince{};
     GraphPreviews previews;
     int inspectorPresses = 0;  // one undo step per drag in the inspector
+    std::string reopen;        // the open material's file was renamed to this: opened next frame
 
     // Opens `graphMaterial`'s graph (a graph material loaded by the asset cache); false if
     // it is none. A file that does not load without errors is not opened for editing: its
@@ -148,6 +152,7 @@ struct GraphPluginState {
     void applyBuild(EditorContext& e, GraphBuild build);
     void applyCounts(const GraphCounts& counts);
     void applyPublishedValues();
+    void startOverFromBrowser();  // the open file was renamed or deleted: nothing is shown
 
 private:
     void startOver();  // another graph (or none): what was shown of the last one goes

@@ -40,12 +40,8 @@ sg::Document templateDocument(const sg::NodeLibrary& library) {
     return doc;
 }
 
-// "materials/steel-wall.mat" for "Steel Wall" (then "steel-wall-2.mat", ...): in the
-// materials folder beside the scene's folder, or else the scene's folder.
-fs::path newMaterialPath(const fs::path& sceneFile, const std::string& nodeName) {
-    fs::path folder = sceneFile.parent_path();
-    if (fs::is_directory(folder.parent_path() / "materials"))
-        folder = folder.parent_path() / "materials";
+// "steel-wall.mat" in `folder` for "Steel Wall" (then "steel-wall-2.mat", ...).
+fs::path freeMaterialPath(const fs::path& folder, const std::string& nodeName) {
     std::string base;
     for (char c : nodeName) {
         auto u = static_cast<unsigned char>(c);
@@ -56,6 +52,15 @@ fs::path newMaterialPath(const fs::path& sceneFile, const std::string& nodeName)
     for (int n = 2; fs::exists(file); ++n)
         file = folder / (base + "-" + std::to_string(n) + ".mat");
     return file;
+}
+
+// "materials/steel-wall.mat" for "Steel Wall" (then "steel-wall-2.mat", ...): in the
+// materials folder beside the scene's folder, or else the scene's folder.
+fs::path newMaterialPath(const fs::path& sceneFile, const std::string& nodeName) {
+    fs::path folder = sceneFile.parent_path();
+    if (fs::is_directory(folder.parent_path() / "materials"))
+        folder = folder.parent_path() / "materials";
+    return freeMaterialPath(folder, nodeName);
 }
 
 }  // namespace
@@ -88,6 +93,13 @@ fs::path writeTemplateMaterial(EditorContext& e, NodeId node) {
     sg::MaterialAsset asset;
     asset.document = templateDocument(libraryFor(scene));
     fs::path file = newMaterialPath(e.scene.path, e.scene.node(node).name);
+    return saveAsset(e, file, asset) ? file : fs::path();
+}
+
+fs::path writeTemplateMaterialIn(EditorContext& e, const fs::path& folder) {
+    sg::MaterialAsset asset;
+    asset.document = templateDocument(libraryFor(folder));
+    fs::path file = freeMaterialPath(folder, "New Graph Material");
     return saveAsset(e, file, asset) ? file : fs::path();
 }
 

@@ -33,6 +33,9 @@ struct ImportedEffect {
     std::string text;
     nlohmann::json properties = nlohmann::json::object();
     std::function<void(Diagnostic&)> explain;
+    // Files besides the material document the text was made from (a graph's node files):
+    // what a thumbnail or a cache keyed by content must look at too.
+    std::vector<std::string> dependencies;
 };
 
 // Makes an effect from a section of a material document, for materials that name no
@@ -76,9 +79,20 @@ public:
     std::vector<std::string> poll(
         std::chrono::milliseconds interval = std::chrono::milliseconds(250));
 
+    // A material file was renamed (the editor's asset browser): its object, which the scene
+    // holds, takes the new path and is read again from there. False when `from` was not
+    // loaded.
+    bool renamed(const std::string& from, const std::string& to);
+
     // The caller wrote `path` itself and already holds what it wrote (the editor saving a
     // graph material): the next poll does not reload it.
     void wrote(const std::string& path);
+
+    // Every file read so far (effects, their includes, materials, textures) and the files
+    // importers named as dependencies, sorted: what the assets loaded are made of.
+    std::vector<std::string> files() const;
+    // An importer's dependencies of `material` (ImportedEffect::dependencies).
+    void dependsOn(const std::string& material, const std::vector<std::string>& files);
 
     // Every effect loaded so far (for `loom check`, which compiles their variants).
     std::vector<std::shared_ptr<EffectAsset>> effects() const;
@@ -98,6 +112,7 @@ private:
     std::string key(const std::string& path) const;
     void watch(const std::string& path, std::function<bool()> reload,
                std::vector<Diagnostic>* problems);
+    void readMaterial(const std::string& path, const std::shared_ptr<Material>& material);
 
     std::map<std::string, std::shared_ptr<EffectAsset>> mEffects;
     std::map<std::string, std::shared_ptr<Material>> mMaterials;
@@ -105,6 +120,7 @@ private:
     std::map<std::string, std::shared_ptr<Texture>> mTextures;
     std::map<std::string, std::vector<Diagnostic>> mTextureProblems;
     std::map<std::string, Entry> mWatched;
+    std::map<std::string, std::vector<std::string>> mDependencies;  // by material
     std::chrono::steady_clock::time_point mLastPoll{};
 };
 

@@ -57,9 +57,22 @@ struct EditorContext {
     // The scene has changes that are not saved (the window's title shows a '*').
     bool sceneUnsaved = false;
     // Where the editor's own buttons and menu items were last drawn (their centres, window
-    // pixels), by label ("Play", "Create", "Spot Light", "Don't Save"): scripts click them as
-    // a user would.
+    // pixels), by label ("Play", "Create", "Spot Light", "Don't Save"; an asset browser item
+    // by "asset:" and its path, a folder by "folder:" and its path): scripts click them as a
+    // user would.
     std::map<std::string, glm::vec2> widgets;
+    // The asset browser as last drawn (docs/editor.md).
+    struct Browser {
+        std::string folder;              // shown, relative to the project root ("": the root)
+        std::vector<std::string> items;  // shown, relative to the root
+        // Per item with a thumbnail: how many images it has had (0: still a placeholder).
+        std::map<std::string, int> thumbnailRevision;
+        std::map<std::string, unsigned> thumbnailTexture;  // GL texture, 0 while a placeholder
+        int thumbnailsWanted = 0, thumbnailsShown = 0;     // of the items shown
+        bool thumbnailsBusy = false;                       // the worker has work
+        int drawnFromCache = 0, drawnAfresh = 0;           // by the worker since the start
+        double panelMs = 0.0;                              // CPU time of the panel's last draw
+    } browser;
 };
 
 // Scripted input through the editor's own input layer (tests, benchmarks): what the script
@@ -88,6 +101,18 @@ public:
     virtual void onSelect(EditorContext&, NodeId) {}
     virtual void onFrame(EditorContext&, float /*dt*/) {}
     virtual void onPlay(EditorContext&, bool /*playing*/) {}
+    // The asset browser: what the plugin makes with "Create" in a folder ("Graph Material"),
+    // making one (returns its path, empty when it could not: the problems in the log), opening
+    // a file on a double-click (true when the plugin did), and a file renamed or deleted
+    // (`to` empty) by the browser.
+    virtual std::vector<std::string> assetKinds() const { return {}; }
+    virtual std::string createAsset(EditorContext&, const std::string& /*kind*/,
+                                    const std::string& /*folder*/) {
+        return {};
+    }
+    virtual bool openAsset(EditorContext&, const std::string& /*file*/) { return false; }
+    virtual void onAssetMoved(EditorContext&, const std::string& /*from*/,
+                              const std::string& /*to*/) {}
 };
 
 using EditorPluginFactory = std::function<std::unique_ptr<EditorPlugin>()>;
@@ -101,6 +126,7 @@ struct EditorOptions {
     std::string screenshot;  // write the last frame here
     bool startPlaying = false;
     std::string select;   // a node to select at start (its name), as a click would
+    std::string browse;   // the asset browser's folder at start, relative to the project root
     EditorScript script;  // scripted input (no real input is read while it runs)
 };
 
@@ -108,7 +134,13 @@ struct EditorOptions {
 // scene that loads with errors opens, its problems in the Problems panel.
 int runEditor(const EditorOptions& options);
 
-// The first node whose triangles the ray hits (world space), kNoNode when none.
+// The first node whose triangles the ray hits (world space), kNoNode when none; and which of
+// its renderers (primitives) it hit.
+struct PickHit {
+    NodeId node = kNoNode;
+    int primitive = -1;
+};
+PickHit pickPrimitive(const Scene& scene, glm::vec3 origin, glm::vec3 direction);
 NodeId pickNode(const Scene& scene, glm::vec3 origin, glm::vec3 direction);
 
 // The Euler angles (degrees) the inspector shows for a node's rotation. They are worked out

@@ -104,6 +104,9 @@ public:
     // vertices), as engines cache static shadows.
     bool cacheShadowMaps = true;
     bool recordDraws = false;  // fill `draws()` each frame
+    // Draws see the global keywords (setGlobalKeyword). Off for a renderer on another thread
+    // (the editor's thumbnails), which must not read what the main thread changes.
+    bool globalKeywordsApply = true;
     // Count the pixels Light passes shade (FrameStats::lightSamples), with occlusion queries
     // that make the frame wait for the GPU: for tests and benchmarks.
     bool countLightSamples = false;

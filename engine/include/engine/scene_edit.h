@@ -75,6 +75,9 @@ public:
     // steps (an undo back to the saved state is saved again).
     void markSaved() { mSavedStep = topStep(); }
     bool unsaved() const { return topStep() != mSavedStep; }
+    // Something the steps do not hold changed what saving writes (a material file renamed):
+    // unsaved until the next save, whatever is undone.
+    void markUnsaved() { mSavedStep = ~0u; }
 
     static constexpr size_t kMaxSteps = 200;
 

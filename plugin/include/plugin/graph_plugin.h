@@ -46,6 +46,13 @@ public:
     void drawInspector(EditorContext& e, NodeId node) override;
     void onSelect(EditorContext& e, NodeId node) override;
     void onFrame(EditorContext& e, float dt) override;
+    // The asset browser: "New Graph Material" in a folder; a double-click on a graph material
+    // opens its graph; the open one renamed or deleted is saved first and let go.
+    std::vector<std::string> assetKinds() const override { return {"Graph Material"}; }
+    std::string createAsset(EditorContext& e, const std::string& kind,
+                            const std::string& folder) override;
+    bool openAsset(EditorContext& e, const std::string& file) override;
+    void onAssetMoved(EditorContext& e, const std::string& from, const std::string& to) override;
 
     static GraphEditorPlugin* instance();  // the one the editor made, if any
 
