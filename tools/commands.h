@@ -31,6 +31,12 @@ struct EditBench {
 };
 int benchEdit(const EditBench& options);
 
+struct BrowserBench {
+    int materials = 200, width = 1280, height = 720;
+    bool json = false;
+};
+int benchBrowser(const BrowserBench& options);
+
 // The content folder of the source tree (for default scene and effect paths).
 std::string contentPath(const std::string& relative);
 // An effect file, or the effect of a material (a graph material's generated effect, with

@@ -255,12 +255,29 @@ Bench addEditBench(CLI::App& cmd) {
     return {editCmd, [ed] { return benchEdit(*ed); }};
 }
 
+Bench addBrowserBench(CLI::App& cmd) {
+    auto b = std::make_shared<BrowserBench>();
+    auto* browser = cmd.add_subcommand(
+        "browser",
+        "In the running editor (a window: use Xvfb without a display), the asset browser on a "
+        "folder of generated graph materials: the panel's first paint, the time until every "
+        "thumbnail is drawn, cold (no thumbnail cache, an empty Mesa shader cache) and warm, "
+        "and the frame time while thumbnails are made against after.");
+    browser->add_option("--materials", b->materials, "generated graph materials (default 200)")
+        ->check(CLI::Range(1, 5000));
+    browser->add_option("--width", b->width)->check(CLI::Range(320, 8192));
+    browser->add_option("--height", b->height)->check(CLI::Range(240, 8192));
+    browser->add_flag("--json", b->json, "one JSON object on standard output");
+    return {browser, [b] { return benchBrowser(*b); }};
+}
+
 }  // namespace
 
 Run addBench(CLI::App& app) {
     auto* cmd = app.add_subcommand("bench", "Benchmarks that print figures (docs/benchmarks.md).");
     cmd->require_subcommand(1);
-    std::vector<Bench> benches{addVariantsBench(*cmd), addFrameBench(*cmd), addEditBench(*cmd)};
+    std::vector<Bench> benches{addVariantsBench(*cmd), addFrameBench(*cmd), addEditBench(*cmd),
+                               addBrowserBench(*cmd)};
     return [benches] {
         for (const auto& [bench, run] : benches)
             if (bench->parsed()) return run();

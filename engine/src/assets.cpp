@@ -79,6 +79,13 @@ std::shared_ptr<EffectAsset> AssetCache::generatedEffect(const std::string& key,
         asset = std::make_shared<EffectAsset>();
         asset->path = key;
     }
+    // The same text again (a material file read again after a change of its values only):
+    // the effect and the programs built from it stay.
+    if (!compiled && asset->effect && asset->problems.empty() && text == asset->text) {
+        asset->explain = std::move(explain);
+        return asset;
+    }
+    asset->text = text;
     std::vector<Diagnostic> problems;
     std::optional<Effect> parsedHere = parseEffect(text, key, defaultIncludeResolver(), problems);
     bool ok = parsedHere && !hasErrors(problems);
@@ -250,6 +257,20 @@ std::vector<std::string> AssetCache::files() const {
     std::set<std::string> all;
     for (const auto& [path, entry] : mWatched) all.insert(path);
     for (const auto& [material, files] : mDependencies) all.insert(files.begin(), files.end());
+    return {all.begin(), all.end()};
+}
+
+std::vector<std::string> AssetCache::filesOf(const Material& material) const {
+    std::set<std::string> all{material.path};
+    if (material.effect && mWatched.count(material.effect->path)) all.insert(material.effect->path);
+    for (const auto& [name, value] : material.values)
+        if (const auto* t = std::get_if<std::shared_ptr<Texture>>(&value))
+            if (*t && mWatched.count((*t)->path)) all.insert((*t)->path);
+    if (auto it = mDependencies.find(material.path); it != mDependencies.end())
+        all.insert(it->second.begin(), it->second.end());
+    const std::string builtins = key(std::string(LOOM_ENGINE_DIR) + "/shaders") + "/";
+    for (const auto& [path, entry] : mWatched)
+        if (path.rfind(builtins, 0) == 0) all.insert(path);
     return {all.begin(), all.end()};
 }
 

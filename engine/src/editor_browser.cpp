@@ -339,6 +339,7 @@ void drawItemMenu(EditorState& s, const std::string& item) {
 // A material drags as its path (MaterialPayload) with its thumbnail under the mouse.
 void dragMaterial(const std::string& file, unsigned texture) {
     if (!ImGui::BeginDragDropSource()) return;
+
     ImGui::SetDragDropPayload(kMaterialPayload, file.c_str(), file.size() + 1);
     if (texture) ImGui::Image(reinterpret_cast<ImTextureID>(uintptr_t(texture)), ImVec2(48, 48));
     ImGui::TextUnformatted(nameOf(file).c_str());

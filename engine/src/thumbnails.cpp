@@ -61,16 +61,16 @@ fs::file_time_type stampOf(const std::string& file) {
 }
 
 // The key of a thumbnail made from `sources` (sorted paths): their paths and contents.
-std::optional<std::string> keyOf(const std::vector<std::string>& sources, ThumbnailKind kind,
-                                 int pixels) {
+std::string keyOf(const std::vector<std::string>& sources, ThumbnailKind kind, int pixels) {
     Hash h;
     h.text(kThumbnailVersion);
     h.text(std::to_string(pixels) + (kind == ThumbnailKind::Material ? "m" : "t"));
     for (const std::string& file : sources) {
+        // A file that is not there (a texture named but missing) counts as missing: when it
+        // appears, its stamp changes and the thumbnail is made again.
         std::optional<std::string> bytes = readBytes(file);
-        if (!bytes) return std::nullopt;
         h.text(file);
-        h.text(*bytes);
+        h.text(bytes ? "+" + *bytes : std::string("missing"));
     }
     return h.hex();
 }
@@ -142,14 +142,19 @@ Image scaledDown(const Image& from, int pixels) {
     return to;
 }
 
-// The material on a sphere, lit from the upper left as the graph's previews are.
-Image drawMaterial(const std::string& file, int pixels, std::vector<std::string>& sources) {
-    AssetCache assets;
+// The material on a sphere, lit from the upper left as the graph's previews are. The worker's
+// assets and renderer live as long as it does: a texture many materials share is read once,
+// the engine's programs are built once; whatever changed on disk is read again first.
+Image drawMaterial(const std::string& file, ThumbnailTools& tools, int pixels,
+                   std::vector<std::string>& sources) {
+    AssetCache& assets = tools.assets;
+    assets.poll(std::chrono::milliseconds(0));
+    std::shared_ptr<Material> material = assets.material(file);
     Scene scene;
     scene.ambient = glm::vec3(0.08f);
     Node ball;
     ball.name = "Thumbnail";
-    ball.renderers.push_back({makeSphere(1.0f, 24, 32), assets.material(file), false, false});
+    ball.renderers.push_back({makeSphere(1.0f, 24, 32), material, false, false});
     scene.add(std::move(ball));
     Node light;
     light.name = "Light";
@@ -166,11 +171,14 @@ Image drawMaterial(const std::string& file, int pixels, std::vector<std::string>
     camera.local.translation = {0.0f, 0.0f, 3.2f};
     camera.camera = Camera();
     NodeId eye = scene.add(std::move(camera));
-    Renderer renderer(assets);
-    renderer.globalKeywordsApply = false;  // the main thread's, and a thumbnail shows the file
+    if (!tools.renderer) {
+        tools.renderer = std::make_unique<Renderer>(assets);
+        tools.renderer->globalKeywordsApply =
+            false;  // the main thread's; a thumbnail shows the file
+    }
     RenderTarget target(pixels, pixels);
-    renderer.render(scene, sceneCameraView(scene, eye, 1.0f), target);
-    sources = assets.files();
+    tools.renderer->render(scene, sceneCameraView(scene, eye, 1.0f), target);
+    sources = assets.filesOf(*material);
     return target.readPixels();
 }
 
@@ -190,8 +198,11 @@ bool hasThumbnail(const fs::path& file, ThumbnailKind* kind) {
     return true;
 }
 
+ThumbnailTools::ThumbnailTools() = default;
+ThumbnailTools::~ThumbnailTools() = default;
+
 ThumbnailImage makeThumbnail(const std::string& file, ThumbnailKind kind, const fs::path& cacheDir,
-                             int pixels) {
+                             ThumbnailTools& tools, int pixels) {
     auto start = std::chrono::steady_clock::now();
     ThumbnailImage made;
     made.file = file;
@@ -212,7 +223,7 @@ ThumbnailImage makeThumbnail(const std::string& file, ThumbnailKind kind, const 
     }
     if (!made.fromCache) {
         if (kind == ThumbnailKind::Material) {
-            made.image = drawMaterial(file, pixels, sources);
+            made.image = drawMaterial(file, tools, pixels, sources);
         } else {
             std::optional<Image> image = loadImage(file, problems);
             made.failed = !image;
@@ -269,6 +280,7 @@ Thumbnails::~Thumbnails() {
 void Thumbnails::work() {
     setpriority(PRIO_PROCESS, 0, 10);
     glfwMakeContextCurrent(mContext);
+    auto tools = std::make_unique<ThumbnailTools>();
     for (;;) {
         std::string file;
         {
@@ -282,7 +294,7 @@ void Thumbnails::work() {
         }
         ThumbnailKind kind = ThumbnailKind::Texture;
         hasThumbnail(file, &kind);
-        ThumbnailImage made = makeThumbnail(file, kind, mCacheDir, kPixels);
+        ThumbnailImage made = makeThumbnail(file, kind, mCacheDir, *tools, kPixels);
         if (std::getenv("LOOM_THUMBNAIL_LOG"))
             std::fprintf(stderr, "thumbnail %s: %.1f ms%s\n", file.c_str(), made.milliseconds,
                          made.fromCache ? " (cache)" : "");
@@ -290,6 +302,7 @@ void Thumbnails::work() {
         mDone.push_back(std::move(made));
         mWorking = false;
     }
+    tools.reset();  // its GL objects go while the context is current
     glfwMakeContextCurrent(nullptr);
 }
 
@@ -367,10 +380,10 @@ void Thumbnails::update() {
     checkSources();
 }
 
-// Every 500 ms: a thumbnail whose files carry other stamps than when it was made goes first.
+// Every 250 ms: a thumbnail whose files carry other stamps than when it was made goes first.
 void Thumbnails::checkSources() {
     auto now = std::chrono::steady_clock::now();
-    if (now - mLastCheck < std::chrono::milliseconds(500)) return;
+    if (now - mLastCheck < std::chrono::milliseconds(250)) return;
     mLastCheck = now;
     std::map<std::string, fs::file_time_type> stamps;  // a file many share is looked at once
     for (auto& [file, shown] : mShown) {

@@ -7,7 +7,7 @@
 // Cached on disk under `<project root>/.loom/thumbnails/`, keyed by content: the hash of the
 // file and of every file it was made from (the effect and its includes, textures, a graph's
 // node files, the engine's own shaders). A warm start reads the image back, draws nothing.
-// Every 500 ms the files a shown thumbnail was made from are looked at; one that changed is
+// Every 250 ms the files a shown thumbnail was made from are looked at; one that changed is
 // made again, ahead of the others, while the old image stays on screen.
 //
 //     editor::Thumbnails thumbnails(projectRoot);   // the editor's window current
@@ -25,7 +25,9 @@
 #include <thread>
 #include <vector>
 
+#include "engine/assets.h"
 #include "engine/image.h"
+#include "engine/renderer.h"
 
 struct GLFWwindow;
 
@@ -47,10 +49,19 @@ struct ThumbnailImage {
     double milliseconds = 0.0;
 };
 
+// What drawing thumbnails keeps from one to the next: the assets read, the programs built.
+struct ThumbnailTools {
+    ThumbnailTools();
+    ~ThumbnailTools();
+    AssetCache assets;
+    std::unique_ptr<Renderer> renderer;
+};
+
 // Makes one thumbnail (on the thread whose GL context is current): looks in `cacheDir`,
-// draws it when it is not there, and stores it. For the worker, `loom bench browser` and tests.
+// draws it when it is not there, and stores it. For the worker and tests.
 ThumbnailImage makeThumbnail(const std::string& file, ThumbnailKind kind,
-                             const std::filesystem::path& cacheDir, int pixels);
+                             const std::filesystem::path& cacheDir, ThumbnailTools& tools,
+                             int pixels);
 
 class Thumbnails {
 public:
@@ -68,8 +79,8 @@ public:
     // How many times `file`'s image was replaced (0: none yet), for scripts.
     int revision(const std::string& file) const;
 
-    // Once a frame, on the frame thread: uploads what the worker finished, and every 500 ms
-    // asks again for thumbnails whose files changed.
+    // Once a frame, on the frame thread: uploads what the worker finished, and
+    // asks again for thumbnails whose files changed (every 250 ms).
     void update();
 
     struct Stats {

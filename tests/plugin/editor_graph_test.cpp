@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <imgui.h>
 
+#include <epoxy/gl.h>
+
 #include <GLFW/glfw3.h>
 
 #include <deque>
@@ -164,10 +166,11 @@ struct Script {
 
 // Runs the editor on `content`'s entrance scene with the script's input, until it is done.
 int runScript(const fs::path& content, Script& s, int width, int height,
-              const std::string& select = "") {
+              const std::string& select = "", const std::string& browse = "") {
     EditorOptions o;
     o.scene = (content / "scenes" / "entrance.gltf").string();
     o.select = select;
+    o.browse = browse;
     o.width = width;
     o.height = height;
     o.script = [&s](EditorContext& e, EditorInput& in, int) { return s.run(e, in); };
@@ -505,6 +508,233 @@ TEST(EditorGraph, AHostileSceneOpensAndNothingThatDidNotLoadIsWritten) {
     EXPECT_NE(saved.find("\"../../../../../../../../../../etc/passwd\""), std::string::npos);
     EXPECT_NE(saved.find("\"graph_texture_escape.mat\""), std::string::npos);
     EXPECT_NE(saved.find("\"mat_number_overflow_nodes.mat\""), std::string::npos);
+}
+
+// [SECTION] The asset browser
+// Where the scene view shows a point of `node`'s meshes: at a fraction `up` of their height,
+// in the middle otherwise (window pixels).
+glm::vec2 onScreen(EditorContext& e, NodeId node, float up) {
+    const MeshRenderer& r = e.scene.node(node).renderers.at(0);
+    Bounds b = r.mesh->bounds.transformed(e.scene.worldMatrix(node));
+    glm::vec3 at = b.center();
+    at.y = b.min.y + (b.max.y - b.min.y) * up;
+    glm::vec4 clip = e.view.projection * e.view.view * glm::vec4(at, 1.0f);
+    glm::vec2 ndc = glm::vec2(clip) / clip.w;
+    return e.viewOrigin + glm::vec2(ndc.x * 0.5f + 0.5f, 0.5f - ndc.y * 0.5f) * e.viewSize;
+}
+
+int differing(const Image& a, const Image& b) {
+    if (a.width != b.width || a.height != b.height) return -1;
+    int n = 0;
+    for (size_t i = 0; i + 3 < a.rgba.size(); i += 4)
+        for (size_t c = 0; c < 3; ++c)
+            if (std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c])) > 2) {
+                ++n;
+                break;
+            }
+    return n;
+}
+
+Image textureImage(unsigned texture) {
+    Image image;
+    glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_WIDTH, &image.width);
+    glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_HEIGHT, &image.height);
+    image.rgba.resize(size_t(image.width) * image.height * 4);
+    glGetTextureImage(texture, 0, GL_RGBA, GL_UNSIGNED_BYTE, GLsizei(image.rgba.size()),
+                      image.rgba.data());
+    return image;
+}
+
+TEST(EditorBrowser, SilverDraggedFromTheBrowserOntoThePedestalDrawsSavesAndUndoes) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path content = contentCopy("editor-browser-drag");
+    fs::path scene = content / "scenes" / "entrance.gltf";
+    NodeId pedestal = kNoNode;
+    std::shared_ptr<Material> before, assigned, undone;
+    Image imageBefore, imageAssigned, imageUndone;
+    bool unsavedAfterDrop = false, unsavedAfterSave = true;
+    glm::vec2 from{0.0f}, to{0.0f};
+    Script s;
+    s.limit = 900;
+    s.wait(4);
+    s.move([] { return glm::vec2(420, 250); });  // over the scene view: F frames the pedestal
+    s.keys({'F'}, false);
+    s.wait(4);
+    s.then([](EditorContext& e, EditorInput& in) {  // a user types to find it
+        auto it = e.widgets.find("asset search");
+        if (it == e.widgets.end()) return false;
+        in.mouse = it->second;
+        return in.buttons[0] = true;
+    });
+    s.wait(1);
+    s.then([](EditorContext&, EditorInput& in) { return !(in.buttons[0] = false); });
+    s.wait(1);
+    s.then([](EditorContext&, EditorInput& in) { return in.text = "silver", true; });
+    s.wait(3);
+    s.then([&](EditorContext& e, EditorInput&) {
+        auto it = e.widgets.find("asset:materials/silver.mat");
+        if (it == e.widgets.end()) return false;
+        from = it->second;
+        pedestal = e.scene.find("Pedestal");
+        to = onScreen(e, pedestal, 0.3f);
+        EXPECT_GT(to.x, e.viewOrigin.x);
+        EXPECT_LT(to.x, e.viewOrigin.x + e.viewSize.x) << "the pedestal is in view";
+        before = e.scene.node(pedestal).renderers.at(0).material;
+        imageBefore = e.sceneView->readPixels();
+        return true;
+    });
+    s.drag([&] { return from; }, [&] { return to; });
+    s.waitForShader();  // the pedestal is selected: silver's graph opens, its programs build
+    s.wait(4);
+    s.then([&](EditorContext& e, EditorInput&) {
+        assigned = e.scene.node(pedestal).renderers.at(0).material;
+        imageAssigned = e.sceneView->readPixels();
+        unsavedAfterDrop = e.sceneUnsaved;
+        return true;
+    });
+    s.keys({'S'}, true);
+    s.then([&](EditorContext& e, EditorInput&) { return unsavedAfterSave = e.sceneUnsaved, true; });
+    s.keys({'Z'}, true);  // the mouse is over the scene view, where the drop ended
+    s.wait(6);
+    s.then([&](EditorContext& e, EditorInput&) {
+        undone = e.scene.node(pedestal).renderers.at(0).material;
+        imageUndone = e.sceneView->readPixels();
+        return true;
+    });
+    ASSERT_EQ(runScript(content, s, 1280, 720, "Pedestal", "materials"), 0);
+    ASSERT_TRUE(s.steps.empty());
+    ASSERT_TRUE(before && assigned && undone);
+    EXPECT_EQ(fs::path(assigned->path).filename(), "silver.mat") << "dropped onto the pedestal";
+    EXPECT_GT(differing(imageBefore, imageAssigned), 500) << "the pedestal looks silver";
+    EXPECT_TRUE(unsavedAfterDrop);
+    EXPECT_FALSE(unsavedAfterSave);
+    EXPECT_EQ(undone, before) << "Ctrl+Z gives the old material back";
+    EXPECT_EQ(differing(imageBefore, imageUndone), 0);
+    // The saved scene names silver.mat for the pedestal and opens again identically.
+    std::string saved = readText(scene);
+    AssetCache assets;
+    std::vector<Diagnostic> problems;
+    auto reopened = loadGltfScene(scene.string(), assets, problems);
+    ASSERT_TRUE(reopened);
+    const Node& node = reopened->node(reopened->find("Pedestal"));
+    EXPECT_EQ(fs::path(node.renderers.at(0).material->path).filename(), "silver.mat");
+    ASSERT_TRUE(saveGltfScene(*reopened, scene.string(), problems));
+    EXPECT_EQ(readText(scene), saved);
+}
+
+TEST(EditorBrowser, AMaterialEditedInTheGraphGetsANewThumbnailWithinOneSecond) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path content = contentCopy("editor-browser-thumbnail");
+    const std::string item = "materials/brushed-steel.mat";
+    int revision = 0;
+    Image old, fresh;
+    std::chrono::steady_clock::time_point edited{}, shown{};
+    Script s;
+    s.limit = 1500;
+    s.then([&](EditorContext& e, EditorInput&) {  // the steel wall's graph and its thumbnail
+        auto* plugin = plugin::GraphEditorPlugin::instance();
+        revision = e.browser.thumbnailRevision[item];
+        return plugin->session() && plugin->upToDate() && revision > 0 &&
+               !e.browser.thumbnailsBusy;  // the folder's other thumbnails are made
+    });
+    s.then([&](EditorContext& e, EditorInput&) {
+        old = textureImage(e.browser.thumbnailTexture[item]);
+        auto* session = plugin::GraphEditorPlugin::instance()->session();
+        for (const auto& node : session->document().graph.nodes)
+            if (node.type == "Color") {  // "Main Color", the first: red
+                session->apply(sg::op::SetValue{{node.id, "Color"}, std::vector<double>{1, 0, 0}});
+                break;
+            }
+        edited = std::chrono::steady_clock::now();
+        return true;
+    });
+    s.then([&](EditorContext& e, EditorInput&) {
+        if (e.browser.thumbnailRevision[item] == revision) return false;
+        shown = std::chrono::steady_clock::now();
+        fresh = textureImage(e.browser.thumbnailTexture[item]);
+        return true;
+    });
+    ASSERT_EQ(runScript(content, s, 1280, 720, "Steel Wall", "materials"), 0);
+    ASSERT_TRUE(s.steps.empty());
+    double ms = std::chrono::duration<double, std::milli>(shown - edited).count();
+    std::cout << "the edited material's thumbnail was drawn again after " << ms << " ms\n";
+    EXPECT_LE(ms, 1000.0);
+    EXPECT_GT(differing(old, fresh), 500) << "the new thumbnail shows the red color";
+}
+
+TEST(EditorBrowser, RenameUpdatesTheSceneDeleteIsRefusedWhileReferencedDuplicateCopies) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path content = contentCopy("editor-browser-files");
+    fs::path materials = content / "materials";
+    std::string refusal, pedestalMaterial;  // the door's
+    bool unsavedAfterRename = false;
+    Script s;
+    auto at = [](const std::string& label) {
+        return [label](EditorContext& e, EditorInput& in) {
+            auto it = e.widgets.find(label);
+            if (it == e.widgets.end()) return false;
+            in.mouse = it->second;
+            return true;
+        };
+    };
+    auto press = [&](const std::string& label, int button) {
+        s.then(at(label));
+        s.wait(1);
+        s.then([button](EditorContext&, EditorInput& in) { return in.buttons[button] = true; });
+        s.wait(1);
+        s.then([button](EditorContext&, EditorInput& in) { return !(in.buttons[button] = false); });
+        s.wait(2);
+    };
+    // Delete stone-floor.mat: the floor uses it, so it stays, and the message says who.
+    press("asset:materials/stone-floor.mat", 1);
+    press("Delete asset", 0);
+    press("Delete asset now", 0);
+    s.then([&](EditorContext& e, EditorInput&) {
+        for (const Diagnostic& d : e.log)
+            if (d.message.find("not deleted") != std::string::npos) refusal = d.message;
+        return true;
+    });
+    // Duplicate silver.mat; rename glass-door.mat, which only the open scene uses.
+    press("asset:materials/silver.mat", 1);
+    press("Duplicate asset", 0);
+    s.wait(3);
+    press("asset:materials/glass-door.mat", 1);
+    press("Rename asset", 0);
+    s.then([](EditorContext&, EditorInput& in) {
+        in.keys = {GLFW_KEY_A};
+        in.ctrl = true;  // all of the name, to type over it
+        return true;
+    });
+    s.wait(1);
+    s.then([](EditorContext&, EditorInput& in) {
+        in.keys.clear();
+        in.ctrl = false;
+        in.text = "frosted";
+        return true;
+    });
+    s.wait(1);
+    s.keys({GLFW_KEY_ENTER}, false);
+    s.wait(3);
+    s.then([&](EditorContext& e, EditorInput&) {
+        pedestalMaterial =
+            e.scene.node(e.scene.find("Glass Door Left")).renderers.at(0).material->path;
+        unsavedAfterRename = e.sceneUnsaved;
+        return true;
+    });
+    ASSERT_EQ(runScript(content, s, 1280, 720, "", "materials"), 0);
+    ASSERT_TRUE(s.steps.empty());
+    EXPECT_TRUE(fs::exists(materials / "silver-2.mat")) << "Duplicate made a copy";
+    EXPECT_EQ(readText(materials / "silver-2.mat"), readText(materials / "silver.mat"));
+    EXPECT_TRUE(fs::exists(materials / "stone-floor.mat")) << "not deleted: it is used";
+    EXPECT_NE(refusal.find("Floor"), std::string::npos) << refusal;
+    EXPECT_NE(refusal.find("scenes/shadows.gltf"), std::string::npos) << refusal;
+    EXPECT_FALSE(fs::exists(materials / "glass-door.mat")) << "renamed";
+    EXPECT_TRUE(fs::exists(materials / "frosted.mat"));
+    EXPECT_EQ(fs::path(pedestalMaterial).filename(), "frosted.mat") << "the doors follow it";
+    EXPECT_TRUE(unsavedAfterRename) << "the scene file still names the old file";
 }
 
 }  // namespace

@@ -93,6 +93,9 @@ public:
     std::vector<std::string> files() const;
     // An importer's dependencies of `material` (ImportedEffect::dependencies).
     void dependsOn(const std::string& material, const std::vector<std::string>& files);
+    // The files `material` (loaded) is made of: its own, its effect file, its textures', its
+    // importer's dependencies, and every engine effect loaded (the renderer's own). Sorted.
+    std::vector<std::string> filesOf(const Material& material) const;
 
     // Every effect loaded so far (for `loom check`, which compiles their variants).
     std::vector<std::shared_ptr<EffectAsset>> effects() const;

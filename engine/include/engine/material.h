@@ -28,6 +28,7 @@ class VariantCompiler;  // engine/variants.h
 struct EffectAsset {
     std::string path;
     std::optional<Effect> effect;
+    std::string text;  // a generated effect's text as last given (AssetCache::generatedEffect)
     std::vector<Diagnostic> problems;
     uint64_t revision = 0;
     // Generated effects (graph materials): rewrites a problem found in the generated text so it
