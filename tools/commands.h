@@ -33,7 +33,7 @@ int benchEdit(const EditBench& options);
 
 struct BrowserBench {
     int materials = 200, width = 1280, height = 720;
-    bool json = false;
+    bool json = false, paintOnly = false;
 };
 int benchBrowser(const BrowserBench& options);
 

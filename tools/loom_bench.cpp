@@ -268,6 +268,8 @@ Bench addBrowserBench(CLI::App& cmd) {
     browser->add_option("--width", b->width)->check(CLI::Range(320, 8192));
     browser->add_option("--height", b->height)->check(CLI::Range(240, 8192));
     browser->add_flag("--json", b->json, "one JSON object on standard output");
+    browser->add_flag("--paint-only", b->paintOnly,
+                      "stop each run at the panel's first paint (no thumbnail times)");
     return {browser, [b] { return benchBrowser(*b); }};
 }
 

@@ -79,7 +79,7 @@ struct RunResult {
     double frameBusyMs = 0, frameAfterMs = 0;  // median frame times
 };
 
-RunResult runOnce(const fs::path& project, int count, int width, int height) {
+RunResult runOnce(const fs::path& project, int count, int width, int height, bool paintOnly) {
     RunResult r;
     EditorOptions options;
     options.scene = (project / "content" / "scenes" / "entrance.gltf").string();
@@ -101,7 +101,7 @@ RunResult runOnce(const fs::path& project, int count, int width, int height) {
             painted = now;
             r.firstPaintMs = b.panelMs;
             r.firstPaintFromStartMs = ms(now - start);
-            return true;
+            return !paintOnly;
         }
         if (painted == Clock::time_point{}) return frame < 2000;
         bool done = b.thumbnailsShown == count && !b.thumbnailsBusy;
@@ -123,6 +123,7 @@ RunResult runOnce(const fs::path& project, int count, int width, int height) {
         r.error = "the editor did not open " + options.scene;
         return r;
     }
+    if (paintOnly && painted != Clock::time_point{}) return r.ok = true, r;
     if (allShown == Clock::time_point{}) {
         r.error = "not every thumbnail was drawn";
         return r;
@@ -148,7 +149,7 @@ nlohmann::json toJson(const RunResult& r) {
 
 // The run in a child process (fork before any GL): its result as one JSON line on a pipe.
 nlohmann::json runInChild(const fs::path& project, const fs::path& mesaCache, int count, int width,
-                          int height) {
+                          int height, bool paintOnly) {
     int pipeFds[2];
     if (pipe(pipeFds) != 0) return {{"ok", false}, {"error", "no pipe"}};
     pid_t child = fork();
@@ -156,7 +157,7 @@ nlohmann::json runInChild(const fs::path& project, const fs::path& mesaCache, in
         close(pipeFds[0]);
         setenv("MESA_SHADER_CACHE_DIR", mesaCache.c_str(), 1);
         plugin::registerGraphEditor();
-        std::string line = toJson(runOnce(project, count, width, height)).dump() + "\n";
+        std::string line = toJson(runOnce(project, count, width, height, paintOnly)).dump() + "\n";
         ssize_t written = write(pipeFds[1], line.data(), line.size());
         _exit(written == ssize_t(line.size()) ? 0 : 1);
     }
@@ -196,8 +197,10 @@ int benchBrowser(const BrowserBench& o) {
     fs::path project = makeProject(o.materials);
     fs::path mesaCache = project / "mesa-cache";  // empty: the cold run builds every program
     fs::create_directories(mesaCache);
-    nlohmann::json cold = runInChild(project, mesaCache, o.materials, o.width, o.height);
-    nlohmann::json warm = runInChild(project, mesaCache, o.materials, o.width, o.height);
+    nlohmann::json cold =
+        runInChild(project, mesaCache, o.materials, o.width, o.height, o.paintOnly);
+    nlohmann::json warm =
+        runInChild(project, mesaCache, o.materials, o.width, o.height, o.paintOnly);
     std::error_code ec;
     fs::remove_all(project, ec);
     if (o.json) {

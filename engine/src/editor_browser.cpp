@@ -117,7 +117,8 @@ ProjectListing listProject(const fs::path& root) {
             if (it->is_directory(ec)) it.disable_recursion_pending();
             continue;
         }
-        if (!insideRoot(path, root)) continue;
+        // Only a symlink can lead out (the walk does not follow them into folders).
+        if (it->is_symlink(ec) && !insideRoot(path, root)) continue;
         if (it->is_directory(ec))
             listing.folders.push_back(itemPath(path, root));
         else if (it->is_regular_file(ec))
@@ -382,17 +383,26 @@ void drawItem(EditorState& s, const std::string& item, bool folder, EditorContex
     ImGui::PushID(item.c_str());
     ImGui::BeginGroup();
     ImVec2 at = ImGui::GetCursorScreenPos();
-    bool visible = ImGui::IsRectVisible(at, ImVec2(at.x + kTile, at.y + kTile));
+    float height = kTile + ImGui::GetTextLineHeightWithSpacing();
+    bool visible = ImGui::IsRectVisible(at, ImVec2(at.x + kTile, at.y + height));
     ThumbnailKind kind;
     unsigned texture = 0;
-    std::string file = absoluteOf(s, item).string();
+    std::string file = b.root.string() + "/" + item;
     if (!folder && hasThumbnail(item, &kind)) {
-        if (!b.thumbnails) b.thumbnails = std::make_unique<Thumbnails>(b.root);
-        texture = b.thumbnails->texture(file, visible);  // on screen: ahead of the others
         ++view.thumbnailsWanted;
-        view.thumbnailsShown += texture != 0;
-        view.thumbnailTexture[item] = texture;
-        view.thumbnailRevision[item] = b.thumbnails->revision(file);
+        b.wantThumbnails = true;
+        if (b.thumbnails) {
+            texture = b.thumbnails->texture(file, visible);  // on screen: ahead of the others
+            view.thumbnailsShown += texture != 0;
+            view.thumbnailTexture[item] = texture;
+            view.thumbnailRevision[item] = b.thumbnails->revision(file);
+        }
+    }
+    if (!visible) {  // scrolled away: its place only
+        ImGui::Dummy(ImVec2(kTile, height));
+        ImGui::EndGroup();
+        ImGui::PopID();
+        return;
     }
     if (ImGui::Selectable("##tile", b.selected == item, ImGuiSelectableFlags_AllowDoubleClick,
                           ImVec2(kTile, kTile))) {
@@ -460,6 +470,9 @@ void drawBrowser(EditorState& s) {
     if (b.root.empty()) b.root = projectRootOf(s.scene->path);
     // The files are listed afresh every second (a checkout, a text editor, a plugin's save).
     if (start - b.listing.made > std::chrono::seconds(1)) refresh(b);
+    // The worker (a hidden window, a thread) starts the frame after the first thumbnail was
+    // wanted: the first paint of a folder, placeholders, does not wait for it.
+    if (b.wantThumbnails && !b.thumbnails) b.thumbnails = std::make_unique<Thumbnails>(b.root);
     if (b.thumbnails) b.thumbnails->update();
     EditorContext::Browser view;
     view.folder = b.folder;

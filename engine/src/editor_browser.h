@@ -47,7 +47,8 @@ struct BrowserState {
     char search[128] = {};
     std::string selected;  // an item, relative to the root
     ProjectListing listing;
-    std::unique_ptr<Thumbnails> thumbnails;  // made when the first thumbnail is shown
+    std::unique_ptr<Thumbnails> thumbnails;  // made when the first thumbnail is wanted
+    bool wantThumbnails = false;
     // The item being renamed (its text field's contents), the one asked to be deleted.
     std::string renaming, confirmDelete;
     char renameText[256] = {};
