@@ -34,6 +34,10 @@ Run addEdit(CLI::App& app) {
     cmd->add_option("--browse", o->browse,
                     "the asset browser's folder at start, relative to the project root "
                     "(e.g. materials)");
+    cmd->add_option("--open", o->open,
+                    "open this file at start as a double-click in the asset browser does (a "
+                    "graph material: its graph)")
+        ->check(CLI::ExistingFile);
     return [o, cmd] {
         // The default size fits the screen; a size asked for is kept (scripts, screenshots).
         o->fitScreen = cmd->count("--width") == 0 && cmd->count("--height") == 0;

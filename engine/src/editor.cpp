@@ -143,16 +143,22 @@ static void stopImGui() {
     ImGui::DestroyContext();
 }
 
-// --play and --select: as if the user pressed Play and clicked the node.
+// --play, --select, --browse and --open: as if the user pressed Play, clicked the node, the
+// folder, and double-clicked the file.
 static void applyStartOptions(EditorState& s, const EditorOptions& o) {
     if (o.startPlaying) setPlaying(s, true);
     s.browser.folder = o.browse;
-    if (o.select.empty()) return;
-    NodeId node = s.scene->find(o.select);
-    if (node == kNoNode)
-        std::cerr << "loom edit: no node named '" << o.select << "'\n";
-    else
-        select(s, node);
+    if (!o.select.empty()) {
+        NodeId node = s.scene->find(o.select);
+        if (node == kNoNode)
+            std::cerr << "loom edit: no node named '" << o.select << "'\n";
+        else
+            select(s, node);
+    }
+    if (o.open.empty()) return;
+    bool opened = false;
+    for (auto& p : s.plugins) opened = opened || p->openAsset(*s.context, o.open);
+    if (!opened) std::cerr << "loom edit: no plugin opens '" << o.open << "'\n";
 }
 
 // Time goes on for Play mode's behaviours, the plugins and the shaders' loom_Time.

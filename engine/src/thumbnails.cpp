@@ -298,9 +298,18 @@ void Thumbnails::work() {
         if (std::getenv("LOOM_THUMBNAIL_LOG"))
             std::fprintf(stderr, "thumbnail %s: %.1f ms%s\n", file.c_str(), made.milliseconds,
                          made.fromCache ? " (cache)" : "");
-        std::lock_guard<std::mutex> lock(mMutex);
+        std::unique_lock<std::mutex> lock(mMutex);
+        double took = made.milliseconds;
+        bool drew = !made.fromCache && !made.failed;
         mDone.push_back(std::move(made));
         mWorking = false;
+        // A few at a time: after drawing one, as long a rest, so the editor's frames (which
+        // share llvmpipe, and its locks, with this context) keep at least half the machine.
+        // A changed file cuts the rest short.
+        if (drew)
+            mWake.wait_for(lock, std::chrono::duration<double, std::milli>(took),
+                           [this] { return mStop || mUrgent; });
+        mUrgent = false;
     }
     tools.reset();  // its GL objects go while the context is current
     glfwMakeContextCurrent(nullptr);
@@ -324,6 +333,7 @@ void Thumbnails::queue(const std::string& file, Priority priority) {
         } else if (priority == Priority::Changed) {
             drop(mSoon), drop(mLater);
             mSoon.push_front(file);
+            mUrgent = true;
         } else if (std::find(mSoon.begin(), mSoon.end(), file) == mSoon.end()) {
             drop(mLater);
             mSoon.push_back(file);

@@ -113,7 +113,7 @@ private:
     std::condition_variable mWake;
     std::deque<std::string> mSoon, mLater;
     std::vector<ThumbnailImage> mDone;
-    bool mWorking = false, mStop = false;
+    bool mWorking = false, mStop = false, mUrgent = false;
 
     GLFWwindow* mContext = nullptr;  // the worker's (hidden window)
     std::thread mWorker;

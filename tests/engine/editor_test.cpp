@@ -89,11 +89,11 @@ TEST(EditorWindow, OpensTheSceneWithPanelsAndPlugins) {
     std::vector<Diagnostic> problems;
     auto image = loadImage(shot.string(), problems);
     ASSERT_TRUE(image);
-    // The scene view (left half of the centre, since the plugin takes the right half) shows
-    // the lit floor; the hierarchy on the left is UI-dark.
-    glm::u8vec4 scene = pixel(*image, 240 + 180, 500);
+    // The scene view (left half of the centre, since the plugin takes the right half, above
+    // the asset browser) shows the lit floor; the hierarchy on the left is UI-dark.
+    glm::u8vec4 scene = pixel(*image, 240 + 180, 420);
     EXPECT_GT(int(scene.r) + scene.g + scene.b, 180);  // the lit stone floor
-    glm::u8vec4 hierarchy = pixel(*image, 120, 600);
+    glm::u8vec4 hierarchy = pixel(*image, 120, 400);
     EXPECT_LT(int(hierarchy.r) + hierarchy.g + hierarchy.b, 120);
 }
 

@@ -127,6 +127,7 @@ struct EditorOptions {
     bool startPlaying = false;
     std::string select;   // a node to select at start (its name), as a click would
     std::string browse;   // the asset browser's folder at start, relative to the project root
+    std::string open;     // a file to open at start, as a double-click in the browser does
     EditorScript script;  // scripted input (no real input is read while it runs)
 };
 
