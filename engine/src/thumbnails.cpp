@@ -294,7 +294,13 @@ void Thumbnails::work() {
         }
         ThumbnailKind kind = ThumbnailKind::Texture;
         hasThumbnail(file, &kind);
-        ThumbnailImage made = makeThumbnail(file, kind, mCacheDir, *tools, kPixels);
+        ThumbnailImage made;
+        try {
+            made = makeThumbnail(file, kind, mCacheDir, *tools, kPixels);
+        } catch (const std::exception&) {  // a stranger's file must not end the editor
+            made.file = file;
+            made.failed = true;
+        }
         if (std::getenv("LOOM_THUMBNAIL_LOG"))
             std::fprintf(stderr, "thumbnail %s: %.1f ms%s\n", file.c_str(), made.milliseconds,
                          made.fromCache ? " (cache)" : "");

@@ -16,6 +16,7 @@
 #include <set>
 
 #include <engine/editor.h>
+#include <engine/project.h>
 #include <plugin/graph_editor.h>
 #include <plugin/graph_plugin.h>
 #include <plugin/graph_session.h>
@@ -493,7 +494,16 @@ TEST(EditorGraph, AHostileSceneOpensAndNothingThatDidNotLoadIsWritten) {
     }
     s.keys({'S'}, true);  // Ctrl+S saves the scene
     s.wait(3);
+    // The asset browser on the level's folder: every material and image gets a thumbnail or
+    // fails to, and nothing it lists leads out of the project.
+    EditorContext::Browser browsed;
+    s.then([&](EditorContext& e, EditorInput&) {
+        browsed = e.browser;
+        return browsed.thumbnailsWanted > 0 && !browsed.thumbnailsBusy;
+    });
+    s.limit = 3000;
     EditorOptions o;
+    o.browse = "";
     o.scene = (project / "editor_scene.gltf").string();
     o.width = 960;
     o.height = 540;
@@ -508,6 +518,12 @@ TEST(EditorGraph, AHostileSceneOpensAndNothingThatDidNotLoadIsWritten) {
     EXPECT_NE(saved.find("\"../../../../../../../../../../etc/passwd\""), std::string::npos);
     EXPECT_NE(saved.find("\"graph_texture_escape.mat\""), std::string::npos);
     EXPECT_NE(saved.find("\"mat_number_overflow_nodes.mat\""), std::string::npos);
+    EXPECT_GT(browsed.items.size(), 40u);
+    fs::path root = fs::canonical(project);
+    for (const std::string& item : browsed.items)
+        EXPECT_TRUE(insideRoot(project / item, root)) << item << " leads out of the project";
+    std::cout << browsed.thumbnailsShown << " of " << browsed.thumbnailsWanted
+              << " thumbnails of the hostile folder drawn, the rest refused\n";
 }
 
 // [SECTION] The asset browser
