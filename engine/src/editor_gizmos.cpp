@@ -166,7 +166,17 @@ bool TransformGizmo::update(Scene& scene, NodeId node, const ViewPlace& place, G
             glm::vec3 axis = local ? glm::vec3(0.0f) : f.axes[mAxis];
             if (local) axis[mAxis] = 1.0f;
             glm::quat by = glm::angleAxis(glm::radians(degrees), axis);
-            n.local.rotation = local ? mStart.rotation * by : by * mStart.rotation;
+            // A world axis turns a child in its parent's space: the parent's turn undone
+            // around it (the parent's scale left out).
+            glm::quat parent(1.0f, 0.0f, 0.0f, 0.0f);
+            if (n.parent != kNoNode) {
+                glm::mat3 m(scene.worldMatrix(n.parent));
+                for (int c = 0; c < 3; ++c)
+                    if (glm::length(m[c]) > 1e-8f) m[c] = glm::normalize(m[c]);
+                parent = glm::normalize(glm::quat_cast(m));
+            }
+            n.local.rotation =
+                local ? mStart.rotation * by : glm::inverse(parent) * by * parent * mStart.rotation;
         } else {
             int axis = mAxis == 3 ? 0 : mAxis;
             glm::vec2 d = mAxis == 3 ? glm::vec2(1.0f, -1.0f) * glm::length(h.axis[0] - h.center)
