@@ -15,6 +15,7 @@
 
 #include <engine/editor.h>
 #include <plugin/graph_plugin.h>
+#include <plugin/graph_session.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -68,6 +69,47 @@ fs::path makeProject(int count) {
     return dir;
 }
 
+// [SECTION] Graph edits
+// Once every thumbnail is there: a published color of the open graph (m000's) changed
+// through its session, as the panel's inspector does, and the time until the browser shows
+// the material's new thumbnail; three times, each color another.
+class GraphEdits {
+public:
+    explicit GraphEdits(fs::path file) : mFile(std::move(file)) {}
+    std::string file() const { return mFile.string(); }
+    std::vector<double> times() const { return mTimes; }
+
+    // One frame; false when done.
+    bool step(EditorContext& e, Clock::time_point now) {
+        const std::string item = "materials/generated/m000.mat";
+        auto* plugin = plugin::GraphEditorPlugin::instance();
+        if (!plugin || !plugin->session()) return ++mWaited < 200;
+        int revision = e.browser.thumbnailRevision[item];
+        if (mEdited != Clock::time_point{}) {
+            if (revision == mRevision) return ms(now - mEdited) < 20000;
+            mTimes.push_back(ms(now - mEdited));
+            mEdited = {};
+            return mTimes.size() < 3;
+        }
+        for (const auto& node : plugin->session()->document().graph.nodes)
+            if (node.type == "Color" && node.findSlot("Color")) {
+                double v = 0.3 * double(mTimes.size() + 1);
+                plugin->session()->apply(
+                    sg::op::SetValue{{node.id, "Color"}, std::vector<double>{v, 1.0 - v, 0.5}});
+                break;
+            }
+        mRevision = revision;
+        mEdited = now;
+        return true;
+    }
+
+private:
+    fs::path mFile;
+    std::vector<double> mTimes;
+    Clock::time_point mEdited{};
+    int mRevision = 0, mWaited = 0;
+};
+
 // [SECTION] One run of the editor
 struct RunResult {
     bool ok = false;
@@ -77,6 +119,7 @@ struct RunResult {
     double allDrawnMs = 0;             // from the first paint until every thumbnail is shown
     int fromCache = 0, drawn = 0;
     double frameBusyMs = 0, frameAfterMs = 0;  // median frame times
+    std::vector<double> editToThumbnailMs;     // a graph edit to its new thumbnail
 };
 
 RunResult runOnce(const fs::path& project, int count, int width, int height, bool paintOnly) {
@@ -90,6 +133,8 @@ RunResult runOnce(const fs::path& project, int count, int width, int height, boo
     auto start = Clock::now(), last = start;
     Clock::time_point painted{}, allShown{};
     std::vector<double> busy, after;
+    GraphEdits edits(project / "content" / "materials" / "generated" / "m000.mat");
+    options.open = edits.file();  // its graph, in the Shader Graph panel
     options.script = [&](EditorContext& e, EditorInput& in, int frame) {
         auto now = Clock::now();
         double frameMs = ms(now - last);
@@ -116,8 +161,11 @@ RunResult runOnce(const fs::path& project, int count, int width, int height, boo
             r.drawn = b.drawnAfresh;
             return true;
         }
-        after.push_back(frameMs);
-        return int(after.size()) < kAfterFrames;
+        if (int(after.size()) < kAfterFrames) {
+            after.push_back(frameMs);
+            return true;
+        }
+        return edits.step(e, now);
     };
     if (runEditor(options) != 0) {
         r.error = "the editor did not open " + options.scene;
@@ -128,6 +176,7 @@ RunResult runOnce(const fs::path& project, int count, int width, int height, boo
         r.error = "not every thumbnail was drawn";
         return r;
     }
+    r.editToThumbnailMs = edits.times();
     r.frameBusyMs = median(busy);
     r.frameAfterMs = median(after);
     r.ok = true;
@@ -143,6 +192,7 @@ nlohmann::json toJson(const RunResult& r) {
             {"from_cache", r.fromCache},
             {"drawn", r.drawn},
             {"frame_ms_while_making", r.frameBusyMs},
+            {"edit_to_thumbnail_ms", r.editToThumbnailMs},
             {"frame_ms_after", r.frameAfterMs},
             {"frame_ratio", r.frameAfterMs > 0 ? r.frameBusyMs / r.frameAfterMs : 0.0}};
 }
@@ -180,10 +230,12 @@ void printRun(const char* name, const nlohmann::json& r) {
     }
     std::printf(
         "%s: first paint %.1f ms (panel), every thumbnail after %.0f ms (%d drawn, %d from the "
-        "cache); frame %.1f ms while making them, %.1f ms after (%.2fx)\n",
+        "cache); frame %.1f ms while making them, %.1f ms after (%.2fx); a graph edit's new "
+        "thumbnail after %s ms\n",
         name, r["first_paint_ms"].get<double>(), r["all_thumbnails_ms"].get<double>(),
         r["drawn"].get<int>(), r["from_cache"].get<int>(), r["frame_ms_while_making"].get<double>(),
-        r["frame_ms_after"].get<double>(), r["frame_ratio"].get<double>());
+        r["frame_ms_after"].get<double>(), r["frame_ratio"].get<double>(),
+        r["edit_to_thumbnail_ms"].dump().c_str());
 }
 
 }  // namespace

@@ -178,6 +178,33 @@ void deleteNode(Scene& scene, NodeId node) {
     scene.nodes = std::move(kept);
 }
 
+// [SECTION] The preview scene
+PreviewScene makePreviewScene() {
+    PreviewScene p;
+    p.scene.ambient = glm::vec3(0.08f);
+    Node ball;
+    ball.name = "Preview";
+    ball.renderers.push_back({makeSphere(1.0f, 24, 32), nullptr, false, false});
+    p.ball = p.scene.add(std::move(ball));
+    Node light;
+    light.name = "Light";
+    light.local.translation = {-2.0f, 3.0f, 3.0f};
+    light.local.rotation =
+        glm::quatLookAt(glm::normalize(glm::vec3(2.0f, -3.0f, -3.0f)), glm::vec3(0, 1, 0));
+    Light sun;
+    sun.type = LightType::Directional;
+    sun.intensity = 3.0f;
+    sun.castShadows = false;
+    light.light = sun;
+    p.scene.add(std::move(light));
+    Node camera;
+    camera.name = "Camera";
+    camera.local.translation = {0.0f, 0.0f, 3.2f};
+    camera.camera = Camera();
+    p.camera = p.scene.add(std::move(camera));
+    return p;
+}
+
 // [SECTION] Undo history
 SceneState SceneState::of(const Scene& scene) {
     return {scene.nodes, scene.roots, scene.ambient};

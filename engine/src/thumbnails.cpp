@@ -19,6 +19,7 @@
 #include "engine/assets.h"
 #include "engine/limits.h"
 #include "engine/renderer.h"
+#include "engine/scene_edit.h"
 
 namespace loom::editor {
 namespace fs = std::filesystem;
@@ -150,34 +151,16 @@ Image drawMaterial(const std::string& file, ThumbnailTools& tools, int pixels,
     AssetCache& assets = tools.assets;
     assets.poll(std::chrono::milliseconds(0));
     std::shared_ptr<Material> material = assets.material(file);
-    Scene scene;
-    scene.ambient = glm::vec3(0.08f);
-    Node ball;
-    ball.name = "Thumbnail";
-    ball.renderers.push_back({makeSphere(1.0f, 24, 32), material, false, false});
-    scene.add(std::move(ball));
-    Node light;
-    light.name = "Light";
-    light.local.rotation =
-        glm::quatLookAt(glm::normalize(glm::vec3(2.0f, -3.0f, -3.0f)), glm::vec3(0, 1, 0));
-    Light sun;
-    sun.type = LightType::Directional;
-    sun.intensity = 3.0f;
-    sun.castShadows = false;
-    light.light = sun;
-    scene.add(std::move(light));
-    Node camera;
-    camera.name = "Camera";
-    camera.local.translation = {0.0f, 0.0f, 3.2f};
-    camera.camera = Camera();
-    NodeId eye = scene.add(std::move(camera));
+    PreviewScene preview = makePreviewScene();
+    preview.scene.node(preview.ball).renderers[0].material = material;
     if (!tools.renderer) {
         tools.renderer = std::make_unique<Renderer>(assets);
         tools.renderer->globalKeywordsApply =
             false;  // the main thread's; a thumbnail shows the file
     }
     RenderTarget target(pixels, pixels);
-    tools.renderer->render(scene, sceneCameraView(scene, eye, 1.0f), target);
+    tools.renderer->render(preview.scene, sceneCameraView(preview.scene, preview.camera, 1.0f),
+                           target);
     sources = assets.filesOf(*material);
     return target.readPixels();
 }

@@ -12,8 +12,8 @@
 //   - applyTextures: texture files are loaded and uploaded to GL by the asset cache;
 //   - the RenderTarget (a GL framebuffer and textures) and the Renderer: drawing the sphere
 //     links the GL programs, uploads the sphere's mesh and draws into the target.
+#include <engine/scene_edit.h>
 #include <shadergraph/compile_graph.h>
-#include <glm/gtc/quaternion.hpp>
 
 #include "graph_plugin_internal.h"
 
@@ -65,34 +65,13 @@ std::set<sg::NodeId> maximizedNodes(const sg::Document& doc) {
     return maximized;
 }
 
-Node previewLight() {
-    Node light;
-    light.name = "Light";
-    light.local.translation = {-2.0f, 3.0f, 3.0f};
-    light.local.rotation =
-        glm::quatLookAt(glm::normalize(glm::vec3(2.0f, -3.0f, -3.0f)), glm::vec3(0, 1, 0));
-    Light l;
-    l.type = LightType::Directional;
-    l.intensity = 3.0f;
-    l.castShadows = false;
-    light.light = l;
-    return light;
-}
-
 }  // namespace
 
 GraphPreviews::GraphPreviews() {
-    mScene.ambient = glm::vec3(0.08f);
-    Node ball;
-    ball.name = "Preview";
-    ball.renderers.push_back({makeSphere(1.0f, 24, 32), nullptr, false, false});
-    mBall = mScene.add(std::move(ball));
-    mScene.add(previewLight());
-    Node camera;
-    camera.name = "Camera";
-    camera.local.translation = {0.0f, 0.0f, 3.2f};
-    camera.camera = Camera();
-    mCamera = mScene.add(std::move(camera));
+    PreviewScene preview = makePreviewScene();
+    mScene = std::move(preview.scene);
+    mBall = preview.ball;
+    mCamera = preview.camera;
 }
 
 // A run still going is waited for (std::future's destructor): it holds only copies.

@@ -89,19 +89,6 @@ EditorOptions editorOn(const std::string& scene, const std::string& select) {
     return o;
 }
 
-// Pixels of two images of the scene view that differ by more than 2 in any channel.
-int differingPixels(const Image& a, const Image& b) {
-    if (a.width != b.width || a.height != b.height) return -1;
-    int count = 0;
-    for (size_t i = 0; i + 3 < a.rgba.size(); i += 4)
-        for (size_t c = 0; c < 3; ++c)
-            if (std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c])) > 2) {
-                ++count;
-                break;
-            }
-    return count;
-}
-
 TEST(EditorScene, TheGizmoMovesThePointLightAndCtrlZPutsItBackExactly) {
     if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
     EditorOptions o = editorOn("content/scenes/entrance.gltf", "Point");

@@ -103,6 +103,20 @@ inline int maxChannelDifference(const Image& a, const Image& b) {
     return worst;
 }
 
+// The pixels of two images in which any color channel differs by more than 2 (-1 when the
+// sizes differ): "the object looks different", beside rounding.
+inline int differingPixels(const Image& a, const Image& b) {
+    if (a.width != b.width || a.height != b.height) return -1;
+    int count = 0;
+    for (size_t i = 0; i + 3 < a.rgba.size(); i += 4)
+        for (size_t c = 0; c < 3; ++c)
+            if (std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c])) > 2) {
+                ++count;
+                break;
+            }
+    return count;
+}
+
 inline float srgbEncode(float linear) {
     linear = std::clamp(linear, 0.0f, 1.0f);
     return linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;

@@ -40,6 +40,16 @@ void deleteNode(Scene& scene, NodeId node);
 // `base`, or `base 2`, `base 3`, ... : the first name no node has.
 std::string uniqueName(const Scene& scene, const std::string& base);
 
+// [SECTION] The preview scene
+// What a material is shown on (the asset browser's thumbnails, the graph's node previews): a
+// sphere 1 m in radius lit from the upper left by a directional light without shadows, a
+// faint ambient, a camera 3.2 m in front. `ball`'s renderer takes the material.
+struct PreviewScene {
+    Scene scene;
+    NodeId ball = kNoNode, camera = kNoNode;
+};
+PreviewScene makePreviewScene();
+
 // [SECTION] Undo history
 // What an edit of the scene can change.
 struct SceneState {
