@@ -154,6 +154,32 @@ Referrers referrersOf(EditorState& s, const std::string& item) {
     return r;
 }
 
+// For a folder, what refers to any file in it (a reference into it breaks as well when it
+// goes); for a file, what refers to it.
+Referrers referrersOfTree(EditorState& s, const std::string& item) {
+    Referrers all = referrersOf(s, item);
+    for (const std::string& f : s.browser.listing.files) {
+        if (f.rfind(item + "/", 0) != 0) continue;
+        Referrers r = referrersOf(s, f);
+        all.nodes.insert(all.nodes.end(), r.nodes.begin(), r.nodes.end());
+        for (const std::string& by : r.files)
+            if (by.rfind(item + "/", 0) != 0) all.files.push_back(by);  // from outside it
+    }
+    std::sort(all.nodes.begin(), all.nodes.end());
+    all.nodes.erase(std::unique(all.nodes.begin(), all.nodes.end()), all.nodes.end());
+    std::sort(all.files.begin(), all.files.end());
+    all.files.erase(std::unique(all.files.begin(), all.files.end()), all.files.end());
+    return all;
+}
+
+// The open scene's own file, or a folder holding it: the editor writes it on Ctrl+S.
+bool holdsOpenScene(const EditorState& s, const std::string& item) {
+    fs::path scene = fs::absolute(s.scene->path).lexically_normal();
+    fs::path path = absoluteOf(s, item);
+    auto [end, _] = std::mismatch(path.begin(), path.end(), scene.begin(), scene.end());
+    return end == path.end();
+}
+
 void refresh(BrowserState& b) {
     b.listing = listProject(b.root);
 }
@@ -167,7 +193,7 @@ void rename(EditorState& s, const std::string& item, std::string name) {
     BrowserState& b = s.browser;
     fs::path from = absoluteOf(s, item);
     if (fs::path(name).extension().empty()) name += from.extension().string();
-    if (name.find('/') != std::string::npos || name == "." || name == ".." || name[0] == '.') {
+    if (name.empty() || name.find('/') != std::string::npos || name[0] == '.') {
         s.context->message("'" + name + "' is no file name: " + item + " keeps its name");
         return;
     }
@@ -178,8 +204,13 @@ void rename(EditorState& s, const std::string& item, std::string name) {
         s.context->message(itemPath(to, b.root) + " exists already: " + item + " keeps its name");
         return;
     }
-    Referrers r = referrersOf(s, item);
-    if (!r.files.empty()) {
+    if (holdsOpenScene(s, item)) {
+        s.context->message(item + " is not renamed: it holds the open scene");
+        return;
+    }
+    Referrers r = referrersOfTree(s, item);
+    bool folder = fs::is_directory(from, ec);
+    if (!r.files.empty() || (folder && !r.nodes.empty())) {
         s.context->message(item + " is not renamed: " + r.describe(s.scene->path) +
                            " refer to it (rename it there first)");
         return;
@@ -214,7 +245,11 @@ void duplicate(EditorState& s, const std::string& item) {
 }
 
 void remove(EditorState& s, const std::string& item) {
-    Referrers r = referrersOf(s, item);
+    if (holdsOpenScene(s, item)) {
+        s.context->message(item + " is not deleted: it holds the open scene");
+        return;
+    }
+    Referrers r = referrersOfTree(s, item);
     if (r.any()) {
         s.context->message(item + " is not deleted: " + r.describe(s.scene->path) +
                            (r.nodes.size() + r.files.size() > 1 ? " refer" : " refers") + " to it");
