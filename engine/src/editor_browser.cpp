@@ -375,7 +375,6 @@ void drawItemMenu(EditorState& s, const std::string& item) {
 // A material drags as its path (MaterialPayload) with its thumbnail under the mouse.
 void dragMaterial(const std::string& file, unsigned texture) {
     if (!ImGui::BeginDragDropSource()) return;
-
     ImGui::SetDragDropPayload(kMaterialPayload, file.c_str(), file.size() + 1);
     if (texture) ImGui::Image(reinterpret_cast<ImTextureID>(uintptr_t(texture)), ImVec2(48, 48));
     ImGui::TextUnformatted(nameOf(file).c_str());
@@ -407,7 +406,8 @@ void drawRenameField(EditorState& s, const std::string& item) {
         std::string name = b.renameText;
         s.afterUi.push_back([&s, item, name] { rename(s, item, name); });
         b.renaming.clear();
-    } else if (ImGui::IsItemDeactivated() || ImGui::IsKeyPressed(ImGuiKey_Escape)) {
+    } else if (ImGui::IsItemDeactivated() ||
+               ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
         b.renaming.clear();
     }
 }
