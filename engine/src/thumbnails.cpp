@@ -11,6 +11,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -95,10 +96,17 @@ std::vector<std::string> readLines(const fs::path& file) {
     return lines;
 }
 
+// For a file written beside another: unique to the process and the call (two workers, two
+// editors on one project).
+std::string uniqueSuffix() {
+    static std::atomic<unsigned> calls{0};
+    return std::to_string(getpid()) + "-" + std::to_string(++calls);
+}
+
 // Written beside and renamed into place: a reader never sees half a file.
 bool writeAtomically(const fs::path& file, const std::string& text) {
     fs::path temporary = file;
-    temporary += ".tmp" + std::to_string(getpid());
+    temporary += ".tmp" + uniqueSuffix();
     {
         std::ofstream out(temporary, std::ios::binary);
         if (!(out << text)) return false;
@@ -241,10 +249,12 @@ Thumbnails::Thumbnails(fs::path root) : mCacheDir(std::move(root) / ".loom" / "t
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
     glfwWindowHint(GLFW_SRGB_CAPABLE, GLFW_TRUE);
-    mContext = glfwCreateWindow(16, 16, "Loom thumbnails", nullptr, nullptr);
+    for (GLFWwindow*& context : mContexts)
+        context = glfwCreateWindow(16, 16, "Loom thumbnails", nullptr, nullptr);
     glfwDefaultWindowHints();
     glfwMakeContextCurrent(current);
-    if (mContext) mWorker = std::thread([this] { work(); });
+    for (int lane = 0; lane < 2; ++lane)
+        if (mContexts[lane]) mWorkers[lane] = std::thread([this, lane] { work(Lane(lane)); });
 }
 
 Thumbnails::~Thumbnails() {
@@ -253,27 +263,39 @@ Thumbnails::~Thumbnails() {
         mStop = true;
     }
     mWake.notify_all();
-    if (mWorker.joinable()) mWorker.join();
-    if (mContext) glfwDestroyWindow(mContext);
+    for (std::thread& worker : mWorkers)
+        if (worker.joinable()) worker.join();
+    for (GLFWwindow* context : mContexts)
+        if (context) glfwDestroyWindow(context);
     for (auto& [file, shown] : mShown)
         if (shown.texture) glDeleteTextures(1, &shown.texture);
 }
 
-// The worker draws with a lower priority than the editor's frames (Linux: per thread).
-void Thumbnails::work() {
-    setpriority(PRIO_PROCESS, 0, 10);
-    glfwMakeContextCurrent(mContext);
+// Two workers, each with a GL context of its own. The background one draws the folder's
+// thumbnails with a lower priority than the editor's frames (Linux: per thread) and rests
+// after each; the other draws only files that changed — what the user just edited — at the
+// editor's own priority.
+void Thumbnails::work(Lane lane) {
+    if (lane == Lane::Background) setpriority(PRIO_PROCESS, 0, 10);
+    glfwMakeContextCurrent(mContexts[int(lane)]);
     auto tools = std::make_unique<ThumbnailTools>();
+    auto waiting = [this, lane] {
+        return lane == Lane::Changed ? !mChanged.empty() : !mSoon.empty() || !mLater.empty();
+    };
     for (;;) {
         std::string file;
+        uint64_t seq = 0;
         {
             std::unique_lock<std::mutex> lock(mMutex);
-            mWake.wait(lock, [this] { return mStop || !mSoon.empty() || !mLater.empty(); });
+            mWake.wait(lock, [&] { return mStop || waiting(); });
             if (mStop) break;
-            std::deque<std::string>& from = mSoon.empty() ? mLater : mSoon;
+            std::deque<std::string>& from = lane == Lane::Changed ? mChanged
+                                            : mSoon.empty()       ? mLater
+                                                                  : mSoon;
             file = from.front();
             from.pop_front();
-            mWorking = true;
+            seq = mSeq[file];
+            ++mWorking;
         }
         ThumbnailKind kind = ThumbnailKind::Texture;
         hasThumbnail(file, &kind);
@@ -284,6 +306,7 @@ void Thumbnails::work() {
             made.file = file;
             made.failed = true;
         }
+        made.seq = seq;
         if (std::getenv("LOOM_THUMBNAIL_LOG"))
             std::fprintf(stderr, "thumbnail %s: %.1f ms%s\n", file.c_str(), made.milliseconds,
                          made.fromCache ? " (cache)" : "");
@@ -291,45 +314,46 @@ void Thumbnails::work() {
         double took = made.milliseconds;
         bool drew = !made.fromCache && !made.failed;
         mDone.push_back(std::move(made));
-        mWorking = false;
+        --mWorking;
         // A few at a time: after drawing one, as long a rest, so the editor's frames (which
         // share llvmpipe, and its locks, with this context) keep at least half the machine.
-        // A changed file cuts the rest short.
-        if (drew)
+        if (drew && lane == Lane::Background)
             mWake.wait_for(lock, std::chrono::duration<double, std::milli>(took),
-                           [this] { return mStop || mUrgent; });
-        mUrgent = false;
+                           [this] { return mStop; });
     }
     tools.reset();  // its GL objects go while the context is current
     glfwMakeContextCurrent(nullptr);
 }
 
-// Three places in line: a changed file goes first, then what is on screen in the order it
-// was drawn, then the rest.
+// Three lines: a changed file goes to the changed files' worker; the background one takes
+// what is on screen in the order it was drawn, then the rest. Each request is numbered: an
+// image made for an older one than the newest is not shown.
 void Thumbnails::queue(const std::string& file, Priority priority) {
     {
         std::lock_guard<std::mutex> lock(mMutex);
-        auto drop = [&](std::deque<std::string>& q) {
-            auto it = std::find(q.begin(), q.end(), file);
-            bool had = it != q.end();
-            if (had) q.erase(it);
-            return had;
+        auto has = [&](const std::deque<std::string>& q) {
+            return std::find(q.begin(), q.end(), file) != q.end();
         };
-        if (priority == Priority::Later) {
-            if (std::find(mSoon.begin(), mSoon.end(), file) == mSoon.end() &&
-                std::find(mLater.begin(), mLater.end(), file) == mLater.end())
-                mLater.push_back(file);
-        } else if (priority == Priority::Changed) {
+        auto drop = [&](std::deque<std::string>& q) {
+            if (auto it = std::find(q.begin(), q.end(), file); it != q.end()) q.erase(it);
+        };
+        if (priority == Priority::Changed) {
             drop(mSoon), drop(mLater);
-            mSoon.push_front(file);
-            mUrgent = true;
-        } else if (std::find(mSoon.begin(), mSoon.end(), file) == mSoon.end()) {
-            drop(mLater);
-            mSoon.push_back(file);
+            if (!has(mChanged)) mChanged.push_back(file);
+            mSeq[file] = ++mRequests;
+        } else if (!has(mChanged)) {
+            if (priority == Priority::Later && !has(mSoon) && !has(mLater)) {
+                mLater.push_back(file);
+            } else if (priority == Priority::Soon && !has(mSoon)) {
+                drop(mLater);
+                mSoon.push_back(file);
+            }
+            if (!mSeq.count(file)) mSeq[file] = ++mRequests;
         }
+        mShown[file].seq = mSeq[file];
     }
     mShown[file].queued = true;
-    mWake.notify_one();
+    mWake.notify_all();
 }
 
 unsigned Thumbnails::texture(const std::string& file, bool soon) {
@@ -361,6 +385,7 @@ void Thumbnails::update() {
     }
     for (ThumbnailImage& made : done) {
         Shown& shown = mShown[made.file];
+        if (made.seq < shown.seq) continue;  // the file changed since: a newer one is coming
         shown.queued = shown.soon = false;
         shown.sources = std::move(made.sources);
         ++(made.failed ? mStats.failed : made.fromCache ? mStats.fromCache : mStats.drawn);
@@ -400,7 +425,8 @@ void Thumbnails::checkSources() {
 Thumbnails::Stats Thumbnails::stats() const {
     Stats s = mStats;
     std::lock_guard<std::mutex> lock(mMutex);
-    s.busy = mWorking || !mSoon.empty() || !mLater.empty() || !mDone.empty();
+    s.busy =
+        mWorking > 0 || !mSoon.empty() || !mLater.empty() || !mChanged.empty() || !mDone.empty();
     return s;
 }
 

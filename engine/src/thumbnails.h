@@ -2,7 +2,8 @@
 // Thumbnails for the asset browser (docs/editor.md): a material drawn on a lit sphere by the
 // real renderer, a texture scaled down. Made on a worker thread with a GL context of its own
 // (a hidden window), so the editor's frames do not wait for a graph compile, glslang or a GL
-// program link; the frame thread only uploads the finished images (a few kilobytes each).
+// program link; the frame thread only uploads the finished images (a few kilobytes each). A
+// second worker draws only files that changed, at the editor's priority.
 //
 // Cached on disk under `<project root>/.loom/thumbnails/`, keyed by content: the hash of the
 // file and of every file it was made from (the effect and its includes, textures, a graph's
@@ -47,6 +48,7 @@ struct ThumbnailImage {
     bool fromCache = false;
     bool failed = false;  // the file could not be drawn (the old image, if any, stays)
     double milliseconds = 0.0;
+    uint64_t seq = 0;  // the request it answers (Thumbnails)
 };
 
 // What drawing thumbnails keeps from one to the next: the assets read, the programs built.
@@ -97,9 +99,11 @@ private:
         int revision = 0;
         std::vector<std::pair<std::string, std::filesystem::file_time_type>> sources;
         bool queued = false, soon = false;
+        uint64_t seq = 0;  // the newest request's number
     };
     enum class Priority { Changed, Soon, Later };
-    void work();
+    enum class Lane { Background, Changed };
+    void work(Lane lane);
     void queue(const std::string& file, Priority priority);
     void checkSources();
 
@@ -111,12 +115,15 @@ private:
     // Shared with the worker, under mMutex.
     mutable std::mutex mMutex;
     std::condition_variable mWake;
-    std::deque<std::string> mSoon, mLater;
+    std::deque<std::string> mSoon, mLater, mChanged;
+    std::map<std::string, uint64_t> mSeq;  // each file's newest request
+    uint64_t mRequests = 0;
     std::vector<ThumbnailImage> mDone;
-    bool mWorking = false, mStop = false, mUrgent = false;
+    int mWorking = 0;
+    bool mStop = false;
 
-    GLFWwindow* mContext = nullptr;  // the worker's (hidden window)
-    std::thread mWorker;
+    GLFWwindow* mContexts[2] = {};  // the workers' (hidden windows)
+    std::thread mWorkers[2];
 };
 
 }  // namespace loom::editor
