@@ -133,15 +133,11 @@ void GraphEditorPlugin::onAssetMoved(EditorContext& e, const std::string& from,
     if (s.session && s.session->modified()) s.materialFile.save(e, *s.session);
     s.session.reset();
     s.material.reset();
-    s.startOverFromBrowser();
+    s.startOver();
     s.reopen = to;
 }
 
 // [SECTION] Opening a graph material
-void GraphPluginState::startOverFromBrowser() {
-    startOver();
-}
-
 void GraphPluginState::startOver() {
     editor.reset();
     lastBuild.reset();

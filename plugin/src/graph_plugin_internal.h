@@ -152,10 +152,9 @@ struct GraphPluginState {
     void applyBuild(EditorContext& e, GraphBuild build);
     void applyCounts(const GraphCounts& counts);
     void applyPublishedValues();
-    void startOverFromBrowser();  // the open file was renamed or deleted: nothing is shown
-
-private:
-    void startOver();  // another graph (or none): what was shown of the last one goes
+    // Another graph (or none: the open file was renamed or deleted): what was shown of the
+    // last one goes.
+    void startOver();
 };
 
 }  // namespace loom::plugin
