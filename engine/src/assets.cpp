@@ -253,13 +253,6 @@ std::shared_ptr<Texture> AssetCache::cubeTexture(const std::vector<std::string>&
 }
 
 // [SECTION] What the assets are made of
-std::vector<std::string> AssetCache::files() const {
-    std::set<std::string> all;
-    for (const auto& [path, entry] : mWatched) all.insert(path);
-    for (const auto& [material, files] : mDependencies) all.insert(files.begin(), files.end());
-    return {all.begin(), all.end()};
-}
-
 std::vector<std::string> AssetCache::filesOf(const Material& material) const {
     std::set<std::string> all{material.path};
     if (material.effect && mWatched.count(material.effect->path)) all.insert(material.effect->path);

@@ -359,7 +359,6 @@ void Thumbnails::queue(const std::string& file, Priority priority) {
 unsigned Thumbnails::texture(const std::string& file, bool soon) {
     auto it = mShown.find(file);
     if (it == mShown.end()) {
-        ++mStats.asked;
         queue(file, soon ? Priority::Soon : Priority::Later);
         mShown[file].soon = soon;
         return 0;
@@ -395,7 +394,6 @@ void Thumbnails::update() {
             glTextureStorage2D(shown.texture, 1, GL_RGBA8, made.image.width, made.image.height);
             glTextureParameteri(shown.texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
             glTextureParameteri(shown.texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-            ++mStats.shown;
         }
         glTextureSubImage2D(shown.texture, 0, 0, 0, made.image.width, made.image.height, GL_RGBA,
                             GL_UNSIGNED_BYTE, made.image.rgba.data());

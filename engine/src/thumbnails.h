@@ -86,8 +86,7 @@ public:
     void update();
 
     struct Stats {
-        int asked = 0, shown = 0;  // thumbnails asked for, and of those, those with an image
-        int drawn = 0, fromCache = 0, failed = 0;  // by the worker, since the start
+        int drawn = 0, fromCache = 0, failed = 0;  // by the workers, since the start
         bool busy = false;                         // the worker has work queued or under way
     };
     Stats stats() const;

@@ -88,9 +88,6 @@ public:
     // graph material): the next poll does not reload it.
     void wrote(const std::string& path);
 
-    // Every file read so far (effects, their includes, materials, textures) and the files
-    // importers named as dependencies, sorted: what the assets loaded are made of.
-    std::vector<std::string> files() const;
     // An importer's dependencies of `material` (ImportedEffect::dependencies).
     void dependsOn(const std::string& material, const std::vector<std::string>& files);
     // The files `material` (loaded) is made of: its own, its effect file, its textures', its
