@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # The README's test command: installs what is missing, builds, and runs every test with ctest.
 # Rendering tests run offscreen (EGL surfaceless on Mesa); window tests need an X server, so
-# this script starts its own Xvfb and stops it at the end.
+# this script starts its own Xvfb and stops it at the end. The server runs with -noreset: by
+# default an X server resets when its last client disconnects, and a client that connects during
+# the reset is dropped before its setup is answered (XOpenDisplay fails), which happened when a
+# test killed one editor and started the next.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/build.sh
@@ -11,7 +14,7 @@ cleanup() { [ -n "$XVFB_PID" ] && kill "$XVFB_PID" 2>/dev/null || true; }
 trap cleanup EXIT
 for display in $(seq 91 120); do
     [ -e "/tmp/.X11-unix/X$display" ] || [ -e "/tmp/.X$display-lock" ] && continue
-    Xvfb ":$display" -screen 0 1280x800x24 -nolisten tcp >/dev/null 2>&1 &
+    Xvfb ":$display" -screen 0 1280x800x24 -nolisten tcp -noreset >/dev/null 2>&1 &
     XVFB_PID=$!
     export DISPLAY=":$display"
     break

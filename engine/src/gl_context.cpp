@@ -4,6 +4,7 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 
 #include "engine/gpu.h"
@@ -49,11 +50,26 @@ std::unique_ptr<GpuContext> GpuContext::createOffscreen(std::string& error) {
     return gpu;
 }
 
+// GLFW's description of its last error ("X11: Failed to open display :91"), for the message.
+static std::string gGlfwError;
+static void keepGlfwError(int, const char* description) {
+    gGlfwError = description ? description : "";
+}
+static std::string glfwReason() {
+    return gGlfwError.empty() ? std::string() : " (GLFW: " + gGlfwError + ")";
+}
+
 std::unique_ptr<GpuContext> GpuContext::createWindow(int width, int height,
                                                      const std::string& title, std::string& error,
                                                      bool fitScreen) {
+    gGlfwError.clear();
+    glfwSetErrorCallback(keepGlfwError);
     if (!glfwInit()) {
-        error = "cannot initialise GLFW (no display? set DISPLAY or use `loom render`)";
+        const char* display = std::getenv("DISPLAY");
+        error = display && *display
+                    ? "cannot open the X display " + std::string(display) + glfwReason()
+                    : "cannot initialise GLFW: no DISPLAY is set (use `loom render`, or Xvfb)" +
+                          glfwReason();
         return nullptr;
     }
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
@@ -72,7 +88,7 @@ std::unique_ptr<GpuContext> GpuContext::createWindow(int width, int height,
     glfwWindowHint(GLFW_MAXIMIZED, fit ? GLFW_TRUE : GLFW_FALSE);
     GLFWwindow* window = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
     if (!window) {
-        error = "cannot open a window with an OpenGL 4.5 core context";
+        error = "cannot open a window with an OpenGL 4.5 core context" + glfwReason();
         glfwTerminate();
         return nullptr;
     }

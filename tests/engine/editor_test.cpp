@@ -99,9 +99,9 @@ TEST(EditorWindow, OpensTheSceneWithPanelsAndPlugins) {
 
 // On a screen smaller than the default 1600x900 (CI's Xvfb is 1280x800) the window shrinks to
 // the screen's work area, so the inspector on the right is not off the screen.
-// The primary monitor's work area, asked in a child process: GLFW initialised a second time in
-// one process after glfwTerminate fails now and then on X11 (glfw/glfw#2134), and the editor
-// must be the process's first and only GLFW.
+// The primary monitor's work area, asked in a child process, so that the editor is the process's
+// first and only GLFW (glfw/glfw#2134). The failures once put down to that were the X server's
+// reset when its last client left (tools/test.sh now starts Xvfb with -noreset).
 static bool screenWorkArea(int& width, int& height) {
     int fds[2];
     if (pipe(fds) != 0) return false;

@@ -56,11 +56,16 @@ namespace fs = std::filesystem;
     _exit(runEditor(o));
 }
 
-// Waits until `file` no longer reads `before` (the editor has saved), at most `limit`.
-bool waitForChange(const fs::path& file, const std::string& before, std::chrono::seconds limit) {
+// Waits until `file` no longer reads `before` (the editor has saved), at most `limit`, and not
+// after the editor `child` has exited.
+bool waitForChange(const fs::path& file, const std::string& before, pid_t child,
+                   std::chrono::seconds limit) {
     auto until = std::chrono::steady_clock::now() + limit;
     while (std::chrono::steady_clock::now() < until) {
         if (readText(file) != before) return true;
+        siginfo_t info{};
+        if (waitid(P_PID, id_t(child), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid)
+            return false;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return false;
@@ -85,8 +90,9 @@ TEST(EditorKill, AMaterialSavedWhileTheEditorIsKilledAlwaysLoads) {
         if (child == 0) editForever(scene, round);
         // The kill lands at a random moment after the editor's first save: how long it takes
         // to get there depends on the machine's load, not on the test.
-        bool saving = waitForChange(material, original, std::chrono::seconds(120));
-        EXPECT_TRUE(saving) << "round " << round << ": the editor did not save in 120 s";
+        bool saving = waitForChange(material, original, child, std::chrono::seconds(120));
+        EXPECT_TRUE(saving) << "round " << round
+                            << ": the editor did not save (in 120 s, while it ran)";
         std::this_thread::sleep_for(std::chrono::milliseconds(delayMs(random)));
         ASSERT_EQ(kill(child, SIGKILL), 0);
         int status = 0;
