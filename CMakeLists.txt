@@ -22,6 +22,7 @@ find_package(glslang REQUIRED)
 find_package(SPIRV-Tools-opt REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)  # the engine reads plain PNGs itself (engine/src/png_reader.h)
 # Debian 12's OpenImageIO CMake config references files of packages we may not have;
 # its pkg-config file works (docs/architecture.md).
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

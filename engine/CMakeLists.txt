@@ -1,10 +1,12 @@
 loom_library(engine
     SOURCES
         src/diagnostics.cpp
+        src/startup.cpp
         src/project.cpp
         src/content_file.cpp
         src/effect_parser.cpp
         src/image.cpp
+        src/png_reader.cpp
         src/mesh.cpp
         src/scene_edit.cpp
         src/material_asset.cpp
@@ -39,6 +41,7 @@ loom_library(engine
     PRIVATE_DEPS
         Threads::Threads
         TinyGLTF::TinyGLTF
+        PNG::PNG
         ${CMAKE_DL_LIBS}
         glslang::glslang
         glslang::SPIRV

@@ -134,6 +134,7 @@ target_include_directories(graph_materials_test PRIVATE ${PROJECT_SOURCE_DIR}/pl
 loom_test(graph_session_test SOURCES plugin/graph_session_test.cpp DEPS shadergraph_plugin)
 loom_test(editor_graph_test SOURCES plugin/editor_graph_test.cpp DEPS shadergraph_plugin glfw)
 loom_test(editor_kill_test SOURCES plugin/editor_kill_test.cpp DEPS shadergraph_plugin)
+loom_test(editor_startup_test SOURCES plugin/editor_startup_test.cpp DEPS shadergraph_plugin)
 
 # The loaders' libFuzzer targets (docs/fuzzing.md, tools/fuzz.sh): -DLOOM_FUZZ=ON, clang only.
 option(LOOM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)

@@ -11,6 +11,7 @@ add_executable(loom
     loom_compile.cpp
     loom_bench_edit.cpp
     loom_bench_browser.cpp
+    loom_bench_open.cpp
     open_scene.cpp
 )
 target_link_libraries(loom PRIVATE engine shadergraph_plugin CLI11::CLI11 glfw)

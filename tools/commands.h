@@ -3,6 +3,7 @@
 // status through `run` (0 ok, 1 failed check or bad input, 2 bad usage).
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -36,6 +37,19 @@ struct BrowserBench {
     bool json = false, paintOnly = false;
 };
 int benchBrowser(const BrowserBench& options);
+
+struct OpenBench {
+    std::string scene;  // default: the entrance scene
+    int generateMaterials = 0, width = 1280, height = 720, runs = 3;
+    bool json = false, coldOnly = false, warmOnly = false;
+};
+int benchOpen(const OpenBench& options);
+
+// Writes `count` graph materials into `folder` (m000.mat, ...), each glossy-graph.mat with
+// its own unpublished constant color, so that each compiles to a shader of its own; texture
+// paths are made relative to `folder` from the content folder `content`.
+void writeGeneratedMaterials(const std::filesystem::path& content,
+                             const std::filesystem::path& folder, int count);
 
 // The content folder of the source tree (for default scene and effect paths).
 std::string contentPath(const std::string& relative);

@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
     build-essential cmake ninja-build pkg-config git
-    libglfw3-dev libglm-dev libtinygltf-dev libstb-dev nlohmann-json3-dev
+    libglfw3-dev libglm-dev libtinygltf-dev libstb-dev nlohmann-json3-dev libpng-dev
     libopenimageio-dev glslang-dev glslang-tools spirv-tools libembree-dev libimgui-dev libcli11-dev
     libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgtest-dev
     xvfb xauth xdotool clang-format

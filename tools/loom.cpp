@@ -4,6 +4,7 @@
 
 #include <engine/assets.h>
 #include <engine/project.h>
+#include <engine/startup.h>
 #include <plugin/graph_materials.h>
 #include <plugin/graph_plugin.h>
 
@@ -37,6 +38,7 @@ bool printProblems(const std::vector<Diagnostic>& problems) {
 
 int main(int argc, char** argv) {
     using namespace loom::tools;
+    loom::startup::mark("main");
     // Graph materials load wherever a material does (render, check, variants, play, edit).
     loom::plugin::registerGraphMaterials();
     loom::plugin::registerGraphEditor();  // the graph editor panel in `loom edit`

@@ -273,13 +273,38 @@ Bench addBrowserBench(CLI::App& cmd) {
     return {browser, [b] { return benchBrowser(*b); }};
 }
 
+Bench addOpenBench(CLI::App& cmd) {
+    auto b = std::make_shared<OpenBench>();
+    auto* open = cmd.add_subcommand(
+        "open",
+        "From process start to the editor's first frame (placeholders allowed) and to the first "
+        "frame in which every object draws with its own programs, with the parts (window, "
+        "scene, textures, graph compiles, GLSL validation, GL programs, uploads), cold (an "
+        "empty Mesa shader cache) and warm; each run a new `loom edit` process (a window: use "
+        "Xvfb without a display).");
+    open->add_option("scene", b->scene, ".gltf or .glb file (default: the entrance scene)")
+        ->check(CLI::ExistingFile);
+    open->add_option("--generate-materials", b->generateMaterials,
+                     "open a generated scene instead: this many spheres, each with a graph "
+                     "material of its own")
+        ->check(CLI::Range(1, 1000));
+    open->add_option("--runs", b->runs, "runs of each kind (the median is reported)")
+        ->check(CLI::Range(1, 50));
+    open->add_option("--width", b->width)->check(CLI::Range(320, 8192));
+    open->add_option("--height", b->height)->check(CLI::Range(240, 8192));
+    auto* cold = open->add_flag("--cold", b->coldOnly, "cold runs only");
+    open->add_flag("--warm", b->warmOnly, "warm runs only")->excludes(cold);
+    open->add_flag("--json", b->json, "one JSON object on standard output");
+    return {open, [b] { return benchOpen(*b); }};
+}
+
 }  // namespace
 
 Run addBench(CLI::App& app) {
     auto* cmd = app.add_subcommand("bench", "Benchmarks that print figures (docs/benchmarks.md).");
     cmd->require_subcommand(1);
     std::vector<Bench> benches{addVariantsBench(*cmd), addFrameBench(*cmd), addEditBench(*cmd),
-                               addBrowserBench(*cmd)};
+                               addBrowserBench(*cmd), addOpenBench(*cmd)};
     return [benches] {
         for (const auto& [bench, run] : benches)
             if (bench->parsed()) return run();

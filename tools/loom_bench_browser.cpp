@@ -48,15 +48,22 @@ fs::path makeProject(int count) {
     fs::create_directories(dir);
     fs::copy(contentPath(""), dir / "content", fs::copy_options::recursive);
     fs::remove_all(dir / "content" / ".loom");
-    fs::path folder = dir / "content" / "materials" / "generated";
+    writeGeneratedMaterials(dir / "content", dir / "content" / "materials" / "generated", count);
+    return dir;
+}
+
+}  // namespace
+
+void writeGeneratedMaterials(const fs::path& content, const fs::path& folder, int count) {
     fs::create_directories(folder);
-    std::ifstream in(dir / "content" / "materials" / "glossy-graph.mat");
+    std::ifstream in(content / "materials" / "glossy-graph.mat");
     nlohmann::ordered_json base = nlohmann::ordered_json::parse(in);
+    std::string texture =
+        (fs::relative(content / "textures", folder) / "brick-color.png").generic_string();
     for (int i = 0; i < count; ++i) {
         nlohmann::ordered_json doc = base;
         for (auto& node : doc["graph"]["nodes"]) {
-            if (node["type"] == "Texture 2D")  // one folder deeper than the original
-                node["inputs"]["Texture"]["value"] = "../../textures/brick-color.png";
+            if (node["type"] == "Texture 2D") node["inputs"]["Texture"]["value"] = texture;
             if (node["type"] != "Color") continue;
             float r = float(i % 10) / 9.0f, g = float(i / 10 % 10) / 9.0f,
                   b = float(i / 100 % 10) / 9.0f;
@@ -66,8 +73,9 @@ fs::path makeProject(int count) {
         std::snprintf(name, sizeof name, "m%03d.mat", i);
         std::ofstream(folder / name) << doc.dump(2) << '\n';
     }
-    return dir;
 }
+
+namespace {
 
 // [SECTION] Graph edits
 // Once every thumbnail is there: a published color of the open graph (m000's) changed

@@ -6,6 +6,7 @@ namespace loom::tools {
 
 Run addEdit(CLI::App& app) {
     auto o = std::make_shared<EditorOptions>();
+    o->startFast = true;
     o->scene = contentPath("scenes/entrance.gltf");
     auto* cmd = app.add_subcommand(
         "edit",
@@ -38,6 +39,14 @@ Run addEdit(CLI::App& app) {
                     "open this file at start as a double-click in the asset browser does (a "
                     "graph material: its graph)")
         ->check(CLI::ExistingFile);
+    cmd->add_option("--startup-report", o->startupReport,
+                    "write when the start-up's moments and parts came to this file (JSON, "
+                    "milliseconds since the process started) at the first frame in which every "
+                    "program is built, and close: what `loom bench open` reads");
+    cmd->add_flag("!--no-fast-start", o->startFast,
+                  "build every program before the first frame (by default the window shows the "
+                  "scene at once, with a placeholder grey where a material's programs are still "
+                  "being built)");
     return [o, cmd] {
         // The default size fits the screen; a size asked for is kept (scripts, screenshots).
         o->fitScreen = cmd->count("--width") == 0 && cmd->count("--height") == 0;

@@ -13,9 +13,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <functional>
+#include <future>
 #include <iostream>
 #include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/startup.h"
 
 #include "editor_internal.h"
 
@@ -102,15 +108,22 @@ static void applyInput(const EditorInput& input) {
     if (!input.text.empty()) io.AddInputCharactersUTF8(input.text.c_str());
 }
 
-// Loads the scene and makes what works on it: renderer, Play mode, the plugins and the
-// context they see, the orbit camera. A scene with errors opens all the same, its problems
-// in the Problems panel (as Unity and Godot open one); false when nothing could be read.
-static bool loadScene(EditorState& s, const std::string& path) {
-    std::vector<Diagnostic> problems;
-    s.scene = loadGltfScene(path, s.assets, problems);
+// Reads the scene, its materials and textures (no GL: a fast start does it on a thread while
+// the window opens).
+static std::unique_ptr<Scene> readScene(AssetCache& assets, const std::string& path,
+                                        std::vector<Diagnostic>& problems) {
+    startup::Timed timed(startup::Part::Scene);
+    return loadGltfScene(path, assets, problems);
+}
+
+// Makes what works on the scene read: renderer, Play mode, the plugins and the context they
+// see, the orbit camera. A scene with errors opens all the same, its problems in the Problems
+// panel (as Unity and Godot open one); false when nothing could be read.
+static bool openScene(EditorState& s, const std::vector<Diagnostic>& problems, bool fast) {
     for (const Diagnostic& d : problems) std::cerr << d.format() << '\n';
     if (!s.scene) return false;
     s.renderer = std::make_unique<Renderer>(s.assets);
+    s.renderer->buildInBackground = fast;
     s.play = std::make_unique<PlayMode>(*s.scene);
     s.context = std::make_unique<EditorContext>(EditorContext{*s.scene, s.assets, *s.renderer});
     s.context->log = problems;
@@ -211,6 +224,27 @@ static void writeScreenshot(const std::string& path, int width, int height) {
     writePng(path, window.readPixels());
 }
 
+// The start-up's moments and parts (engine/startup.h) as one JSON object, for `loom bench
+// open`: first_frame_ms, final_ms (the first frame with every program built), frames, marks,
+// parts.
+static void writeStartupReport(const std::string& path, int frames) {
+    nlohmann::json marks = nlohmann::json::array(), parts = nlohmann::json::object();
+    double first = 0.0, last = 0.0;
+    for (const auto& [name, ms] : startup::marks()) {
+        marks.push_back({name, ms});
+        if (name == "first frame") first = ms;
+        if (name == "final frame") last = ms;
+    }
+    for (int p = 0; p < int(startup::Part::Count); ++p)
+        parts[startup::partName(startup::Part(p))] = startup::total(startup::Part(p));
+    nlohmann::json report = {{"first_frame_ms", first},
+                             {"final_ms", last},
+                             {"frames", frames},
+                             {"marks", marks},
+                             {"parts", parts}};
+    std::ofstream(path) << report.dump() << '\n';
+}
+
 // Frame after frame until the window closes, `frames` are drawn or the script has finished.
 static void runFrames(GpuContext& gpu, EditorState& s, const EditorOptions& o) {
     EditorInput input;
@@ -234,23 +268,49 @@ static void runFrames(GpuContext& gpu, EditorState& s, const EditorOptions& o) {
         bool lastFrame = (o.frames > 0 && frame + 1 >= o.frames) || !scriptGoesOn;
         if (lastFrame && !o.screenshot.empty()) writeScreenshot(o.screenshot, w, h);
         gpu.swapBuffers();
+        if (frame == 0) startup::mark("first frame");
+        bool building = s.context->sceneStats.pending > 0;
+        if (!building && !o.startupReport.empty()) {
+            startup::mark("final frame");
+            writeStartupReport(o.startupReport, frame + 1);
+            break;
+        }
         if (lastFrame) break;
+        // While programs build, the next frame waits for one to arrive (at most 100 ms, so
+        // that the window still answers): a frame drawn meanwhile shows nothing new and takes
+        // the cores the builds need.
+        if (building) s.renderer->waitForPrograms(std::chrono::milliseconds(100));
     }
 }
 
 int runEditor(const EditorOptions& o) {
+    startup::mark("editor");
+    std::unique_ptr<GpuContext> gpu;  // outlives the state, whose GL objects go first
+    EditorState s;
+    std::vector<Diagnostic> problems;
+    std::future<std::unique_ptr<Scene>> reading;  // a fast start reads while the window opens
+    if (o.startFast)
+        reading =
+            std::async(std::launch::async, [&] { return readScene(s.assets, o.scene, problems); });
     std::string error;
-    auto gpu =
-        GpuContext::createWindow(o.width, o.height, "Loom editor - " + o.scene, error, o.fitScreen);
+    {
+        startup::Timed timed(startup::Part::Window);
+        gpu = GpuContext::createWindow(o.width, o.height, "Loom editor - " + o.scene, error,
+                                       o.fitScreen);
+    }
+    startup::mark("window");
     if (!gpu) {
         std::cerr << "loom edit: " << error << '\n';
         return 1;
     }
-    EditorState s;
     s.window = gpu->window();
-    if (!loadScene(s, o.scene)) return 1;
+    s.scene = reading.valid() ? reading.get() : readScene(s.assets, o.scene, problems);
+    startup::mark("scene read");
+    if (!openScene(s, problems, o.startFast)) return 1;
+    startup::mark("scene opened");
     startImGui(gpu->window(), bool(o.script));
     applyStartOptions(s, o);
+    startup::mark("ui ready");
     runFrames(*gpu, s, o);
     stopImGui();
     return 0;

@@ -506,8 +506,10 @@ void drawBrowser(EditorState& s) {
     // The files are listed afresh every second (a checkout, a text editor, a plugin's save).
     if (start - b.listing.made > std::chrono::seconds(1)) refresh(b);
     // The worker (a hidden window, a thread) starts the frame after the first thumbnail was
-    // wanted: the first paint of a folder, placeholders, does not wait for it.
-    if (b.wantThumbnails && !b.thumbnails) b.thumbnails = std::make_unique<Thumbnails>(b.root);
+    // wanted: the first paint of a folder, placeholders, does not wait for it; nor does the
+    // scene: while its programs build (a fast start), the worker waits.
+    if (b.wantThumbnails && !b.thumbnails && s.context->sceneStats.pending == 0)
+        b.thumbnails = std::make_unique<Thumbnails>(b.root);
     if (b.thumbnails) b.thumbnails->update();
     EditorContext::Browser view;
     view.folder = b.folder;

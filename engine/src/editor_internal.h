@@ -78,7 +78,7 @@ struct EditorState {
     std::unique_ptr<EditorContext> context;
     std::vector<std::unique_ptr<EditorPlugin>> plugins;
     OrbitCamera camera;
-    RenderTarget sceneTarget{16, 16};
+    std::unique_ptr<RenderTarget> sceneTarget;  // made at the first draw (GL: after the window)
     std::unique_ptr<PlayMode> play;
     glm::vec2 viewOrigin{0.0f}, viewSize{0.0f};
     EulerAngles euler;  // the inspector's rotation field

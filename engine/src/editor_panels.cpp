@@ -6,6 +6,7 @@
 
 #include "editor_internal.h"
 #include "engine/project.h"
+#include "engine/startup.h"
 
 namespace loom::editor {
 
@@ -259,16 +260,17 @@ void drawGizmos(EditorState& s, const View& view, bool hovered) {
 void drawSceneView(EditorState& s) {
     ImVec2 size = ImGui::GetContentRegionAvail();
     int w = std::max(16, int(size.x)), h = std::max(16, int(size.y));
-    if (w != s.sceneTarget.width() || h != s.sceneTarget.height()) s.sceneTarget.resize(w, h);
+    if (!s.sceneTarget) s.sceneTarget = std::make_unique<RenderTarget>(w, h);
+    RenderTarget& target = *s.sceneTarget;
+    if (w != target.width() || h != target.height()) target.resize(w, h);
     View view = s.camera.view(float(w) / float(h));
-    s.renderer->render(*s.scene, view, s.sceneTarget);
+    s.context->sceneStats = s.renderer->render(*s.scene, view, target);
     if (s.context->selection != kNoNode && s.context->selection < s.scene->nodes.size())
-        s.renderer->drawOutline(*s.scene, view, s.sceneTarget, s.context->selection,
+        s.renderer->drawOutline(*s.scene, view, target, s.context->selection,
                                 glm::vec4(1.0f, 0.55f, 0.1f, 1.0f));
     NodeId drop = s.dropShown.node;  // where a dragged material would go (last frame's)
     if (drop != kNoNode && drop < s.scene->nodes.size())
-        s.renderer->drawOutline(*s.scene, view, s.sceneTarget, drop,
-                                glm::vec4(0.3f, 0.85f, 1.0f, 1.0f));
+        s.renderer->drawOutline(*s.scene, view, target, drop, glm::vec4(0.3f, 0.85f, 1.0f, 1.0f));
     glDisable(GL_FRAMEBUFFER_SRGB);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     ImVec2 origin = ImGui::GetCursorScreenPos();
@@ -277,10 +279,13 @@ void drawSceneView(EditorState& s) {
     s.context->view = view;
     s.context->viewOrigin = s.viewOrigin;
     s.context->viewSize = s.viewSize;
-    s.context->sceneView = &s.sceneTarget;
-    ImGui::Image(reinterpret_cast<ImTextureID>(uintptr_t(s.sceneTarget.displayTexture())),
+    s.context->sceneView = &target;
+    ImGui::Image(reinterpret_cast<ImTextureID>(uintptr_t(target.displayTexture())),
                  ImVec2(float(w), float(h)), ImVec2(0, 1), ImVec2(1, 0));
     bool hovered = ImGui::IsItemHovered();
+    if (s.context->sceneStats.pending > 0)  // a fast start: placeholders while shaders build
+        ImGui::GetWindowDrawList()->AddText(ImVec2(origin.x + 8.0f, origin.y + 6.0f),
+                                            IM_COL32(230, 230, 230, 255), "Compiling shaders...");
     acceptMaterialDrop(s, std::nullopt);  // onto the primitive under the mouse
     drawGizmos(s, view, hovered);
     handleSceneInput(s, hovered);

@@ -1,5 +1,6 @@
 #include <cstddef>
 
+#include "engine/startup.h"
 #include "gpu_resources.h"
 
 namespace loom {
@@ -64,6 +65,7 @@ const GpuMesh& GpuCache::mesh(const Mesh& mesh) {
 
 // [SECTION] Textures
 static void uploadTexture(const Texture& texture, GpuTexture& gpu) {
+    startup::Timed timed(startup::Part::Uploads);
     glDeleteTextures(1, &gpu.id);
     bool cube = texture.kind == TextureKind::Cube && texture.faces.size() == 6;
     gpu.target = cube ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D;
@@ -147,6 +149,7 @@ static void readUniforms(GpuProgram& program) {
 
 std::unique_ptr<GpuProgram> GpuCache::link(const CompiledVariant& variant,
                                            std::vector<Diagnostic>& problems) {
+    startup::Timed timed(startup::Part::Programs);
     auto program = std::make_unique<GpuProgram>();
     if (!variant.ok()) return program;
     std::string log;

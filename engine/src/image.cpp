@@ -11,7 +11,9 @@
 
 #include "content_file.h"
 #include "engine/limits.h"
+#include "engine/startup.h"
 #include "image_module.h"
+#include "png_reader.h"
 
 namespace loom {
 
@@ -104,19 +106,41 @@ struct OpenedImage {
     }
 };
 
+// The header's claim, before a pixel is allocated: a few-KB PNG may say 30000 x 30000.
+bool withinLimits(int width, int height, const std::string& name,
+                  std::vector<Diagnostic>& problems) {
+    if (width > limits::kImageSide || height > limits::kImageSide ||
+        size_t(std::max(width, 0)) * size_t(std::max(height, 0)) > limits::kImagePixels) {
+        problems.push_back(problem(DiagnosticCode::LimitImageSize, name,
+                                   "the image is " + std::to_string(width) + "x" +
+                                       std::to_string(height) + "; the limit is " +
+                                       std::to_string(limits::kImageSide) + " on a side and " +
+                                       std::to_string(limits::kImagePixels >> 20) + " Mpixels"));
+        return false;
+    }
+    return true;
+}
+
+// A PNG of at most 8 bits per channel, with libpng (png_reader.h): no image module loaded.
+std::optional<Image> readPlainPng(const uint8_t* bytes, size_t size, const std::string& name,
+                                  std::vector<Diagnostic>& problems) {
+    PngPixels png;
+    std::string error;
+    auto broken = [&] {
+        problems.push_back(
+            problem(DiagnosticCode::TextureBadImage, name, "cannot decode image: " + error));
+        return std::nullopt;
+    };
+    if (!readPngHeader(bytes, size, png.width, png.height, error)) return broken();
+    if (!withinLimits(png.width, png.height, name, problems)) return std::nullopt;
+    if (!readPng(bytes, size, png, error)) return broken();
+    return toRgba(png.pixels, png.width, png.height, png.channels);
+}
+
 std::optional<Image> readOpened(const OpenedImage& input, const std::string& name,
                                 std::vector<Diagnostic>& problems) {
     const LoomImageHeader& spec = input.spec;
-    // The header's claim, before a pixel is allocated: a few-KB PNG may say 30000 x 30000.
-    if (spec.width > limits::kImageSide || spec.height > limits::kImageSide ||
-        size_t(std::max(spec.width, 0)) * size_t(std::max(spec.height, 0)) > limits::kImagePixels) {
-        problems.push_back(problem(DiagnosticCode::LimitImageSize, name,
-                                   "the image is " + std::to_string(spec.width) + "x" +
-                                       std::to_string(spec.height) + "; the limit is " +
-                                       std::to_string(limits::kImageSide) + " on a side and " +
-                                       std::to_string(limits::kImagePixels >> 20) + " Mpixels"));
-        return std::nullopt;
-    }
+    if (!withinLimits(spec.width, spec.height, name, problems)) return std::nullopt;
     if (spec.width <= 0 || spec.height <= 0 || spec.channels <= 0 || spec.channels > 16 ||
         spec.depth > 1) {
         problems.push_back(problem(DiagnosticCode::TextureBadImage, name,
@@ -294,6 +318,7 @@ static std::optional<Image> decodeAs(const uint8_t* bytes, size_t size, const st
         problems.push_back(problem(DiagnosticCode::TextureBadImage, name, "image has no data"));
         return std::nullopt;
     }
+    if (isPlainPng(bytes, size)) return readPlainPng(bytes, size, name, problems);
     const ModuleLoad& load = imageModule();
     if (!load.module) {
         problems.push_back(
@@ -313,6 +338,7 @@ static std::optional<Image> decodeAs(const uint8_t* bytes, size_t size, const st
 }
 
 std::optional<Image> loadImage(const std::string& path, std::vector<Diagnostic>& problems) {
+    startup::Timed timed(startup::Part::Textures);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
         problems.push_back(problem(DiagnosticCode::TextureNotFound, path, "image not found"));
@@ -327,6 +353,7 @@ std::optional<Image> loadImage(const std::string& path, std::vector<Diagnostic>&
 
 std::optional<Image> decodeImage(const uint8_t* bytes, size_t size, const std::string& name,
                                  std::vector<Diagnostic>& problems) {
+    startup::Timed timed(startup::Part::Textures);
     return decodeAs(bytes, size, name, {}, problems);
 }
 

@@ -79,17 +79,62 @@ EffectState& Renderer::Impl::stateFor(EffectAsset& asset) {
         state.compiler = asset.compiled ? asset.compiled : std::make_shared<VariantCompiler>(false);
         for (const Pass& pass : asset.effect->subShaders.front().passes)
             state.passes.emplace_back(pass);
+        state.snapshot.reset();
+        building -= state.building.size();
+        state.building.clear();  // builds of the old revision finish unread
     }
     return state;
 }
 
-const GpuProgram* Renderer::Impl::program(EffectAsset& asset, size_t pass, VariantKey key) {
+// Validates the variant's stages on a worker, from a copy of the effect (the asset's may be
+// reloaded meanwhile).
+void Renderer::Impl::startBuild(EffectAsset& asset, EffectState& state, size_t pass,
+                                VariantKey key) {
+    if (!workers) workers = std::make_unique<WorkQueue>(std::thread::hardware_concurrency());
+    if (!state.snapshot) state.snapshot = std::make_shared<const Effect>(*asset.effect);
+    state.building[{pass, key}] =
+        workers->run([compiler = state.compiler, effect = state.snapshot,
+                      variants = state.passes[pass], signal = signal, pass, key] {
+            CompiledVariant variant = compiler->compile(*effect, pass, variants, key);
+            std::lock_guard lock(signal->mutex);
+            ++signal->count;
+            signal->finished.notify_all();
+            return variant;
+        });
+    ++building;
+}
+
+// The program of an earlier revision of the same variant that worked, or null.
+static const GpuProgram* lastGood(const EffectState& state, size_t pass, VariantKey key) {
+    auto good = state.lastGood.find({pass, key});
+    return good != state.lastGood.end() ? good->second.get() : nullptr;
+}
+
+const GpuProgram* Renderer::Impl::program(EffectAsset& asset, size_t pass, VariantKey key,
+                                          bool* waiting) {
     EffectState& state = stateFor(asset);
     auto& slot = state.programs[{pass, key}];
     if (!slot) {
-        // First use: compile this one variant (at most one compile per draw) and link it.
-        CompiledVariant variant =
-            state.compiler->compile(*asset.effect, pass, state.passes[pass], key);
+        CompiledVariant variant;
+        auto job = state.building.find({pass, key});
+        if (job != state.building.end()) {
+            bool ready = job->second.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+            if (!ready && waiting) {
+                *waiting = true;
+                return lastGood(state, pass, key);
+            }
+            variant = job->second.get();
+            state.building.erase(job);
+            --building;
+            ++backgroundBuilt;
+        } else if (waiting && !state.compiler->has(*asset.effect, pass, state.passes[pass], key)) {
+            startBuild(asset, state, pass, key);
+            *waiting = true;
+            return lastGood(state, pass, key);
+        } else {
+            // First use: compile this one variant (at most one compile per draw) and link it.
+            variant = state.compiler->compile(*asset.effect, pass, state.passes[pass], key);
+        }
         // A generated effect's problems say which part of its source they come from.
         for (const auto* stage : {variant.vertex.get(), variant.fragment.get()}) {
             if (!stage) continue;
@@ -104,9 +149,28 @@ const GpuProgram* Renderer::Impl::program(EffectAsset& asset, size_t pass, Varia
         report(linkProblems);
         ++stats.programsBuilt;
     }
-    if (slot->ok) return slot.get();
-    auto good = state.lastGood.find({pass, key});
-    return good != state.lastGood.end() ? good->second.get() : nullptr;
+    return slot->ok ? slot.get() : lastGood(state, pass, key);
+}
+
+bool Renderer::waitForPrograms(std::chrono::milliseconds limit) {
+    Impl& impl = *mImpl;
+    if (impl.building == 0) return false;
+    auto until = std::chrono::steady_clock::now() + limit;
+    // The textures the waiting materials will want, meanwhile, one at a time.
+    std::set<const Texture*> sent;
+    for (const Material* material : impl.waitingMaterials) {
+        for (const auto& [name, value] : material->values) {
+            const auto* texture = std::get_if<std::shared_ptr<Texture>>(&value);
+            if (!texture || !*texture || !sent.insert(texture->get()).second) continue;
+            impl.gpu.texture(**texture);
+            std::lock_guard lock(impl.signal->mutex);
+            if (impl.signal->count != impl.finishedSeen) return true;
+        }
+    }
+    std::unique_lock lock(impl.signal->mutex);
+    impl.signal->finished.wait_until(lock, until,
+                                     [&] { return impl.signal->count != impl.finishedSeen; });
+    return true;
 }
 
 // [SECTION] GL state
@@ -369,17 +433,23 @@ static void drawPass(FrameContext& f, const DrawItem& item, size_t passIndex,
     KeywordSwitches engine = engineKeywords(item, light);
     const Material& material = *item.renderer->material;
     VariantKey key = state.passes[passIndex].select({&material.keywords, f.globals, &engine});
-    const GpuProgram* program = impl.program(*item.asset, passIndex, key);
+    bool waiting = false;
+    const GpuProgram* program =
+        impl.program(*item.asset, passIndex, key, f.background ? &waiting : nullptr);
     const Effect* effect = item.effect;
     LightMode mode = pass.lightMode;
     RenderState renderState = pass.state;
+    if (waiting) ++impl.stats.pending;
     if (!program) {
-        // The variant failed: draw the error shader's Base pass instead, once, not per light.
-        ++impl.stats.errorDraws;
-        if (light || !impl.errorEffect->effect) return;
-        program = impl.program(*impl.errorEffect, 0, 0);
+        // Still building with no earlier revision to show, the placeholder; failed, the error
+        // shader: its Base pass, once, not per light.
+        if (waiting && !light) impl.waitingMaterials.push_back(&material);
+        if (!waiting) ++impl.stats.errorDraws;
+        EffectAsset& standIn = waiting ? *impl.placeholderEffect : *impl.errorEffect;
+        if (light || !standIn.effect) return;
+        program = impl.program(standIn, 0, 0);
         if (!program) return;
-        effect = &*impl.errorEffect->effect;
+        effect = &*standIn.effect;
         renderState = RenderState{};
         mode = LightMode::Base;
     }
@@ -550,7 +620,11 @@ static bool markLightVolume(FrameContext& f, const LightInfo& l, glm::ivec4 rect
     const Light& light = *l.light;
     if (light.type == LightType::Directional || light.range <= 0.0f) return false;
     if (!impl.volumeEffect->effect) return false;
-    const GpuProgram* program = impl.program(*impl.volumeEffect, 0, 0);
+    // While it builds in the background the light shades its whole rectangle (the same image).
+    bool waiting = false;
+    const GpuProgram* program =
+        impl.program(*impl.volumeEffect, 0, 0, f.background ? &waiting : nullptr);
+    if (waiting) ++impl.stats.pending;
     if (!program) return false;
     LightVolume volume = lightVolume(impl, l);
     if (rect.z <= 0 || rect.w <= 0) return false;
@@ -683,6 +757,11 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
     Impl& impl = *mImpl;
     impl.stats = FrameStats{};
     impl.draws.clear();
+    {
+        std::lock_guard lock(impl.signal->mutex);
+        impl.finishedSeen = impl.signal->count;  // builds done from here on end waitForPrograms
+    }
+    impl.waitingMaterials.clear();
     impl.assets.poll();
 
     std::vector<DrawItem> items;
@@ -702,6 +781,7 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
                    countLightSamples};
     static const KeywordSwitches kNone;
     if (!globalKeywordsApply) f.globals = &kNone;
+    f.background = buildInBackground;
     renderShadowMaps(f, items, lights);
     auto opaqueEnd = sortForDrawing(items);
 

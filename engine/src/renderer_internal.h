@@ -1,13 +1,17 @@
 #pragma once
 // Renderer internals shared by renderer.cpp (frames, passes) and renderer_shadows.cpp
 // (shadow maps, the shadow debug render).
+#include <condition_variable>
+#include <future>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 
 #include "engine/renderer.h"
 #include "gpu_resources.h"
 #include "shadow_maps.h"
+#include "work_queue.h"
 
 namespace loom {
 
@@ -18,6 +22,17 @@ struct EffectState {
     std::map<std::pair<size_t, VariantKey>, std::unique_ptr<GpuProgram>> programs;
     // Working programs of earlier revisions: drawn while the newest edit does not compile.
     std::map<std::pair<size_t, VariantKey>, std::unique_ptr<GpuProgram>> lastGood;
+    // Background builds (Renderer::buildInBackground): a copy of this revision's effect that
+    // the workers read while the asset may be reloaded, and the variants being validated.
+    std::shared_ptr<const Effect> snapshot;
+    std::map<std::pair<size_t, VariantKey>, std::future<CompiledVariant>> building;
+};
+
+// Counts background builds that finished, for Renderer::waitForPrograms; shared with the jobs.
+struct BuildSignal {
+    std::mutex mutex;
+    std::condition_variable finished;
+    uint64_t count = 0;
 };
 
 struct LightInfo {
@@ -44,7 +59,7 @@ struct Renderer::Impl {
     AssetCache& assets;
     GpuCache gpu;
     std::map<const EffectAsset*, EffectState> effects;
-    std::shared_ptr<EffectAsset> errorEffect;
+    std::shared_ptr<EffectAsset> errorEffect, placeholderEffect;
     std::vector<Diagnostic> problems;
     std::set<std::string> reported;
     std::vector<DrawRecord> draws;
@@ -63,12 +78,27 @@ struct Renderer::Impl {
     explicit Impl(AssetCache& a)
         : assets(a),
           errorEffect(a.builtinEffect("Error")),
+          placeholderEffect(a.builtinEffect("Placeholder")),
           depthEffect(a.builtinEffect("ShadowDepth")),
           debugEffect(a.builtinEffect("ShadowDebug")),
           volumeEffect(a.builtinEffect("LightVolume")) {}
 
+    // Background builds: the workers (made on first use), what they signal, how many run.
+    std::unique_ptr<WorkQueue> workers;
+    std::shared_ptr<BuildSignal> signal = std::make_shared<BuildSignal>();
+    size_t building = 0;
+    uint64_t finishedSeen = 0;   // signal->count when the latest frame began
+    size_t backgroundBuilt = 0;  // programs linked from a background build
+    // Materials drawn with the placeholder: their textures are sent to the GPU while the frame
+    // waits for their programs (waitForPrograms), not in the frame that first draws them.
+    std::vector<const Material*> waitingMaterials;
+
     EffectState& stateFor(EffectAsset& asset);
-    const GpuProgram* program(EffectAsset& asset, size_t pass, VariantKey key);
+    // The program of one variant, built at once; with `waiting` (a background build) null and
+    // `*waiting` set while its stages are still being validated on a worker.
+    const GpuProgram* program(EffectAsset& asset, size_t pass, VariantKey key,
+                              bool* waiting = nullptr);
+    void startBuild(EffectAsset& asset, EffectState& state, size_t pass, VariantKey key);
     void report(const std::vector<Diagnostic>& found);
 };
 
@@ -84,6 +114,7 @@ struct FrameContext {
     const ShadowTuning& tuning;
     bool cacheShadows = true;   // Renderer::cacheShadowMaps
     bool countSamples = false;  // Renderer::countLightSamples
+    bool background = false;    // Renderer::buildInBackground
     // The global keywords every draw sees (none when Renderer::globalKeywordsApply is off).
     const KeywordSwitches* globals = &globalKeywords();
 };

@@ -32,17 +32,29 @@ static void drawCaster(FrameContext& f, const DrawItem& item, const LightInfo& l
     // the engine's depth pass.
     EffectAsset* asset = item.asset;
     std::optional<size_t> pass = shadowCasterPass(*item.effect);
-    if (!pass) {
+    KeywordSwitches engine = engineKeywords(item, &light);
+    const Material& material = *item.renderer->material;
+    const GpuProgram* program = nullptr;
+    if (pass) {
+        // While the material's own pass builds in the background, the engine's stands in.
+        EffectState& state = impl.stateFor(*asset);
+        VariantKey key = state.passes[*pass].select({&material.keywords, f.globals, &engine});
+        bool waiting = false;
+        program = impl.program(*asset, *pass, key, f.background ? &waiting : nullptr);
+        if (waiting) ++impl.stats.pending;
+        if (!program && !waiting) return;
+    }
+    if (!program) {
         asset = impl.depthEffect.get();
         pass = 0;
         if (!asset->effect) return;
+        EffectState& state = impl.stateFor(*asset);
+        VariantKey key = state.passes[0].select({&material.keywords, f.globals, &engine});
+        bool waiting = false;
+        program = impl.program(*asset, 0, key, f.background ? &waiting : nullptr);
+        if (waiting) ++impl.stats.pending;  // not drawn yet: the map is drawn again
+        if (!program) return;
     }
-    EffectState& state = impl.stateFor(*asset);
-    KeywordSwitches engine = engineKeywords(item, &light);
-    const Material& material = *item.renderer->material;
-    VariantKey key = state.passes[*pass].select({&material.keywords, f.globals, &engine});
-    const GpuProgram* program = impl.program(*asset, *pass, key);
-    if (!program) return;
     CullMode cull = casterCull(*asset->effect, *pass, *item.effect);
     if (cull == CullMode::Off) {
         glDisable(GL_CULL_FACE);
@@ -139,6 +151,15 @@ void renderShadowMaps(FrameContext& f, const std::vector<DrawItem>& items,
         budget -= shadowMapBytes(*light.light);
         auto& map = impl.shadowMaps[light.node];
         if (!map) map = std::make_unique<ShadowMap>();
+        if (f.background && impl.backgroundBuilt == 0) {
+            // A fast start's first frames draw every object with the placeholder, which no
+            // shadow reaches: making the maps (the first costs llvmpipe 100 ms and more) waits
+            // for the first real program.
+            light.shadow = map.get();
+            map->signature = 0;
+            ++impl.stats.pending;
+            continue;
+        }
         map->allocate(light.light->type == LightType::Point,
                       std::clamp(light.light->shadowResolution, 16, 8192));
         map->projection = fit(f, light, bounds);
@@ -158,6 +179,7 @@ void renderShadowMaps(FrameContext& f, const std::vector<DrawItem>& items,
         glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
         glEnable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(f.tuning.slopeFactor, f.tuning.slopeUnits);
+        int pendingBefore = impl.stats.pending;
         for (int face = 0; face < map->projection.faces; ++face) {
             map->bindFace(face);
             glClear(GL_DEPTH_BUFFER_BIT);
@@ -165,6 +187,8 @@ void renderShadowMaps(FrameContext& f, const std::vector<DrawItem>& items,
                 if (item.renderer->castShadows)
                     drawCaster(f, item, light, map->projection.viewProj[face]);
         }
+        // A caster drawn with a stand-in: drawn again once its own pass is built.
+        if (impl.stats.pending != pendingBefore) map->signature = 0;
         glDisable(GL_POLYGON_OFFSET_FILL);
         glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     }

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "engine/startup.h"
 #include "engine/variants.h"
 
 namespace loom {
@@ -170,6 +171,7 @@ void reflect(glslang::TProgram& program, StageProgram& out) {
 std::shared_ptr<StageProgram> compileStage(const Pass& pass, uint8_t stage,
                                            const std::vector<std::string>& defines,
                                            bool optimizeSpirv) {
+    startup::Timed timed(startup::Part::Validation);
     initGlslang();
     auto out = std::make_shared<StageProgram>();
     out->stage = stage;
@@ -241,6 +243,15 @@ CompiledVariant VariantCompiler::compile(const Effect& effect, size_t passIndex,
     out.vertex = stage(effect, passIndex, variants, key, kVertexStage);
     out.fragment = stage(effect, passIndex, variants, key, kFragmentStage);
     return out;
+}
+
+bool VariantCompiler::has(const Effect& effect, size_t passIndex, const PassVariants& variants,
+                          VariantKey key) {
+    std::lock_guard lock(mMutex);
+    for (uint8_t stage : {kVertexStage, kFragmentStage})
+        if (!mStages.count({&effect, passIndex, stage, variants.stageKey(key, stage)}))
+            return false;
+    return true;
 }
 
 void VariantCompiler::adopt(VariantCompiler& from, const Effect& source, const Effect& target) {

@@ -8,6 +8,7 @@
 
 #include <engine/assets.h>
 #include <engine/project.h>
+#include <engine/startup.h>
 
 namespace loom::plugin {
 namespace fs = std::filesystem;
@@ -75,6 +76,7 @@ Severity engineSeverity(sg::Severity severity) {
 // Compiles the "graph" section of a material document for the engine.
 std::optional<ImportedEffect> importGraph(const nlohmann::json& section, const std::string& path,
                                           std::vector<Diagnostic>& problems) {
+    startup::Timed timed(startup::Part::Graphs);
     fs::path folder = fs::path(path).parent_path();
     sg::Diagnostics graphProblems;
     const sg::NodeLibrary& library = libraryFor(folder, &graphProblems);

@@ -49,6 +49,7 @@ struct EditorContext {
     View view;
     glm::vec2 viewOrigin{0.0f}, viewSize{0.0f};
     RenderTarget* sceneView = nullptr;
+    FrameStats sceneStats;  // of the scene view's last frame (pending: programs still building)
     // The transform gizmo: its mode, whether it follows the node's own axes (else the
     // world's), and where it drew the selection's handles this frame.
     GizmoMode gizmoMode = GizmoMode::Translate;
@@ -129,6 +130,13 @@ struct EditorOptions {
     std::string browse;   // the asset browser's folder at start, relative to the project root
     std::string open;     // a file to open at start, as a double-click in the browser does
     EditorScript script;  // scripted input (no real input is read while it runs)
+    // Open as fast as it can (`loom edit` does): the scene loads while the window opens, the
+    // first frame draws at once with a placeholder for each material whose programs are still
+    // being built on worker threads, and each object takes its own look as they arrive.
+    bool startFast = false;
+    // Write when the start-up's moments and parts came (JSON, for `loom bench open`) to this
+    // file at the first frame in which every program is built, and close.
+    std::string startupReport;
 };
 
 // Opens the editor window; returns the exit status (0, or 1 when the scene cannot load). A

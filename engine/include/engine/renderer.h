@@ -14,6 +14,7 @@
 //     loom::writePng("out.png", target.readPixels());
 #include <glm/mat4x4.hpp>
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -54,6 +55,9 @@ struct FrameStats {
     int64_t lightSamples = 0;  // pixels shaded by Light passes (with countLightSamples)
     int errorDraws = 0;        // draws made with the error shader
     int programsBuilt = 0;     // GL programs linked during this frame
+    // Passes drawn with the placeholder shader, or with an older revision's program, because
+    // their own program is still being built (Renderer::buildInBackground).
+    int pending = 0;
 };
 
 // What a draw used, for tests and the editor: the keywords of the chosen variant.
@@ -110,6 +114,14 @@ public:
     // Count the pixels Light passes shade (FrameStats::lightSamples), with occlusion queries
     // that make the frame wait for the GPU: for tests and benchmarks.
     bool countLightSamples = false;
+    // Validate a material's GLSL variants on worker threads, as the editor does at start: a
+    // pass whose program is not built yet draws meanwhile with the program of the material's
+    // last good revision, or (none yet) the placeholder shader's Base pass, and counts in
+    // FrameStats::pending. The program is linked in the first frame after its stages arrive.
+    // Engine shaders, and stages compiled elsewhere (a graph edit's), are built at once.
+    bool buildInBackground = false;
+    // Waits until a background build finishes or `limit` passes; false when nothing builds.
+    bool waitForPrograms(std::chrono::milliseconds limit);
     const std::vector<DrawRecord>& draws() const;
 
     // Every GLSL / link problem met so far (each reported once).

@@ -103,6 +103,8 @@ public:
     // Every variant of every pass, on `threads` workers (0: all cores). With `deduplicate`
     // off every variant compiles both stages itself (for comparison).
     CompileStats compileAll(const Effect& effect, unsigned threads = 0, bool deduplicate = true);
+    // Whether both stages of the variant are compiled already (`compile` returns at once).
+    bool has(const Effect& effect, size_t passIndex, const PassVariants& variants, VariantKey key);
 
     // Takes the stages `from` compiled for `source` as this compiler's for `target`, an effect
     // parsed from the same text (another thread's parse of it): a pass whose GLSL differs is

@@ -1,0 +1,179 @@
+// `loom bench open`: from process start to the editor's first frame, and to the first frame
+// in which every object draws with its own programs (nothing pending), with the parts
+// (docs/benchmarks.md). Each run is a new `loom edit --startup-report` process, timed from
+// just before it is started (LOOM_START_NS); cold runs have an empty Mesa shader cache.
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include <engine/assets.h>
+#include <engine/scene_edit.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+
+namespace loom::tools {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A copy of the content with a scene of `count` spheres in rows, each with a generated graph
+// material of its own (writeGeneratedMaterials), lit by a point light with shadows and a
+// directional one.
+fs::path makeGeneratedScene(const fs::path& dir, int count, std::string& error) {
+    fs::copy(contentPath(""), dir / "content", fs::copy_options::recursive);
+    fs::remove_all(dir / "content" / ".loom");
+    fs::path folder = dir / "content" / "materials" / "generated";
+    writeGeneratedMaterials(dir / "content", folder, count);
+    AssetCache assets;
+    Scene scene;
+    int side = int(std::ceil(std::sqrt(double(count))));
+    for (int i = 0; i < count; ++i) {
+        glm::vec3 at(float(i % side) * 1.5f - side * 0.75f, 0.5f,
+                     float(i / side) * 1.5f - side * 0.75f);
+        NodeId node = createNode(scene, assets, CreateKind::Sphere, at);
+        char name[32];
+        std::snprintf(name, sizeof name, "m%03d.mat", i);
+        for (MeshRenderer& r : scene.node(node).renderers)
+            r.material = assets.material((folder / name).string());
+    }
+    createNode(scene, assets, CreateKind::Plane, glm::vec3(0.0f));
+    NodeId point = createNode(scene, assets, CreateKind::PointLight, glm::vec3(0.0f, 4.0f, 0.0f));
+    scene.node(point).light->castShadows = true;
+    scene.node(point).light->range = float(side) * 2.0f + 4.0f;
+    createNode(scene, assets, CreateKind::DirectionalLight, glm::vec3(0.0f, 6.0f, 0.0f));
+    fs::path file = dir / "content" / "scenes" / "generated.gltf";
+    std::vector<Diagnostic> problems;
+    if (!saveGltfScene(scene, file.string(), problems)) {
+        error = problems.empty() ? "cannot save the generated scene" : problems.front().format();
+        return {};
+    }
+    return file;
+}
+
+uint64_t monotonicNs() {
+    timespec t{};
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return uint64_t(t.tv_sec) * 1000000000ull + uint64_t(t.tv_nsec);
+}
+
+// One editor process: its start-up report, or {"error": ...}.
+nlohmann::json runOnce(const OpenBench& o, const fs::path& scene, const fs::path& mesaCache,
+                       const fs::path& report) {
+    fs::remove(report);
+    std::string width = std::to_string(o.width), height = std::to_string(o.height);
+    uint64_t start = monotonicNs();
+    pid_t child = fork();
+    if (child == 0) {
+        setenv("LOOM_START_NS", std::to_string(start).c_str(), 1);
+        setenv("MESA_SHADER_CACHE_DIR", mesaCache.c_str(), 1);
+        execl("/proc/self/exe", "loom", "edit", scene.c_str(), "--width", width.c_str(), "--height",
+              height.c_str(), "--startup-report", report.c_str(), nullptr);
+        _exit(127);
+    }
+    int status = 0;
+    waitpid(child, &status, 0);
+    std::ifstream in(report);
+    auto parsed = nlohmann::json::parse(in, nullptr, false);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || parsed.is_discarded())
+        return {{"error", "the editor process failed (status " + std::to_string(status) + ")"}};
+    return parsed;
+}
+
+// The run with the median final_ms of `runs`, with every run's figures beside it.
+nlohmann::json medianRun(std::vector<nlohmann::json> runs, bool cold) {
+    for (const auto& r : runs)
+        if (r.contains("error")) return r;
+    std::sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) {
+        return a["final_ms"].template get<double>() < b["final_ms"].template get<double>();
+    });
+    nlohmann::json out = runs[runs.size() / 2];
+    std::vector<double> firsts, finals;
+    for (const auto& r : runs) {
+        firsts.push_back(r["first_frame_ms"]);
+        finals.push_back(r["final_ms"]);
+    }
+    std::sort(firsts.begin(), firsts.end());
+    out["first_frame_ms"] = firsts[firsts.size() / 2];  // the median of each
+    out["cold"] = cold;
+    out["runs"] = runs.size();
+    out["first_frame_ms_all"] = firsts;
+    out["final_ms_all"] = finals;
+    return out;
+}
+
+void printRun(const char* name, const nlohmann::json& r) {
+    if (r.contains("error")) {
+        std::printf("%s: failed: %s\n", name, r["error"].get<std::string>().c_str());
+        return;
+    }
+    std::printf("%s (median of %d): first frame %.0f ms, final frame %.0f ms (%d frames); parts:",
+                name, r["runs"].get<int>(), r["first_frame_ms"].get<double>(),
+                r["final_ms"].get<double>(), r["frames"].get<int>());
+    for (const auto& [part, ms] : r["parts"].items())
+        std::printf(" %s %.0f", part.c_str(), ms.get<double>());
+    std::printf(" ms\n");
+}
+
+}  // namespace
+
+int benchOpen(const OpenBench& o) {
+    if (!std::getenv("DISPLAY")) {
+        std::cerr << "loom bench open: needs a display (the editor's window): run it under Xvfb\n";
+        return 1;
+    }
+    fs::path dir = fs::temp_directory_path() / ("loom-bench-open-" + std::to_string(getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    fs::path scene = fs::path(o.scene.empty() ? contentPath("scenes/entrance.gltf") : o.scene);
+    std::string error;
+    if (o.generateMaterials > 0) scene = makeGeneratedScene(dir, o.generateMaterials, error);
+    nlohmann::json result = {{"scene", o.generateMaterials > 0 ? "generated" : scene.string()},
+                             {"materials", o.generateMaterials},
+                             {"width", o.width},
+                             {"height", o.height}};
+    if (!error.empty()) {
+        std::cerr << "loom bench open: " << error << '\n';
+        fs::remove_all(dir);
+        return 1;
+    }
+    fs::path report = dir / "startup.json";
+    const bool cold = !o.warmOnly, warm = !o.coldOnly;
+    std::vector<nlohmann::json> coldRuns, warmRuns;
+    for (int i = 0; i < o.runs; ++i) {
+        if (cold) {  // an empty Mesa cache each time: every program built from its source
+            fs::path mesa = dir / ("mesa-cold-" + std::to_string(i));
+            coldRuns.push_back(runOnce(o, scene, mesa, report));
+        }
+        if (warm) {
+            fs::path mesa = dir / "mesa-warm";
+            if (i == 0) runOnce(o, scene, mesa, report);  // fills the cache
+            warmRuns.push_back(runOnce(o, scene, mesa, report));
+        }
+    }
+    if (cold) result["cold"] = medianRun(coldRuns, true);
+    if (warm) result["warm"] = medianRun(warmRuns, false);
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    if (o.json) {
+        // One object: the warm run's figures at the top (cold when only cold was asked).
+        nlohmann::json top = warm ? result["warm"] : result["cold"];
+        for (const auto& key : {"first_frame_ms", "final_ms", "cold", "parts"})
+            if (top.contains(key)) result[key] = top[key];
+        std::cout << result.dump() << '\n';
+    } else {
+        if (cold) printRun("cold", result["cold"]);
+        if (warm) printRun("warm", result["warm"]);
+    }
+    bool failed =
+        (cold && result["cold"].contains("error")) || (warm && result["warm"].contains("error"));
+    return failed ? 1 : 0;
+}
+
+}  // namespace loom::tools
