@@ -9,6 +9,7 @@ target_include_directories(scene_save_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/
 # It writes test images with OpenImageIO directly.
 loom_test(material_test SOURCES engine/material_test.cpp DEPS engine PkgConfig::OIIO)
 loom_test(image_module_test SOURCES engine/image_module_test.cpp DEPS engine)
+loom_test(png_reader_test SOURCES engine/png_reader_test.cpp DEPS engine)
 loom_test(keywords_test SOURCES engine/keywords_test.cpp DEPS engine)
 loom_test(variants_test SOURCES engine/variants_test.cpp DEPS engine)
 loom_test(render_test SOURCES engine/render_test.cpp DEPS engine)
@@ -48,6 +49,9 @@ loom_cli_test(variants_compare 0 "Light +[0-9]+/[0-9]+ +[0-9]+/[0-9]+ +1\\.00 +1
     variants content/shaders/glossy.shader --compare content/shaders/glossy.shader)
 loom_cli_test(bench_variants_json 0 "\"stage_compiles\":13,.*\"variants\":768"
     bench variants --json --repeat 1)
+# Two editor processes (one fills the Mesa cache): the final frame is reached and reported.
+loom_cli_test(bench_open_json 0 "\"cold\":false,\"final_ms\":[1-9][0-9.]*,\"first_frame_ms\":[1-9]"
+    bench open --warm --runs 1 --width 640 --height 360 --json)
 loom_cli_test(render_lights 0 "wrote .*lights-cli\\.png \\(160x90, [0-9]+ draws: 3 base, 9 light, [0-9]+ into 3 shadow maps"
     render content/scenes/lights.gltf -o ${CMAKE_CURRENT_BINARY_DIR}/lights-cli.png
            --width 160 --height 90)

@@ -31,8 +31,14 @@ fs::path makeGeneratedScene(const fs::path& dir, int count, std::string& error) 
     fs::remove_all(dir / "content" / ".loom");
     fs::path folder = dir / "content" / "materials" / "generated";
     writeGeneratedMaterials(dir / "content", folder, count);
+    // Saving writes into a source scene (docs/scene-files.md): an empty one, the nodes added.
+    fs::path file = dir / "content" / "scenes" / "generated.gltf";
+    std::ofstream(file)
+        << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": []}], )"
+        << R"("nodes": []})" << '\n';
     AssetCache assets;
     Scene scene;
+    scene.path = file.string();
     int side = int(std::ceil(std::sqrt(double(count))));
     for (int i = 0; i < count; ++i) {
         glm::vec3 at(float(i % side) * 1.5f - side * 0.75f, 0.5f,
@@ -48,7 +54,6 @@ fs::path makeGeneratedScene(const fs::path& dir, int count, std::string& error) 
     scene.node(point).light->castShadows = true;
     scene.node(point).light->range = float(side) * 2.0f + 4.0f;
     createNode(scene, assets, CreateKind::DirectionalLight, glm::vec3(0.0f, 6.0f, 0.0f));
-    fs::path file = dir / "content" / "scenes" / "generated.gltf";
     std::vector<Diagnostic> problems;
     if (!saveGltfScene(scene, file.string(), problems)) {
         error = problems.empty() ? "cannot save the generated scene" : problems.front().format();
@@ -81,8 +86,11 @@ nlohmann::json runOnce(const OpenBench& o, const fs::path& scene, const fs::path
     waitpid(child, &status, 0);
     std::ifstream in(report);
     auto parsed = nlohmann::json::parse(in, nullptr, false);
+    if (!parsed.is_discarded() && !parsed.value("error", std::string()).empty())
+        return {{"error", parsed["error"]}};
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || parsed.is_discarded())
         return {{"error", "the editor process failed (status " + std::to_string(status) + ")"}};
+    parsed.erase("error");
     return parsed;
 }
 
@@ -153,26 +161,28 @@ int benchOpen(const OpenBench& o) {
         }
         if (warm) {
             fs::path mesa = dir / "mesa-warm";
-            if (i == 0) runOnce(o, scene, mesa, report);  // fills the cache
+            // Two runs fill the cache: Mesa writes it from a queue, and what a process that
+            // closes at its final frame had not written yet, the next run builds and writes.
+            for (int fill = 0; i == 0 && fill < 2; ++fill) runOnce(o, scene, mesa, report);
             warmRuns.push_back(runOnce(o, scene, mesa, report));
         }
     }
-    if (cold) result["cold"] = medianRun(coldRuns, true);
-    if (warm) result["warm"] = medianRun(warmRuns, false);
+    if (cold) result["cold_run"] = medianRun(coldRuns, true);
+    if (warm) result["warm_run"] = medianRun(warmRuns, false);
     std::error_code ec;
     fs::remove_all(dir, ec);
     if (o.json) {
         // One object: the warm run's figures at the top (cold when only cold was asked).
-        nlohmann::json top = warm ? result["warm"] : result["cold"];
+        nlohmann::json top = warm ? result["warm_run"] : result["cold_run"];
         for (const auto& key : {"first_frame_ms", "final_ms", "cold", "parts"})
             if (top.contains(key)) result[key] = top[key];
         std::cout << result.dump() << '\n';
     } else {
-        if (cold) printRun("cold", result["cold"]);
-        if (warm) printRun("warm", result["warm"]);
+        if (cold) printRun("cold", result["cold_run"]);
+        if (warm) printRun("warm", result["warm_run"]);
     }
-    bool failed =
-        (cold && result["cold"].contains("error")) || (warm && result["warm"].contains("error"));
+    bool failed = (cold && result["cold_run"].contains("error")) ||
+                  (warm && result["warm_run"].contains("error"));
     return failed ? 1 : 0;
 }
 

@@ -6,7 +6,6 @@ namespace loom::tools {
 
 Run addEdit(CLI::App& app) {
     auto o = std::make_shared<EditorOptions>();
-    o->startFast = true;
     o->scene = contentPath("scenes/entrance.gltf");
     auto* cmd = app.add_subcommand(
         "edit",
@@ -43,11 +42,13 @@ Run addEdit(CLI::App& app) {
                     "write when the start-up's moments and parts came to this file (JSON, "
                     "milliseconds since the process started) at the first frame in which every "
                     "program is built, and close: what `loom bench open` reads");
-    cmd->add_flag("!--no-fast-start", o->startFast,
+    auto wholeStart = std::make_shared<bool>(false);
+    cmd->add_flag("--no-fast-start", *wholeStart,
                   "build every program before the first frame (by default the window shows the "
                   "scene at once, with a placeholder grey where a material's programs are still "
                   "being built)");
-    return [o, cmd] {
+    return [o, cmd, wholeStart] {
+        o->startFast = !*wholeStart;
         // The default size fits the screen; a size asked for is kept (scripts, screenshots).
         o->fitScreen = cmd->count("--width") == 0 && cmd->count("--height") == 0;
         return runEditor(*o);

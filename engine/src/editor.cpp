@@ -227,7 +227,7 @@ static void writeScreenshot(const std::string& path, int width, int height) {
 // The start-up's moments and parts (engine/startup.h) as one JSON object, for `loom bench
 // open`: first_frame_ms, final_ms (the first frame with every program built), frames, marks,
 // parts.
-static void writeStartupReport(const std::string& path, int frames) {
+static void writeStartupReport(const std::string& path, int frames, const std::string& error) {
     nlohmann::json marks = nlohmann::json::array(), parts = nlohmann::json::object();
     double first = 0.0, last = 0.0;
     for (const auto& [name, ms] : startup::marks()) {
@@ -237,11 +237,8 @@ static void writeStartupReport(const std::string& path, int frames) {
     }
     for (int p = 0; p < int(startup::Part::Count); ++p)
         parts[startup::partName(startup::Part(p))] = startup::total(startup::Part(p));
-    nlohmann::json report = {{"first_frame_ms", first},
-                             {"final_ms", last},
-                             {"frames", frames},
-                             {"marks", marks},
-                             {"parts", parts}};
+    nlohmann::json report = {{"first_frame_ms", first}, {"final_ms", last}, {"frames", frames},
+                             {"error", error},          {"marks", marks},   {"parts", parts}};
     std::ofstream(path) << report.dump() << '\n';
 }
 
@@ -262,6 +259,7 @@ static void runFrames(GpuContext& gpu, EditorState& s, const EditorOptions& o) {
         last = now;
         int w = 0, h = 0;
         gpu.framebufferSize(w, h);
+        s.sceneViewDrawn = false;
         bool scriptGoesOn = buildUi(s, o, input, frame, w, h);
         releaseHeldKeys(gpu.window());
         drawUi(w, h);
@@ -270,10 +268,16 @@ static void runFrames(GpuContext& gpu, EditorState& s, const EditorOptions& o) {
         gpu.swapBuffers();
         if (frame == 0) startup::mark("first frame");
         bool building = s.context->sceneStats.pending > 0;
-        if (!building && !o.startupReport.empty()) {
+        if (!o.startupReport.empty() && (s.sceneViewDrawn && !building)) {
             startup::mark("final frame");
-            writeStartupReport(o.startupReport, frame + 1);
+            writeStartupReport(o.startupReport, frame + 1, "");
             break;
+        }
+        if (!o.startupReport.empty() && frame >= 3000) {  // not a start: say so, do not hang
+            writeStartupReport(o.startupReport, frame + 1,
+                               s.sceneViewDrawn ? "programs still pending after 3000 frames"
+                                                : "the window is too small for the scene view");
+            s.quit = true;
         }
         if (lastFrame) break;
         // While programs build, the next frame waits for one to arrive (at most 100 ms, so

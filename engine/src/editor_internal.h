@@ -79,6 +79,7 @@ struct EditorState {
     std::vector<std::unique_ptr<EditorPlugin>> plugins;
     OrbitCamera camera;
     std::unique_ptr<RenderTarget> sceneTarget;  // made at the first draw (GL: after the window)
+    bool sceneViewDrawn = false;                // this frame (a small window may have none)
     std::unique_ptr<PlayMode> play;
     glm::vec2 viewOrigin{0.0f}, viewSize{0.0f};
     EulerAngles euler;  // the inspector's rotation field

@@ -265,6 +265,7 @@ void drawSceneView(EditorState& s) {
     if (w != target.width() || h != target.height()) target.resize(w, h);
     View view = s.camera.view(float(w) / float(h));
     s.context->sceneStats = s.renderer->render(*s.scene, view, target);
+    s.sceneViewDrawn = true;
     if (s.context->selection != kNoNode && s.context->selection < s.scene->nodes.size())
         s.renderer->drawOutline(*s.scene, view, target, s.context->selection,
                                 glm::vec4(1.0f, 0.55f, 0.1f, 1.0f));

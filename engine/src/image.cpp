@@ -361,9 +361,7 @@ bool writePng(const std::string& path, const Image& image) {
     if (image.width <= 0 || image.height <= 0 ||
         image.rgba.size() != size_t(image.width) * image.height * 4)
         return false;
-    const ModuleLoad& load = imageModule();
-    return load.module &&
-           load.module->writePng(path.c_str(), image.width, image.height, image.rgba.data());
+    return writeRgbaPng(path, image.width, image.height, image.rgba.data());
 }
 
 std::shared_ptr<Texture> loadTexture(const std::string& path, ColorSpace colorSpace,

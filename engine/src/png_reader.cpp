@@ -105,4 +105,15 @@ bool readPng(const uint8_t* bytes, size_t size, PngPixels& out, std::string& err
     return ok;
 }
 
+bool writeRgbaPng(const std::string& path, int width, int height, const uint8_t* rgba) {
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    image.width = png_uint_32(width);
+    image.height = png_uint_32(height);
+    image.format = PNG_FORMAT_RGBA;  // 8-bit sRGB values with straight alpha, written as they are
+    bool ok = png_image_write_to_file(&image, path.c_str(), 0, rgba, 0, nullptr) != 0;
+    png_image_free(&image);
+    return ok;
+}
+
 }  // namespace loom

@@ -1,8 +1,8 @@
 #pragma once
-// PNG files with at most 8 bits per channel, read with libpng in the engine itself: the
-// content's textures are such PNGs, and reading them this way does not load the image module
-// (OpenImageIO and its web of libraries, 0.4 s and more: image_module.h). Other images, and
-// 16-bit PNGs, go through the module.
+// PNG files with at most 8 bits per channel, read (and PNGs written) with libpng in the engine
+// itself: the content's textures are such PNGs, and reading them this way does not load the
+// image module (OpenImageIO and its web of libraries, 0.4 s and more: image_module.h). Other
+// images, and 16-bit PNGs, are read through the module.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -27,5 +27,8 @@ bool readPngHeader(const uint8_t* bytes, size_t size, int& width, int& height, s
 // becomes 8-bit gray; no gamma is applied (as the image module reads PNGs). False with
 // `error` set when the file is broken.
 bool readPng(const uint8_t* bytes, size_t size, PngPixels& out, std::string& error);
+
+// Writes 8-bit RGBA (straight alpha, rows top to bottom) as a PNG file. False on failure.
+bool writeRgbaPng(const std::string& path, int width, int height, const uint8_t* rgba);
 
 }  // namespace loom

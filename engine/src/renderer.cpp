@@ -102,6 +102,7 @@ void Renderer::Impl::startBuild(EffectAsset& asset, EffectState& state, size_t p
             return variant;
         });
     ++building;
+    ++started;
 }
 
 // The program of an earlier revision of the same variant that worked, or null.
@@ -158,18 +159,18 @@ bool Renderer::waitForPrograms(std::chrono::milliseconds limit) {
     auto until = std::chrono::steady_clock::now() + limit;
     // The textures the waiting materials will want, meanwhile, one at a time.
     std::set<const Texture*> sent;
-    for (const Material* material : impl.waitingMaterials) {
+    for (const auto& material : impl.waitingMaterials) {
         for (const auto& [name, value] : material->values) {
             const auto* texture = std::get_if<std::shared_ptr<Texture>>(&value);
             if (!texture || !*texture || !sent.insert(texture->get()).second) continue;
             impl.gpu.texture(**texture);
             std::lock_guard lock(impl.signal->mutex);
-            if (impl.signal->count != impl.finishedSeen) return true;
+            if (impl.signal->count == impl.started) return true;
         }
     }
     std::unique_lock lock(impl.signal->mutex);
     impl.signal->finished.wait_until(lock, until,
-                                     [&] { return impl.signal->count != impl.finishedSeen; });
+                                     [&] { return impl.signal->count == impl.started; });
     return true;
 }
 
@@ -443,7 +444,7 @@ static void drawPass(FrameContext& f, const DrawItem& item, size_t passIndex,
     if (!program) {
         // Still building with no earlier revision to show, the placeholder; failed, the error
         // shader: its Base pass, once, not per light.
-        if (waiting && !light) impl.waitingMaterials.push_back(&material);
+        if (waiting && !light) impl.waitingMaterials.push_back(item.renderer->material);
         if (!waiting) ++impl.stats.errorDraws;
         EffectAsset& standIn = waiting ? *impl.placeholderEffect : *impl.errorEffect;
         if (light || !standIn.effect) return;
@@ -757,10 +758,6 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
     Impl& impl = *mImpl;
     impl.stats = FrameStats{};
     impl.draws.clear();
-    {
-        std::lock_guard lock(impl.signal->mutex);
-        impl.finishedSeen = impl.signal->count;  // builds done from here on end waitForPrograms
-    }
     impl.waitingMaterials.clear();
     impl.assets.poll();
 
@@ -793,6 +790,7 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
     glDepthMask(GL_TRUE);
     glDisable(GL_BLEND);
     addUpLightSamples(impl);
+    impl.drewFrame = true;
     return impl.stats;
 }
 

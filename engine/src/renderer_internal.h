@@ -87,11 +87,12 @@ struct Renderer::Impl {
     std::unique_ptr<WorkQueue> workers;
     std::shared_ptr<BuildSignal> signal = std::make_shared<BuildSignal>();
     size_t building = 0;
-    uint64_t finishedSeen = 0;   // signal->count when the latest frame began
-    size_t backgroundBuilt = 0;  // programs linked from a background build
+    uint64_t started = 0;        // background builds ever started (signal->count: finished)
+    size_t backgroundBuilt = 0;  // background builds taken (linked, or failed)
+    bool drewFrame = false;      // render() has finished a frame
     // Materials drawn with the placeholder: their textures are sent to the GPU while the frame
     // waits for their programs (waitForPrograms), not in the frame that first draws them.
-    std::vector<const Material*> waitingMaterials;
+    std::vector<std::shared_ptr<const Material>> waitingMaterials;
 
     EffectState& stateFor(EffectAsset& asset);
     // The program of one variant, built at once; with `waiting` (a background build) null and

@@ -25,13 +25,15 @@ static CullMode casterCull(const Effect& caster, size_t pass, const Effect& mate
     return casterPass.state.cull.value_or(firstPass.state.cull.value_or(CullMode::Back));
 }
 
-static void drawCaster(FrameContext& f, const DrawItem& item, const LightInfo& light,
-                       const glm::mat4& viewProj) {
+// The program that draws `item` into `light`'s shadow map: the material's own ShadowCaster
+// pass (so vertex displacement moves the shadow), or the engine's depth pass; `asset` and
+// `pass` say whose. Null when there is none, or while it builds in the background (pending).
+static const GpuProgram* casterProgram(FrameContext& f, const DrawItem& item,
+                                       const LightInfo& light, EffectAsset*& asset,
+                                       std::optional<size_t>& pass) {
     Renderer::Impl& impl = f.impl;
-    // The material's own ShadowCaster pass (so vertex displacement moves the shadow), or
-    // the engine's depth pass.
-    EffectAsset* asset = item.asset;
-    std::optional<size_t> pass = shadowCasterPass(*item.effect);
+    asset = item.asset;
+    pass = shadowCasterPass(*item.effect);
     KeywordSwitches engine = engineKeywords(item, &light);
     const Material& material = *item.renderer->material;
     const GpuProgram* program = nullptr;
@@ -42,19 +44,29 @@ static void drawCaster(FrameContext& f, const DrawItem& item, const LightInfo& l
         bool waiting = false;
         program = impl.program(*asset, *pass, key, f.background ? &waiting : nullptr);
         if (waiting) ++impl.stats.pending;
-        if (!program && !waiting) return;
+        if (!program && !waiting) return nullptr;
     }
     if (!program) {
         asset = impl.depthEffect.get();
         pass = 0;
-        if (!asset->effect) return;
+        if (!asset->effect) return nullptr;
         EffectState& state = impl.stateFor(*asset);
         VariantKey key = state.passes[0].select({&material.keywords, f.globals, &engine});
         bool waiting = false;
         program = impl.program(*asset, 0, key, f.background ? &waiting : nullptr);
         if (waiting) ++impl.stats.pending;  // not drawn yet: the map is drawn again
-        if (!program) return;
     }
+    return program;
+}
+
+static void drawCaster(FrameContext& f, const DrawItem& item, const LightInfo& light,
+                       const glm::mat4& viewProj) {
+    Renderer::Impl& impl = f.impl;
+    EffectAsset* asset = nullptr;
+    std::optional<size_t> pass;
+    const GpuProgram* program = casterProgram(f, item, light, asset, pass);
+    if (!program) return;
+    const Material& material = *item.renderer->material;
     CullMode cull = casterCull(*asset->effect, *pass, *item.effect);
     if (cull == CullMode::Off) {
         glDisable(GL_CULL_FACE);
@@ -151,13 +163,18 @@ void renderShadowMaps(FrameContext& f, const std::vector<DrawItem>& items,
         budget -= shadowMapBytes(*light.light);
         auto& map = impl.shadowMaps[light.node];
         if (!map) map = std::make_unique<ShadowMap>();
-        if (f.background && impl.backgroundBuilt == 0) {
+        if (f.background && impl.backgroundBuilt == 0 && (impl.building > 0 || !impl.drewFrame)) {
             // A fast start's first frames draw every object with the placeholder, which no
             // shadow reaches: making the maps (the first costs llvmpipe 100 ms and more) waits
-            // for the first real program.
+            // until the first background build arrives, or there is none.
             light.shadow = map.get();
             map->signature = 0;
             ++impl.stats.pending;
+            for (const DrawItem& item : items) {  // their builds start now all the same
+                EffectAsset* asset = nullptr;
+                std::optional<size_t> pass;
+                if (item.renderer->castShadows) casterProgram(f, item, light, asset, pass);
+            }
             continue;
         }
         map->allocate(light.light->type == LightType::Point,

@@ -83,5 +83,21 @@ TEST(EditorStartup, AFastStartEndsInTheFrameBuiltAllAtOnce) {
     EXPECT_EQ(differingPixels(*a, *b), 0) << "see " << dir;
 }
 
+// A scene with nothing to build (a light, no object) has its final frame too: nothing waits
+// for a program that never comes.
+TEST(EditorStartup, ASceneWithoutObjectsReachesItsFinalFrame) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    fs::path dir = scratchDir("editor-startup-empty");
+    fs::path scene = dir / "sun.gltf";
+    std::ofstream(scene) << R"({"asset": {"version": "2.0"}, "scene": 0,
+        "scenes": [{"nodes": [0]}], "extensionsUsed": ["KHR_lights_punctual"],
+        "extensions": {"KHR_lights_punctual": {"lights": [{"type": "directional"}]}},
+        "nodes": [{"name": "Sun", "extensions": {"KHR_lights_punctual": {"light": 0}}}]})";
+    runChild(scene, true, dir / "fast.png", dir / "fast.txt");
+    Seen fast = readSeen(dir / "fast.txt");
+    EXPECT_GE(fast.framesToFinal, 1) << "still pending after 600 frames";
+    EXPECT_TRUE(fs::exists(dir / "fast.png"));
+}
+
 }  // namespace
 }  // namespace loom
