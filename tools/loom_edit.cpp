@@ -26,7 +26,9 @@ Run addEdit(CLI::App& app) {
                     "window height (default 900, or the screen's if smaller)")
         ->check(CLI::Range(240, 8192));
     cmd->add_option("--frames", o->frames, "stop after N frames (for scripts)");
-    cmd->add_option("--screenshot", o->screenshot, "write the last frame to this PNG");
+    cmd->add_option("--screenshot", o->screenshot,
+                    "write the last frame to this PNG (with --frames, the frames go on until no "
+                    "shader is still being built, so that it shows no placeholder)");
     cmd->add_flag("--play", o->startPlaying, "start in play mode");
     cmd->add_option("--select", o->select,
                     "select the node with this name at start (its graph material opens in the "

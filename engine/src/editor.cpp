@@ -263,7 +263,11 @@ static void runFrames(GpuContext& gpu, EditorState& s, const EditorOptions& o) {
         bool scriptGoesOn = buildUi(s, o, input, frame, w, h);
         releaseHeldKeys(gpu.window());
         drawUi(w, h);
-        bool lastFrame = (o.frames > 0 && frame + 1 >= o.frames) || !scriptGoesOn;
+        // A screenshot shows the scene as it is, not its placeholders: the frames go on until
+        // nothing is pending (a fast start).
+        bool placeholders =
+            s.context->sceneStats.pending > 0 && !o.screenshot.empty() && frame < o.frames + 3000;
+        bool lastFrame = (o.frames > 0 && frame + 1 >= o.frames && !placeholders) || !scriptGoesOn;
         if (lastFrame && !o.screenshot.empty()) writeScreenshot(o.screenshot, w, h);
         gpu.swapBuffers();
         if (frame == 0) startup::mark("first frame");

@@ -36,8 +36,7 @@ TEST(PngReader, ReadsWhatTheImageModuleReads) {
               (Pixels{0, 0, 0, 255, 85, 85, 85, 255, 170, 170, 170, 255, 255, 255, 255, 255}));
     EXPECT_EQ(rgbaOf("gray-alpha.png"), (Pixels{10, 10, 10, 20, 200, 200, 200, 255}));
     // A palette's tRNS chunk becomes alpha, with the colors kept under alpha 0.
-    EXPECT_EQ(rgbaOf("palette-trns.png"),
-              (Pixels{255, 0, 0, 255, 0, 255, 0, 128, 0, 0, 255, 0}));
+    EXPECT_EQ(rgbaOf("palette-trns.png"), (Pixels{255, 0, 0, 255, 0, 255, 0, 128, 0, 0, 255, 0}));
     // A gamma chunk is not applied (values are sRGB-encoded as stored).
     EXPECT_EQ(rgbaOf("rgb-gama.png"), (Pixels{10, 20, 30, 255, 240, 250, 5, 255}));
     EXPECT_FALSE(moduleLoaded());
@@ -49,8 +48,8 @@ TEST(PngReader, ABrokenPngIsADiagnosticNamingTheFile) {
     ASSERT_GT(bytes.size(), 4000u);
     for (size_t keep : {size_t(30), size_t(200), size_t(4000)}) {
         std::vector<Diagnostic> problems;
-        auto image = decodeImage(reinterpret_cast<const uint8_t*>(bytes.data()), keep,
-                                 "cut.png", problems);
+        auto image =
+            decodeImage(reinterpret_cast<const uint8_t*>(bytes.data()), keep, "cut.png", problems);
         EXPECT_FALSE(image) << keep << " bytes";
         ASSERT_EQ(problems.size(), 1u) << keep << " bytes";
         EXPECT_EQ(problems[0].where.file, "cut.png");
