@@ -399,6 +399,53 @@ TEST(RenderHotReload, EditedMaterialShowsWithinASecond) {
     EXPECT_EQ(s.frame(), glm::u8vec4(0, 0, 255, 255));
 }
 
+// [SECTION] Background builds (Renderer::buildInBackground, the editor's fast start)
+// Frames until nothing is pending (at most 10 s); the last frame's center pixel.
+glm::u8vec4 frameWhenBuilt(SolidScene& s) {
+    auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (std::chrono::steady_clock::now() < until) {
+        FrameStats stats =
+            s.renderer.render(s.scene, sceneCameraView(s.scene, s.camera, 1.0f), s.target);
+        if (stats.pending == 0) return pixel(s.target.readPixels(), 16, 16);
+        s.renderer.waitForPrograms(std::chrono::milliseconds(100));
+    }
+    ADD_FAILURE() << "still pending after 10 s";
+    return {};
+}
+
+TEST(RenderBackground, AProgramBuildsBehindThePlaceholderThenDraws) {
+    SolidScene s("background_first", solidEffect("vec3(1.0, 0.0, 0.0)"));
+    s.renderer.buildInBackground = true;
+    View view = sceneCameraView(s.scene, s.camera, 1.0f);
+    EXPECT_GT(s.renderer.render(s.scene, view, s.target).pending, 0);
+    glm::u8vec4 placeholder = pixel(s.target.readPixels(), 16, 16);
+    EXPECT_TRUE(placeholder.r == placeholder.g && placeholder.g == placeholder.b)
+        << "the placeholder is grey";
+    EXPECT_EQ(frameWhenBuilt(s), glm::u8vec4(255, 0, 0, 255));
+    EXPECT_TRUE(s.renderer.problems().empty());
+}
+
+TEST(RenderBackground, AnEditedEffectDrawsItsOldProgramUntilTheNewOneIsBuilt) {
+    SolidScene s("background_edit", solidEffect("vec3(1.0, 0.0, 0.0)"));
+    s.renderer.buildInBackground = true;
+    EXPECT_EQ(frameWhenBuilt(s), glm::u8vec4(255, 0, 0, 255));
+    s.edit("solid.shader", solidEffect("vec3(0.0, 1.0, 0.0)"));
+    // The frame that sees the edit starts the new build and draws the old program meanwhile.
+    View view = sceneCameraView(s.scene, s.camera, 1.0f);
+    EXPECT_GT(s.renderer.render(s.scene, view, s.target).pending, 0);
+    EXPECT_EQ(pixel(s.target.readPixels(), 16, 16), glm::u8vec4(255, 0, 0, 255));
+    EXPECT_EQ(frameWhenBuilt(s), glm::u8vec4(0, 255, 0, 255));
+}
+
+TEST(RenderBackground, AVariantThatFailsInTheBackgroundDrawsTheErrorShader) {
+    SolidScene s("background_error", solidEffect("undefinedColor"));
+    s.renderer.buildInBackground = true;
+    EXPECT_EQ(frameWhenBuilt(s), glm::u8vec4(255, 0, 255, 255));
+    ASSERT_FALSE(s.renderer.problems().empty());
+    EXPECT_EQ(s.renderer.problems()[0].code, DiagnosticCode::GlslError);
+    EXPECT_EQ(s.renderer.problems()[0].where.line, 12);
+}
+
 // [SECTION] Light culling and draw order
 TEST(RenderPasses, ALightDrawsOnlyObjectsItsRangeReaches) {
     LitFloor f;
