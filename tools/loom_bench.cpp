@@ -278,7 +278,7 @@ Bench addOpenBench(CLI::App& cmd) {
     auto* open = cmd.add_subcommand(
         "open",
         "From process start to the editor's first frame (placeholders allowed) and to the first "
-        "frame in which every object draws with its own programs, with the parts (window, "
+        "frame in which every object draws with its own programs, with the parts (process, window, "
         "scene, textures, graph compiles, GLSL validation, GL programs, uploads), cold (an "
         "empty Mesa shader cache) and warm; each run a new `loom edit` process (a window: use "
         "Xvfb without a display).");

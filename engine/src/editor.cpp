@@ -234,6 +234,7 @@ static void writeStartupReport(const std::string& path, int frames, const std::s
         marks.push_back({name, ms});
         if (name == "first frame") first = ms;
         if (name == "final frame") last = ms;
+        if (name == "main") parts["process"] = ms;  // exec, dynamic linking, static set-up
     }
     for (int p = 0; p < int(startup::Part::Count); ++p)
         parts[startup::partName(startup::Part(p))] = startup::total(startup::Part(p));
