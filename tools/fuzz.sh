@@ -21,8 +21,9 @@ declare -A ABOUT=(
     [effect]="effect files (.shader) through parseEffect with the default include resolver"
     [nodes]="data-file nodes (content/nodes/*.json) through NodeLibrary::addFromJson"
     [graph]="the shader graph's own loaders: graph materials and node files, saved and reloaded"
+    [image]="images through decodeImage: plain PNGs with libpng, other formats through the module"
 )
-ORDER=(gltf material effect nodes graph)
+ORDER=(gltf material effect nodes graph image)
 
 # The seed files of a target: every file of its kinds in content/ and tests/corpus (and the
 # engine's built-in effects), paths relative to the repository, one a line.
@@ -34,6 +35,7 @@ seeds() {
         effect) find "${dirs[@]}" engine/shaders -type f -name '*.shader' ;;
         nodes) find "${dirs[@]}" -type f -name '*.json' ;;
         graph) find "${dirs[@]}" -type f \( -name '*.mat' -o -name '*.json' \) ;;
+        image) find "${dirs[@]}" -type f \( -name '*.png' -o -name '*.jpg' -o -name '*.bmp' \) ;;
     esac
 }
 
