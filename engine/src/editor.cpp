@@ -21,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/project.h"
 #include "engine/startup.h"
 
 #include "editor_internal.h"
@@ -120,6 +121,7 @@ static std::unique_ptr<Scene> readScene(AssetCache& assets, const std::string& p
 // see, the orbit camera. A scene with errors opens all the same, its problems in the Problems
 // panel (as Unity and Godot open one); false when nothing could be read.
 static bool openScene(EditorState& s, const std::vector<Diagnostic>& problems, bool fast) {
+    s.fastStart = fast;
     for (const Diagnostic& d : problems) std::cerr << d.format() << '\n';
     if (!s.scene) return false;
     s.renderer = std::make_unique<Renderer>(s.assets);
@@ -243,12 +245,44 @@ static void writeStartupReport(const std::string& path, int frames, const std::s
     std::ofstream(path) << report.dump() << '\n';
 }
 
+// Opens the scene at `path` in place of the one open (EditorState::sceneToOpen), as Unity
+// does: Play stops, the plugins, the renderer, the history and the selection start afresh on
+// it; the asset cache (materials, textures) and the browser stay. A scene that cannot be read
+// leaves the open one as it was, its problems in the Problems panel.
+static void switchScene(EditorState& s, const std::string& path) {
+    std::vector<Diagnostic> problems;
+    std::unique_ptr<Scene> scene = readScene(s.assets, path, problems);
+    if (!scene) {
+        s.context->log.insert(s.context->log.end(), problems.begin(), problems.end());
+        s.context->message("cannot open " + path + "; " + s.scene->path + " stays open");
+        return;
+    }
+    setPlaying(s, false);
+    s.plugins.clear();  // they hold the context and the scene
+    s.history.reset();
+    s.context.reset();
+    s.play.reset();
+    s.renderer.reset();
+    s.scene = std::move(scene);
+    s.gizmo = {};
+    s.dropTarget = s.dropShown = {};
+    s.stepName = "Edit";
+    if (projectRootOf(path) != s.browser.root) s.browser = BrowserState{};
+    openScene(s, problems, s.fastStart);
+    s.context->message("opened " + path);
+}
+
 // Frame after frame until the window closes, `frames` are drawn or the script has finished.
 static void runFrames(GpuContext& gpu, EditorState& s, const EditorOptions& o) {
     EditorInput input;
     auto last = std::chrono::steady_clock::now();
     for (int frame = 0; !s.quit; ++frame) {
         glfwPollEvents();
+        if (s.openSceneNow) {
+            s.openSceneNow = false;
+            switchScene(s, s.sceneToOpen);
+            s.sceneToOpen.clear();
+        }
         if (glfwWindowShouldClose(gpu.window())) {
             glfwSetWindowShouldClose(gpu.window(), GLFW_FALSE);
             bool ask = s.context->sceneUnsaved && !o.script && o.frames == 0;

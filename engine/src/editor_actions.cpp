@@ -47,6 +47,16 @@ void setPlaying(EditorState& s, bool playing) {
     for (auto& p : s.plugins) p->onPlay(*s.context, playing);
 }
 
+void requestScene(EditorState& s, const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(path, s.scene->path, ec)) return;  // open already
+    s.sceneToOpen = path;
+    if (s.context->sceneUnsaved)
+        s.askToOpen = true;
+    else
+        s.openSceneNow = true;
+}
+
 // Saves the scene over the file it came from (not while playing: Play changes are temporary).
 bool saveScene(EditorState& s) {
     if (s.context->playing) {

@@ -33,6 +33,11 @@ bool listed(const fs::path& path) {
     return !name.empty() && name[0] != '.' && path.extension() != ".bin" && name != kProjectMarker;
 }
 
+bool isScene(const std::string& item) {
+    std::string ext = lowered(fs::path(item).extension().string());
+    return ext == ".gltf" || ext == ".glb";
+}
+
 std::string itemPath(const fs::path& path, const fs::path& root) {
     return path.lexically_relative(root).generic_string();
 }
@@ -361,6 +366,8 @@ void drawItemMenu(EditorState& s, const std::string& item) {
     BrowserState& b = s.browser;
     if (!ImGui::BeginPopupContextItem("item")) return;
     b.selected = item;
+    if (isScene(item) && remembered(s, "Open scene", ImGui::MenuItem("Open")))
+        requestScene(s, absoluteOf(s, item).string());
     if (remembered(s, "Duplicate asset", ImGui::MenuItem("Duplicate")))
         s.afterUi.push_back([&s, item] { duplicate(s, item); });
     if (remembered(s, "Rename asset", ImGui::MenuItem("Rename"))) {
@@ -388,9 +395,11 @@ void open(EditorState& s, const std::string& item, bool folder) {
         return;
     }
     std::string file = absoluteOf(s, item).string();
+    if (isScene(item)) return requestScene(s, file);
     for (auto& p : s.plugins)
         if (p->openAsset(*s.context, file)) return;
-    s.context->message("no editor opens " + item + " (materials open in the graph panel)");
+    s.context->message("no editor opens " + item +
+                       " (scenes open in the editor, graph materials in the graph panel)");
 }
 
 void drawRenameField(EditorState& s, const std::string& item) {

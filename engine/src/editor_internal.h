@@ -95,6 +95,12 @@ struct EditorState {
     bool panelHovered = false, panelFocused = false;
     std::string title;                     // the window's, as last set
     bool askToQuit = false, quit = false;  // closing with unsaved changes asks first
+    // A scene asked for in the asset browser (double-click, Open): opened at the start of the
+    // next frame once nothing stands in the way (unsaved changes ask first).
+    std::string sceneToOpen;
+    bool askToOpen = false, openSceneNow = false;
+    bool promptOpens = false;  // the unsaved-changes prompt is for opening a scene, not closing
+    bool fastStart = false;    // EditorOptions::startFast, for scenes opened later too
     EditorLayout layout;
     bool sceneHovered = false;  // the mouse is over the scene view's window
     // Edits that change the node list wait until the panels are drawn (the hierarchy holds
@@ -113,6 +119,9 @@ bool remembered(EditorState& s, const char* label, bool clicked);
 void recordStep(EditorState& s, const std::string& what);
 void select(EditorState& s, NodeId node);
 void setPlaying(EditorState& s, bool playing);
+// Opens the scene at `path` in place of this one (asking first when this one has unsaved
+// changes); the switch itself happens at the start of the next frame (editor.cpp).
+void requestScene(EditorState& s, const std::string& path);
 // Saves the scene over the file it came from (not while playing: Play changes are temporary).
 bool saveScene(EditorState& s);
 void undoScene(EditorState& s, bool redo);
@@ -139,6 +148,7 @@ void drawHierarchyNode(EditorState& s, NodeId id);
 void drawInspector(EditorState& s);
 void drawProblems(EditorState& s);
 void drawSceneView(EditorState& s);
+// Asks before closing, or before opening another scene, when the scene has unsaved changes.
 void drawQuitPrompt(EditorState& s);
 
 // [SECTION] Layout (editor_layout.cpp)

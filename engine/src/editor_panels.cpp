@@ -292,24 +292,38 @@ void drawSceneView(EditorState& s) {
     handleSceneInput(s, hovered);
 }
 
-// Closing the window with unsaved scene changes asks, as every editor does.
+// Closing the window, or opening another scene, with unsaved scene changes asks, as every
+// editor does.
 void drawQuitPrompt(EditorState& s) {
-    if (s.askToQuit) ImGui::OpenPopup("Unsaved changes");
-    s.askToQuit = false;
+    if (s.askToQuit || s.askToOpen) {
+        s.promptOpens = s.askToOpen;
+        ImGui::OpenPopup("Unsaved changes");
+    }
+    s.askToQuit = s.askToOpen = false;
     if (!ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize))
         return;
-    ImGui::Text("Save the changes to %s before closing?", s.scene->path.c_str());
-    if (remembered(s, "Save and close", ImGui::Button("Save"))) {
-        s.quit = saveScene(s);  // a failed save stays open, its problems shown
+    bool opening = s.promptOpens;
+    if (opening)
+        ImGui::Text("Save the changes to %s before opening %s?", s.scene->path.c_str(),
+                    s.sceneToOpen.c_str());
+    else
+        ImGui::Text("Save the changes to %s before closing?", s.scene->path.c_str());
+    // Go on: close the window, or open the other scene at the next frame.
+    auto goOn = [&] { (opening ? s.openSceneNow : s.quit) = true; };
+    if (remembered(s, opening ? "Save and open" : "Save and close", ImGui::Button("Save"))) {
+        if (saveScene(s)) goOn();  // a failed save stays, its problems shown
         ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
     if (remembered(s, "Don't Save", ImGui::Button("Don't Save"))) {
-        s.quit = true;
+        goOn();
         ImGui::CloseCurrentPopup();
     }
     ImGui::SameLine();
-    if (remembered(s, "Cancel", ImGui::Button("Cancel"))) ImGui::CloseCurrentPopup();
+    if (remembered(s, "Cancel", ImGui::Button("Cancel"))) {
+        if (opening) s.sceneToOpen.clear();
+        ImGui::CloseCurrentPopup();
+    }
     ImGui::EndPopup();
 }
 

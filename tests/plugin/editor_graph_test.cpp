@@ -743,5 +743,92 @@ TEST(EditorBrowser, RenameUpdatesTheSceneDeleteIsRefusedWhileReferencedDuplicate
     EXPECT_TRUE(unsavedAfterRename) << "the scene file still names the old file";
 }
 
+// Another scene opens from the browser, as in Unity: with unsaved changes the editor asks
+// first (Cancel keeps the scene, Don't Save opens the other and leaves the file as it was);
+// the hierarchy, selection and history are then the new scene's.
+TEST(EditorBrowser, AnotherSceneOpensFromTheBrowserAskingFirstWhenUnsaved) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path content = contentCopy("editor-browser-scenes");
+    std::string entranceBefore = readText(content / "scenes" / "entrance.gltf");
+    bool askedOnCancel = false, keptOnCancel = false, unsavedAfter = true;
+    std::string openedPath;
+    NodeId floorAfter = kNoNode, wallAfter = kNoNode;
+    Image drawnAfter;
+    Script s;
+    auto at = [](const std::string& label) {
+        return [label](EditorContext& e, EditorInput& in) {
+            auto it = e.widgets.find(label);
+            if (it == e.widgets.end()) return false;
+            in.mouse = it->second;
+            return true;
+        };
+    };
+    auto press = [&](const std::string& label, int button) {
+        s.then(at(label));
+        s.wait(1);
+        s.then([button](EditorContext&, EditorInput& in) { return in.buttons[button] = true; });
+        s.wait(1);
+        s.then([button](EditorContext&, EditorInput& in) { return !(in.buttons[button] = false); });
+        s.wait(2);
+    };
+    s.wait(3);
+    s.then([](EditorContext& e, EditorInput&) {  // an edit: the scene is unsaved
+        e.scene.node(e.scene.find("Pedestal")).local.translation.x += 0.5f;
+        return true;
+    });
+    s.wait(2);
+    press("asset search", 0);  // a user types to find it
+    s.then([](EditorContext&, EditorInput& in) { return in.text = "shadows.gltf", true; });
+    s.wait(1);
+    s.then([](EditorContext&, EditorInput& in) { return in.text.clear(), true; });
+    s.wait(2);
+    press("asset:scenes/shadows.gltf", 1);
+    press("Open scene", 0);
+    s.then([&](EditorContext& e, EditorInput&) {
+        askedOnCancel = e.widgets.count("Cancel") > 0;
+        return true;
+    });
+    press("Cancel", 0);
+    s.wait(2);
+    s.then([&](EditorContext& e, EditorInput&) {
+        keptOnCancel = e.scene.find("Steel Wall") != kNoNode && e.sceneUnsaved;
+        return true;
+    });
+    press("asset:scenes/shadows.gltf", 1);
+    press("Open scene", 0);
+    press("Don't Save", 0);
+    s.wait(3);
+    s.then([&](EditorContext& e, EditorInput&) {
+        openedPath = e.scene.path;
+        floorAfter = e.scene.find("Floor");
+        wallAfter = e.scene.find("Steel Wall");
+        unsavedAfter = e.sceneUnsaved;
+        return true;
+    });
+    s.then([&](EditorContext& e, EditorInput&) {
+        drawnAfter = e.sceneView->readPixels();
+        return true;
+    });
+    ASSERT_EQ(runScript(content, s, 1280, 720, "", "scenes"), 0);
+    ASSERT_TRUE(s.steps.empty());
+    EXPECT_TRUE(askedOnCancel) << "the unsaved prompt came up";
+    EXPECT_TRUE(keptOnCancel) << "Cancel kept the entrance, unsaved";
+    EXPECT_EQ(fs::path(openedPath).filename(), "shadows.gltf");
+    EXPECT_NE(floorAfter, kNoNode);
+    EXPECT_EQ(wallAfter, kNoNode) << "the entrance's nodes are gone";
+    EXPECT_FALSE(unsavedAfter);
+    EXPECT_EQ(readText(content / "scenes" / "entrance.gltf"), entranceBefore) << "Don't Save";
+    // The new scene is drawn: its lit floor fills much of the view, in the shadows scene's
+    // colours, not the entrance's last frame.
+    int lit = 0;
+    for (int y = 0; y < drawnAfter.height; ++y)
+        for (int x = 0; x < drawnAfter.width; ++x) {
+            glm::u8vec4 p = pixel(drawnAfter, x, y);
+            lit += p.r + p.g + p.b > 120;
+        }
+    EXPECT_GT(lit, drawnAfter.width * drawnAfter.height / 10);
+}
+
 }  // namespace
 }  // namespace loom
