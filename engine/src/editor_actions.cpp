@@ -47,6 +47,15 @@ void setPlaying(EditorState& s, bool playing) {
     for (auto& p : s.plugins) p->onPlay(*s.context, playing);
 }
 
+void reparent(EditorState& s, NodeId node, NodeId parent) {
+    if (node >= s.scene->nodes.size() || s.scene->node(node).parent == parent) return;
+    if (!reparentNode(*s.scene, node, parent)) {
+        s.context->message("a node cannot go under itself or one of its children");
+        return;
+    }
+    s.stepName = "Reparent";
+}
+
 void requestScene(EditorState& s, const std::string& path) {
     std::error_code ec;
     if (std::filesystem::equivalent(path, s.scene->path, ec)) return;  // open already

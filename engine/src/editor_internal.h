@@ -122,6 +122,9 @@ void setPlaying(EditorState& s, bool playing);
 // Opens the scene at `path` in place of this one (asking first when this one has unsaved
 // changes); the switch itself happens at the start of the next frame (editor.cpp).
 void requestScene(EditorState& s, const std::string& path);
+// Puts `node` under `parent` (kNoNode: a root) where it is in the world: one undo step; a
+// node cannot go under itself or its own children (a message says so).
+void reparent(EditorState& s, NodeId node, NodeId parent);
 // Saves the scene over the file it came from (not while playing: Play changes are temporary).
 bool saveScene(EditorState& s);
 void undoScene(EditorState& s, bool redo);
@@ -139,12 +142,15 @@ void assignMaterial(EditorState& s, NodeId node, int primitive, const std::strin
 // [SECTION] The asset browser (editor_browser.cpp)
 // What a material dragged from the browser carries: its file's path (a C string).
 inline constexpr const char* kMaterialPayload = "LOOM_MATERIAL";
+inline constexpr const char* kNodePayload = "LOOM_NODE";  // a hierarchy row dragged: its NodeId
 void drawBrowser(EditorState& s);
 
 // [SECTION] Panels (editor_panels.cpp)
 void drawCreateMenu(EditorState& s);
 void drawToolbar(EditorState& s);
 void drawHierarchyNode(EditorState& s, NodeId id);
+// The hierarchy's space below its rows: a node dropped there becomes a root.
+void drawHierarchyRootDrop(EditorState& s);
 void drawInspector(EditorState& s);
 void drawProblems(EditorState& s);
 void drawSceneView(EditorState& s);

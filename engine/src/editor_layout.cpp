@@ -67,6 +67,7 @@ void drawLayout(EditorState& s, int width, int height) {
         place(0, toolbar, left, centerH);
         ImGui::Begin("Hierarchy", nullptr, fixed);
         for (NodeId root : s.scene->roots) drawHierarchyNode(s, root);
+        drawHierarchyRootDrop(s);
         if (ImGui::BeginPopupContextWindow(
                 "hierarchy", ImGuiPopupFlags_MouseButtonRight | ImGuiPopupFlags_NoOpenOverItems)) {
             drawCreateMenu(s);

@@ -31,6 +31,27 @@ void acceptMaterialDrop(EditorState& s, std::optional<PickHit> onto) {
     ImGui::EndDragDropTarget();
 }
 
+// A dragged hierarchy row dropped on the last item: under `parent` (kNoNode: a root).
+static void acceptNodeDrop(EditorState& s, NodeId parent) {
+    if (!ImGui::BeginDragDropTarget()) return;
+    if (const ImGuiPayload* payload = ImGui::AcceptDragDropPayload(kNodePayload)) {
+        NodeId moved = *static_cast<const NodeId*>(payload->Data);
+        s.afterUi.push_back([&s, moved, parent] { reparent(s, moved, parent); });
+    }
+    ImGui::EndDragDropTarget();
+}
+
+void drawHierarchyRootDrop(EditorState& s) {
+    // Only while a row is dragged: otherwise the space is the window's own (its right-click
+    // Create menu opens there, not over an item).
+    const ImGuiPayload* dragged = ImGui::GetDragDropPayload();
+    if (!dragged || !dragged->IsDataType(kNodePayload)) return;
+    ImVec2 space = ImGui::GetContentRegionAvail();
+    ImGui::Dummy(ImVec2(std::max(space.x, 1.0f), std::max(space.y, 24.0f)));
+    remembered(s, "hierarchy space", false);
+    acceptNodeDrop(s, kNoNode);
+}
+
 void drawCreateMenu(EditorState& s) {
     for (CreateKind kind :
          {CreateKind::PointLight, CreateKind::SpotLight, CreateKind::DirectionalLight,
@@ -83,7 +104,15 @@ void drawHierarchyNode(EditorState& s, NodeId id) {
     const char* kind = node.light ? " (light)" : node.camera ? " (camera)" : "";
     bool open = ImGui::TreeNodeEx(reinterpret_cast<void*>(uintptr_t(id) + 1), flags, "%s%s",
                                   node.name.c_str(), kind);
+    remembered(s, ("node:" + node.name).c_str(), false);
     if (ImGui::IsItemClicked()) select(s, id);
+    // Drag a row onto another to put it under that one (Unity's and Godot's hierarchies).
+    if (ImGui::BeginDragDropSource()) {
+        ImGui::SetDragDropPayload(kNodePayload, &id, sizeof id);
+        ImGui::TextUnformatted(node.name.c_str());
+        ImGui::EndDragDropSource();
+    }
+    acceptNodeDrop(s, id);
     acceptMaterialDrop(s, PickHit{id, -1});  // a row takes a material for every primitive
     if (ImGui::BeginPopupContextItem()) {
         select(s, id);

@@ -118,7 +118,9 @@ Json SceneWriter::remapNodes(const Json& list) const {
 
 // A node's children or a scene's roots as the scene holds them (`wanted`): the renumbered
 // source list while it holds those in that order (it may hold more: nodes the loader skipped
-// as a second parent's), else `wanted`. An empty list is left out, as glTF asks.
+// as a second parent's), else `wanted`. A scene node the source lists here but the scene holds
+// elsewhere (moved under another parent) leaves the list. An empty list is left out, as glTF
+// asks.
 void SceneWriter::writeNodeList(Json& object, const std::string& key,
                                 const std::vector<NodeId>& wanted) {
     std::vector<long long> want;
@@ -126,10 +128,21 @@ void SceneWriter::writeNodeList(Json& object, const std::string& key,
     const Json* source = member(object, key);
     Json list = source ? remapNodes(*source) : Json::array();
     std::set<long long> wantSet(want.begin(), want.end());
+    std::set<long long> sceneNodes;
+    for (NodeId id = 0; id < mScene.nodes.size(); ++id) sceneNodes.insert(mOutput[id]);
     std::vector<long long> kept;
-    for (long long i : indexList(&list))
+    bool moved = false;
+    for (long long i : indexList(&list)) {
         if (wantSet.count(i)) kept.push_back(i);
-    if (kept != want) list = want;
+        if (!wantSet.count(i) && sceneNodes.count(i)) moved = true;
+    }
+    if (kept != want || moved) {
+        // What the scene holds here, then the entries that are no scene node's, as they were.
+        Json rebuilt = want;
+        for (long long i : indexList(&list))
+            if (!wantSet.count(i) && !sceneNodes.count(i)) rebuilt.push_back(i);
+        list = std::move(rebuilt);
+    }
     if (list.empty())
         object.erase(key);
     else

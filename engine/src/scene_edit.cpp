@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <functional>
 
+#include "gltf_transform.h"
+
 namespace loom {
 
 // [SECTION] Meshes made in code
@@ -176,6 +178,27 @@ void deleteNode(Scene& scene, NodeId node) {
     }
     remapList(scene.roots);
     scene.nodes = std::move(kept);
+}
+
+bool reparentNode(Scene& scene, NodeId node, NodeId parent) {
+    if (node >= scene.nodes.size() || (parent != kNoNode && parent >= scene.nodes.size()))
+        return false;
+    for (NodeId up = parent; up != kNoNode; up = scene.node(up).parent)
+        if (up == node) return false;  // under itself or a child of its own
+    glm::mat4 world = scene.worldMatrix(node);
+    glm::mat4 parentWorld = parent == kNoNode ? glm::mat4(1.0f) : scene.worldMatrix(parent);
+    glm::mat4 local = glm::inverse(parentWorld) * world;
+    double values[16];
+    for (int i = 0; i < 16; ++i) values[i] = double(local[i / 4][i % 4]);
+    NodeId old = scene.node(node).parent;
+    std::vector<NodeId>& from = old == kNoNode ? scene.roots : scene.node(old).children;
+    from.erase(std::remove(from.begin(), from.end(), node), from.end());
+    std::vector<NodeId>& to = parent == kNoNode ? scene.roots : scene.node(parent).children;
+    to.push_back(node);
+    Node& n = scene.node(node);
+    n.parent = parent;
+    n.local = decomposeGltfMatrix(values);
+    return true;
 }
 
 // [SECTION] The preview scene

@@ -117,6 +117,40 @@ TEST(SceneEdit, CreatedNodesHaveUniqueNamesAndWhatTheirKindNeeds) {
     EXPECT_FALSE(e.scene->node(createNode(*e.scene, e.assets, CreateKind::Empty, {})).light);
 }
 
+void expectNear(const glm::mat4& a, const glm::mat4& b, const std::string& what) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            EXPECT_NEAR(a[c][r], b[c][r], 1e-4f) << what << " [" << c << "][" << r << "]";
+}
+
+TEST(SceneEdit, ReparentingKeepsTheNodeWhereItIsAndRefusesALoop) {
+    Entrance e;
+    ASSERT_TRUE(e.scene);
+    Scene& s = *e.scene;
+    NodeId sphere = s.find("Silver Sphere"), pedestal = s.find("Pedestal");
+    ASSERT_NE(sphere, kNoNode);
+    ASSERT_NE(pedestal, kNoNode);
+    s.node(pedestal).local.rotation = glm::angleAxis(0.7f, glm::vec3(0, 1, 0));  // a turned,
+    s.node(pedestal).local.scale = glm::vec3(2.0f);                              // larger parent
+    glm::mat4 world = s.worldMatrix(sphere);
+    size_t roots = s.roots.size();
+    ASSERT_TRUE(reparentNode(s, sphere, pedestal));
+    EXPECT_EQ(s.node(sphere).parent, pedestal);
+    EXPECT_EQ(s.node(pedestal).children.back(), sphere);
+    EXPECT_EQ(s.roots.size(), roots - 1);
+    expectNear(s.worldMatrix(sphere), world, "under the pedestal");
+    expectSoundHierarchy(s);
+    // Not under itself, nor under its own child.
+    EXPECT_FALSE(reparentNode(s, pedestal, pedestal));
+    EXPECT_FALSE(reparentNode(s, pedestal, sphere));
+    EXPECT_EQ(s.node(pedestal).parent, kNoNode);
+    ASSERT_TRUE(reparentNode(s, sphere, kNoNode));
+    EXPECT_EQ(s.node(sphere).parent, kNoNode);
+    EXPECT_EQ(s.roots.size(), roots);
+    expectNear(s.worldMatrix(sphere), world, "a root again");
+    expectSoundHierarchy(s);
+}
+
 TEST(SceneHistory, EachRecordedChangeIsOneStepUndoneAndRedoneExactly) {
     Entrance e;
     ASSERT_TRUE(e.scene);

@@ -227,6 +227,32 @@ TEST(SceneSaveCanonical, MovingANodeChangesOnlyLinesOfThatNode) {
               scene->node(sphere).local.translation);
 }
 
+// A node put under another (the hierarchy's drag) saves as a child there, where it was in
+// the world, and loads so again.
+TEST(SceneSaveNodes, AReparentedNodeSavesUnderItsNewParent) {
+    fs::path file = scratchContent() / "scenes" / "entrance.gltf";
+    AssetCache assets;
+    auto scene = load(file, assets);
+    ASSERT_TRUE(scene);
+    NodeId sphere = scene->find("Silver Sphere"), pedestal = scene->find("Pedestal");
+    glm::mat4 world = scene->worldMatrix(sphere);
+    ASSERT_TRUE(reparentNode(*scene, sphere, pedestal));
+    ASSERT_TRUE(save(*scene, file));
+    AssetCache again;
+    auto reloaded = load(file, again);
+    ASSERT_TRUE(reloaded);
+    NodeId s2 = reloaded->find("Silver Sphere"), p2 = reloaded->find("Pedestal");
+    EXPECT_EQ(reloaded->node(s2).parent, p2);
+    EXPECT_EQ(reloaded->nodes.size(), scene->nodes.size());
+    glm::mat4 after = reloaded->worldMatrix(s2);
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) EXPECT_NEAR(after[c][r], world[c][r], 1e-4f);
+    // Saved again unchanged, the file keeps its bytes.
+    std::string text = readText(file);
+    ASSERT_TRUE(save(*reloaded, file));
+    EXPECT_EQ(readText(file), text);
+}
+
 TEST(SceneSaveCanonical, ChangingALightsIntensityChangesOnlyThatLight) {
     fs::path file = scratchContent() / "scenes" / "entrance.gltf";
     std::vector<std::string> before = linesOf(readText(file));

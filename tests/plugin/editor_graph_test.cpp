@@ -830,5 +830,69 @@ TEST(EditorBrowser, AnotherSceneOpensFromTheBrowserAskingFirstWhenUnsaved) {
     EXPECT_GT(lit, drawnAfter.width * drawnAfter.height / 10);
 }
 
+// Drag a hierarchy row onto another: the node goes under it where it is in the world, as
+// in Unity and Godot; Ctrl+Z puts it back exactly; dropped below the rows, it is a root again.
+TEST(EditorScene, AHierarchyRowDraggedOntoAnotherGoesUnderItAndUndoes) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path content = contentCopy("editor-reparent");
+    NodeId parentAfterDrop = 0, parentAfterUndo = 0, parentAfterRootDrop = 0, pedestal = 0;
+    glm::vec3 worldBefore{0.0f}, worldAfterDrop{0.0f};
+    Transform localBefore, localAfterUndo;
+    Script s;
+    auto row = [](const std::string& name) {
+        return [name](EditorContext& e) -> glm::vec2 {
+            auto it = e.widgets.find("node:" + name);
+            return it == e.widgets.end() ? glm::vec2(-1.0f) : it->second;
+        };
+    };
+    EditorContext* context = nullptr;
+    s.wait(3);
+    s.then([&](EditorContext& e, EditorInput&) {
+        context = &e;
+        NodeId sphere = e.scene.find("Silver Sphere");
+        worldBefore = glm::vec3(e.scene.worldMatrix(sphere)[3]);
+        localBefore = e.scene.node(sphere).local;
+        return e.widgets.count("node:Silver Sphere") && e.widgets.count("node:Pedestal");
+    });
+    s.drag([&] { return row("Silver Sphere")(*context); },
+           [&] { return row("Pedestal")(*context); });
+    s.wait(3);
+    s.then([&](EditorContext& e, EditorInput&) {
+        NodeId sphere = e.scene.find("Silver Sphere");
+        parentAfterDrop = e.scene.node(sphere).parent;
+        pedestal = e.scene.find("Pedestal");
+        worldAfterDrop = glm::vec3(e.scene.worldMatrix(sphere)[3]);
+        return true;
+    });
+    s.move([&] { return glm::vec2(120.0f, 300.0f); });  // the mouse over the hierarchy
+    s.keys({GLFW_KEY_Z}, true);
+    s.wait(2);
+    s.then([&](EditorContext& e, EditorInput&) {
+        NodeId sphere = e.scene.find("Silver Sphere");
+        parentAfterUndo = e.scene.node(sphere).parent;
+        localAfterUndo = e.scene.node(sphere).local;
+        return true;
+    });
+    // Under the pedestal again, then dropped into the space below the rows: a root.
+    s.drag([&] { return row("Silver Sphere")(*context); },
+           [&] { return row("Pedestal")(*context); });
+    s.wait(3);
+    s.drag([&] { return row("Silver Sphere")(*context); },
+           [&] { return row("Main")(*context) + glm::vec2(0.0f, 120.0f); });
+    s.wait(3);
+    s.then([&](EditorContext& e, EditorInput&) {
+        parentAfterRootDrop = e.scene.node(e.scene.find("Silver Sphere")).parent;
+        return true;
+    });
+    ASSERT_EQ(runScript(content, s, 1280, 720), 0);
+    ASSERT_TRUE(s.steps.empty());
+    EXPECT_EQ(parentAfterDrop, pedestal);
+    EXPECT_NEAR(glm::distance(worldAfterDrop, worldBefore), 0.0f, 1e-4f) << "it stays put";
+    EXPECT_EQ(parentAfterUndo, kNoNode);
+    EXPECT_TRUE(localAfterUndo == localBefore) << "Ctrl+Z gives the exact transform back";
+    EXPECT_EQ(parentAfterRootDrop, kNoNode);
+}
+
 }  // namespace
 }  // namespace loom

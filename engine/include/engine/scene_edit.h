@@ -37,6 +37,13 @@ NodeId duplicateNode(Scene& scene, NodeId node);
 // elsewhere are stale afterwards (the editor clears its selection).
 void deleteNode(Scene& scene, NodeId node);
 
+// Moves `node` (and what is below it) under `parent`, last of its children, or to the roots
+// with kNoNode, keeping where it is in the world (its local transform becomes the old world
+// transform seen from the new parent, as Unity's and Godot's hierarchies do; a parent with
+// non-uniform scale and a rotated child loses the shear). False, and nothing changes, when
+// `parent` is the node itself or below it, or an unknown node.
+bool reparentNode(Scene& scene, NodeId node, NodeId parent);
+
 // `base`, or `base 2`, `base 3`, ... : the first name no node has.
 std::string uniqueName(const Scene& scene, const std::string& base);
 
