@@ -211,6 +211,47 @@ TEST(EditorScene, RotateAndScaleGizmosSnapWithCtrlAndEachDragIsOneUndoStep) {
     EXPECT_EQ(undone, before);
 }
 
+// A child of a turned parent, rotated with the gizmo in world space (the default), turns about
+// the world's axis, not its parent's: its world rotation changes by a turn about world y.
+TEST(EditorScene, AChildOfATurnedParentRotatesAboutTheWorldsAxis) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    EditorOptions o = editorOn("content/scenes/entrance.gltf", "Silver Sphere");
+    Steps s;
+    NodeId sphere = kNoNode;
+    glm::quat before{1, 0, 0, 0}, after{1, 0, 0, 0};
+    glm::vec3 placeBefore{0.0f}, placeAfter{0.0f};
+    s.wait(4);
+    s.then([&](EditorContext& e, EditorInput&) {
+        // The pedestal tipped 30 degrees about x, the sphere put under it (where it is).
+        NodeId pedestal = e.scene.find("Pedestal");
+        sphere = e.scene.find("Silver Sphere");
+        e.scene.node(pedestal).local.rotation =
+            glm::angleAxis(glm::radians(30.0f), glm::vec3(1, 0, 0));
+        EXPECT_TRUE(reparentNode(e.scene, sphere, pedestal));
+        before = glm::quat_cast(glm::mat3(e.scene.worldMatrix(sphere)));
+        placeBefore = glm::vec3(e.scene.worldMatrix(sphere)[3]);
+        return true;
+    });
+    s.wait(2);
+    s.key('E');                               // rotate, in world space
+    dragHandle(s, 1, {160.0f, 40.0f}, true);  // the ring about world y, snapping
+    s.then([&](EditorContext& e, EditorInput&) {
+        after = glm::quat_cast(glm::mat3(e.scene.worldMatrix(sphere)));
+        placeAfter = glm::vec3(e.scene.worldMatrix(sphere)[3]);
+        return true;
+    });
+    o.script = s.script();
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.finished()) << "stopped at step " << s.at;
+    glm::quat turn = glm::normalize(after * glm::inverse(before));
+    glm::vec3 up = turn * glm::vec3(0, 1, 0);
+    EXPECT_NEAR(up.y, 1.0f, 1e-3f) << "turned about the world's y axis";
+    float degrees = glm::degrees(2.0f * std::acos(std::min(1.0f, std::abs(turn.w))));
+    EXPECT_GT(degrees, 7.5f);
+    EXPECT_NEAR(std::fmod(degrees + 7.5f, 15.0f), 7.5f, 0.05f) << degrees << " degrees";
+    EXPECT_NEAR(glm::distance(placeAfter, placeBefore), 0.0f, 1e-4f) << "about its own centre";
+}
+
 TEST(EditorScene, SilverPickedForThePedestalDrawsSavesAndUndoes) {
     if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
     // A copy of the project: Ctrl+S writes the scene.
