@@ -15,7 +15,9 @@ Run addEdit(CLI::App& app) {
         "onto an object or a hierarchy row; double-click one to open its graph), problems, "
         "Play / Stop, Create; "
         "Ctrl+D duplicates, Delete deletes, Ctrl+Z / Ctrl+Shift+Z undo and redo scene "
-        "edits, Ctrl+S saves (docs/editor.md). A "
+        "edits, Ctrl+S saves (docs/editor.md). It opens at once: shaders are built behind a "
+        "grey placeholder (--no-fast-start waits for them). Drag hierarchy rows to reparent; "
+        "double-click a scene in the asset browser to open it. A "
         "scene with errors opens all the same, its problems in the Problems panel, so "
         "that they can be fixed there; exit status 1 only when it cannot be read.");
     cmd->add_option("scene", o->scene, ".gltf or .glb file (default: the demo scene)")
