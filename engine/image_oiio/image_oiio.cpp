@@ -58,18 +58,7 @@ void closeImage(void* handle) {
     delete static_cast<Opened*>(handle);
 }
 
-int writePng(const char* path, int width, int height, const uint8_t* rgba) {
-    auto output = OIIO::ImageOutput::create("png");
-    if (!output) return 0;
-    OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:UnassociatedAlpha", 1);  // and no dividing by alpha on writing
-    if (!output->open(path, spec)) return 0;
-    bool ok = output->write_image(OIIO::TypeDesc::UINT8, rgba);
-    return output->close() && ok;
-}
-
-const LoomImageModule kModule{LOOM_IMAGE_MODULE_VERSION, openImage, readImage, closeImage,
-                              writePng};
+const LoomImageModule kModule{LOOM_IMAGE_MODULE_VERSION, openImage, readImage, closeImage};
 
 }  // namespace
 

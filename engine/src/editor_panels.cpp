@@ -48,7 +48,6 @@ void drawHierarchyRootDrop(EditorState& s) {
     if (!dragged || !dragged->IsDataType(kNodePayload)) return;
     ImVec2 space = ImGui::GetContentRegionAvail();
     ImGui::Dummy(ImVec2(std::max(space.x, 1.0f), std::max(space.y, 24.0f)));
-    remembered(s, "hierarchy space", false);
     acceptNodeDrop(s, kNoNode);
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // The seam between the engine and its image module: OpenImageIO, and the web of libraries it
 // links (OpenCV, GDAL, FFmpeg, ...: about 0.4 s to load), lives in a shared module that the
-// engine loads the first time an image is read or written (image.cpp), so that commands that
-// touch no image never load it. Where the module is looked for: docs/textures.md.
+// engine loads the first time it reads an image other than a plain PNG (image.cpp; PNGs are
+// read and written with libpng: png_reader.h), so that commands that touch no such image never
+// load it. Where the module is looked for: docs/textures.md.
 //
 // A plain C table of functions, so that the module and the engine share no C++ types; the
 // version changes whenever the table does, and the engine refuses a module of another version.
@@ -11,7 +12,7 @@
 
 extern "C" {
 
-#define LOOM_IMAGE_MODULE_VERSION 1
+#define LOOM_IMAGE_MODULE_VERSION 2  // 2: no writePng (the engine writes PNGs with libpng)
 #define LOOM_IMAGE_MODULE_ENTRY "loom_image_module"
 
 // What an opened image's header says, before any pixel is read.
@@ -31,8 +32,6 @@ struct LoomImageModule {
     // failure.
     int (*read)(void* handle, uint8_t* pixels, char* error, size_t errorSize);
     void (*close)(void* handle);
-    // Writes 8-bit RGBA (straight alpha) as a PNG file. Returns 0 on failure.
-    int (*writePng)(const char* path, int width, int height, const uint8_t* rgba);
 };
 
 // The module's one exported symbol, LOOM_IMAGE_MODULE_ENTRY.

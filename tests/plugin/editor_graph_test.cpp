@@ -140,6 +140,21 @@ struct Script {
         });
         wait(1);
     }
+    // A click (button 0) or right-click (1) on an editor widget by its label
+    // (EditorContext::widgets), once it is drawn.
+    void press(const std::string& label, int button) {
+        then([label](EditorContext& e, EditorInput& in) {
+            auto it = e.widgets.find(label);
+            if (it == e.widgets.end()) return false;
+            in.mouse = it->second;
+            return true;
+        });
+        wait(1);
+        then([button](EditorContext&, EditorInput& in) { return in.buttons[button] = true; });
+        wait(1);
+        then([button](EditorContext&, EditorInput& in) { return !(in.buttons[button] = false); });
+        wait(2);
+    }
     void keys(std::vector<int> held, bool ctrl, bool shift = false) {
         then([held, ctrl, shift](EditorContext&, EditorInput& in) {
             in.keys = held;
@@ -678,37 +693,21 @@ TEST(EditorBrowser, RenameUpdatesTheSceneDeleteIsRefusedWhileReferencedDuplicate
     std::string refusal, pedestalMaterial;  // the door's
     bool unsavedAfterRename = false;
     Script s;
-    auto at = [](const std::string& label) {
-        return [label](EditorContext& e, EditorInput& in) {
-            auto it = e.widgets.find(label);
-            if (it == e.widgets.end()) return false;
-            in.mouse = it->second;
-            return true;
-        };
-    };
-    auto press = [&](const std::string& label, int button) {
-        s.then(at(label));
-        s.wait(1);
-        s.then([button](EditorContext&, EditorInput& in) { return in.buttons[button] = true; });
-        s.wait(1);
-        s.then([button](EditorContext&, EditorInput& in) { return !(in.buttons[button] = false); });
-        s.wait(2);
-    };
     // Delete stone-floor.mat: the floor uses it, so it stays, and the message says who.
-    press("asset:materials/stone-floor.mat", 1);
-    press("Delete asset", 0);
-    press("Delete asset now", 0);
+    s.press("asset:materials/stone-floor.mat", 1);
+    s.press("Delete asset", 0);
+    s.press("Delete asset now", 0);
     s.then([&](EditorContext& e, EditorInput&) {
         for (const Diagnostic& d : e.log)
             if (d.message.find("not deleted") != std::string::npos) refusal = d.message;
         return true;
     });
     // Duplicate silver.mat; rename glass-door.mat, which only the open scene uses.
-    press("asset:materials/silver.mat", 1);
-    press("Duplicate asset", 0);
+    s.press("asset:materials/silver.mat", 1);
+    s.press("Duplicate asset", 0);
     s.wait(3);
-    press("asset:materials/glass-door.mat", 1);
-    press("Rename asset", 0);
+    s.press("asset:materials/glass-door.mat", 1);
+    s.press("Rename asset", 0);
     s.then([](EditorContext&, EditorInput& in) {
         in.keys = {GLFW_KEY_A};
         in.ctrl = true;  // all of the name, to type over it
@@ -756,48 +755,32 @@ TEST(EditorBrowser, AnotherSceneOpensFromTheBrowserAskingFirstWhenUnsaved) {
     NodeId floorAfter = kNoNode, wallAfter = kNoNode;
     Image drawnAfter;
     Script s;
-    auto at = [](const std::string& label) {
-        return [label](EditorContext& e, EditorInput& in) {
-            auto it = e.widgets.find(label);
-            if (it == e.widgets.end()) return false;
-            in.mouse = it->second;
-            return true;
-        };
-    };
-    auto press = [&](const std::string& label, int button) {
-        s.then(at(label));
-        s.wait(1);
-        s.then([button](EditorContext&, EditorInput& in) { return in.buttons[button] = true; });
-        s.wait(1);
-        s.then([button](EditorContext&, EditorInput& in) { return !(in.buttons[button] = false); });
-        s.wait(2);
-    };
     s.wait(3);
     s.then([](EditorContext& e, EditorInput&) {  // an edit: the scene is unsaved
         e.scene.node(e.scene.find("Pedestal")).local.translation.x += 0.5f;
         return true;
     });
     s.wait(2);
-    press("asset search", 0);  // a user types to find it
+    s.press("asset search", 0);  // a user types to find it
     s.then([](EditorContext&, EditorInput& in) { return in.text = "shadows.gltf", true; });
     s.wait(1);
     s.then([](EditorContext&, EditorInput& in) { return in.text.clear(), true; });
     s.wait(2);
-    press("asset:scenes/shadows.gltf", 1);
-    press("Open scene", 0);
+    s.press("asset:scenes/shadows.gltf", 1);
+    s.press("Open scene", 0);
     s.then([&](EditorContext& e, EditorInput&) {
         askedOnCancel = e.widgets.count("Cancel") > 0;
         return true;
     });
-    press("Cancel", 0);
+    s.press("Cancel", 0);
     s.wait(2);
     s.then([&](EditorContext& e, EditorInput&) {
         keptOnCancel = e.scene.find("Steel Wall") != kNoNode && e.sceneUnsaved;
         return true;
     });
-    press("asset:scenes/shadows.gltf", 1);
-    press("Open scene", 0);
-    press("Don't Save", 0);
+    s.press("asset:scenes/shadows.gltf", 1);
+    s.press("Open scene", 0);
+    s.press("Don't Save", 0);
     s.wait(3);
     s.then([&](EditorContext& e, EditorInput&) {
         openedPath = e.scene.path;
