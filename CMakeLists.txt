@@ -12,31 +12,25 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(LoomTarget)
 
+# The runtime alone (core, effects, scene, renderer, the shader graph and its importer): no
+# editor, no Embree reference, no `loom` command, no tests; it needs neither ImGui nor Embree.
+option(LOOM_RUNTIME_ONLY "build only what a game links" OFF)
+
+# Each folder finds the packages it uses (docs/architecture.md); what they find is seen by all.
+set(CMAKE_FIND_PACKAGE_TARGETS_GLOBAL ON)
 find_package(PkgConfig REQUIRED)
-find_package(Threads REQUIRED)
-find_package(glfw3 3.3 REQUIRED)
-find_package(glm REQUIRED)
-find_package(TinyGLTF REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(glslang REQUIRED)
-find_package(SPIRV-Tools-opt REQUIRED)
-find_package(embree 3 REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(PNG REQUIRED)  # the engine reads plain PNGs itself (engine/src/png_reader.h)
-# Debian 12's OpenImageIO CMake config references files of packages we may not have;
-# its pkg-config file works (docs/architecture.md).
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
-pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
-pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 
 add_subdirectory(shadergraph)
 add_subdirectory(engine)
 add_subdirectory(plugin)
-add_subdirectory(tools)
+if(NOT LOOM_RUNTIME_ONLY)
+    add_subdirectory(tools)
+endif()
+include(cmake/LoomPackage.cmake)
 
 include(CTest)
-if(BUILD_TESTING)
+if(BUILD_TESTING AND NOT LOOM_RUNTIME_ONLY)
     find_package(GTest REQUIRED)
     include(GoogleTest)
     add_subdirectory(tests)

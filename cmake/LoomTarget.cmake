@@ -1,12 +1,20 @@
-# loom_library(NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
-# One static library per top-level folder: public headers in include/, private code in src/.
+# loom_library(NAME EXPORT_NAME NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
+# One static library per subsystem folder: public headers in include/, private code in src/
+# (docs/architecture.md). It is also reachable as Loom::<EXPORT_NAME>, the name a game uses
+# after find_package(Loom), and is installed with its headers under include/loom.
 function(loom_library name)
-    cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+    cmake_parse_arguments(ARG "" "EXPORT_NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
     add_library(${name} STATIC ${ARG_SOURCES})
-    target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    add_library(Loom::${ARG_EXPORT_NAME} ALIAS ${name})
+    set_target_properties(${name} PROPERTIES EXPORT_NAME ${ARG_EXPORT_NAME})
+    target_include_directories(${name}
+        PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+               $<INSTALL_INTERFACE:include/loom>
+        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
     target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
     loom_warnings(${name})
+    install(TARGETS ${name} EXPORT LoomTargets ARCHIVE DESTINATION lib)
+    install(DIRECTORY include/ DESTINATION include/loom)
 endfunction()
 
 function(loom_warnings target)

@@ -1,5 +1,5 @@
 # The shader graph library: plain C++, no GL, no ImGui, no engine (docs/architecture.md).
-loom_library(shadergraph
+loom_library(shadergraph EXPORT_NAME shadergraph
     SOURCES
         src/builtins.cpp
         src/compile_effect_writer.cpp

@@ -1,25 +1,25 @@
 # Each TEST() is its own ctest (gtest_discover_tests). Corpus files live in tests/corpus.
-loom_test(effect_parser_test SOURCES engine/effect_parser_test.cpp DEPS engine)
-loom_test(scene_test SOURCES engine/scene_test.cpp DEPS engine)
-loom_test(scene_edit_test SOURCES engine/scene_edit_test.cpp DEPS engine)
-loom_test(gltf_validate_test SOURCES engine/gltf_validate_test.cpp DEPS shadergraph_plugin)
-# It checks the serializer's number layout (engine/src/gltf_json.h) and saves graph materials.
-loom_test(scene_save_test SOURCES engine/scene_save_test.cpp DEPS shadergraph_plugin)
-target_include_directories(scene_save_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+loom_test(effect_parser_test SOURCES engine/effect_parser_test.cpp DEPS Loom::effects)
+loom_test(scene_test SOURCES engine/scene_test.cpp DEPS Loom::renderer)
+loom_test(scene_edit_test SOURCES engine/scene_edit_test.cpp DEPS Loom::scene)
+loom_test(gltf_validate_test SOURCES engine/gltf_validate_test.cpp DEPS Loom::graph)
+# It checks the serializer's number layout (engine/scene/src/gltf_json.h) and saves graph materials.
+loom_test(scene_save_test SOURCES engine/scene_save_test.cpp DEPS Loom::renderer Loom::graph)
+target_include_directories(scene_save_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/scene/src)
 # It writes test images with OpenImageIO directly.
-loom_test(material_test SOURCES engine/material_test.cpp DEPS engine PkgConfig::OIIO)
-loom_test(image_module_test SOURCES engine/image_module_test.cpp DEPS engine)
-loom_test(png_reader_test SOURCES engine/png_reader_test.cpp DEPS engine)
-loom_test(keywords_test SOURCES engine/keywords_test.cpp DEPS engine)
-loom_test(variants_test SOURCES engine/variants_test.cpp DEPS engine)
-loom_test(render_test SOURCES engine/render_test.cpp DEPS engine)
-loom_test(check_test SOURCES engine/check_test.cpp DEPS shadergraph_plugin)
-loom_test(golden_test SOURCES engine/golden_test.cpp DEPS shadergraph_plugin)
-loom_test(behaviour_test SOURCES engine/behaviour_test.cpp DEPS engine)
-loom_test(shadow_reference_test SOURCES engine/shadow_reference_test.cpp DEPS engine)
-loom_test(shadow_test SOURCES engine/shadow_test.cpp DEPS engine)
-loom_test(editor_test SOURCES engine/editor_test.cpp DEPS shadergraph_plugin glfw)
-loom_test(editor_scene_test SOURCES engine/editor_scene_test.cpp DEPS shadergraph_plugin glfw)
+loom_test(material_test SOURCES engine/material_test.cpp DEPS Loom::renderer PkgConfig::OIIO)
+loom_test(image_module_test SOURCES engine/image_module_test.cpp DEPS Loom::core)
+loom_test(png_reader_test SOURCES engine/png_reader_test.cpp DEPS Loom::core)
+loom_test(keywords_test SOURCES engine/keywords_test.cpp DEPS Loom::effects)
+loom_test(variants_test SOURCES engine/variants_test.cpp DEPS Loom::effects)
+loom_test(render_test SOURCES engine/render_test.cpp DEPS Loom::renderer)
+loom_test(check_test SOURCES engine/check_test.cpp DEPS Loom::graph)
+loom_test(golden_test SOURCES engine/golden_test.cpp DEPS Loom::renderer Loom::graph)
+loom_test(behaviour_test SOURCES engine/behaviour_test.cpp DEPS Loom::renderer)
+loom_test(shadow_reference_test SOURCES engine/shadow_reference_test.cpp DEPS Loom::renderer Loom::reference)
+loom_test(shadow_test SOURCES engine/shadow_test.cpp DEPS Loom::renderer Loom::reference)
+loom_test(editor_test SOURCES engine/editor_test.cpp DEPS Loom::editor Loom::graph glfw)
+loom_test(editor_scene_test SOURCES engine/editor_scene_test.cpp DEPS Loom::editor Loom::graph glfw)
 
 # The `loom` command as a user runs it: exit status and what it prints.
 function(loom_cli_test name status regex)
@@ -131,14 +131,14 @@ add_test(NAME editor.quick_key_taps
 # Alone: another test's new editor window would take the keyboard focus.
 set_tests_properties(editor.quick_key_taps PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 RUN_SERIAL TRUE)
 add_subdirectory(shadergraph)
-target_include_directories(shadow_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
-loom_test(graph_materials_test SOURCES plugin/graph_materials_test.cpp DEPS shadergraph_plugin)
-# It drives the plugin's private build worker (plugin/src/graph_compiler.h).
-target_include_directories(graph_materials_test PRIVATE ${PROJECT_SOURCE_DIR}/plugin/src)
-loom_test(graph_session_test SOURCES plugin/graph_session_test.cpp DEPS shadergraph_plugin)
-loom_test(editor_graph_test SOURCES plugin/editor_graph_test.cpp DEPS shadergraph_plugin glfw)
-loom_test(editor_kill_test SOURCES plugin/editor_kill_test.cpp DEPS shadergraph_plugin)
-loom_test(editor_startup_test SOURCES plugin/editor_startup_test.cpp DEPS shadergraph_plugin)
+target_include_directories(shadow_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/renderer/src)
+loom_test(graph_materials_test SOURCES plugin/graph_materials_test.cpp DEPS Loom::graph_editor)
+# It drives the plugin's private build worker (plugin/graph_editor/src/graph_compiler.h).
+target_include_directories(graph_materials_test PRIVATE ${PROJECT_SOURCE_DIR}/plugin/graph_editor/src)
+loom_test(graph_session_test SOURCES plugin/graph_session_test.cpp DEPS Loom::graph_editor)
+loom_test(editor_graph_test SOURCES plugin/editor_graph_test.cpp DEPS Loom::graph_editor glfw)
+loom_test(editor_kill_test SOURCES plugin/editor_kill_test.cpp DEPS Loom::graph_editor)
+loom_test(editor_startup_test SOURCES plugin/editor_startup_test.cpp DEPS Loom::graph_editor)
 
 # The loaders' libFuzzer targets (docs/fuzzing.md, tools/fuzz.sh): -DLOOM_FUZZ=ON, clang only.
 option(LOOM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)

@@ -14,7 +14,10 @@ add_executable(loom
     loom_bench_open.cpp
     open_scene.cpp
 )
-target_link_libraries(loom PRIVATE engine shadergraph_plugin CLI11::CLI11 glfw)
+find_package(CLI11 REQUIRED)
+find_package(glfw3 3.3 REQUIRED)
+target_link_libraries(loom PRIVATE Loom::editor Loom::reference Loom::graph_editor CLI11::CLI11
+                                   glfw)
 target_compile_definitions(loom PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 loom_warnings(loom)
 # Installed beside the image module's lib/loom (the engine looks in ../lib/loom from the

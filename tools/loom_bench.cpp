@@ -1,6 +1,5 @@
 #include <engine/renderer.h>
 #include <engine/variants.h>
-#include <epoxy/gl.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -119,7 +118,7 @@ FrameTimes timeFrames(const FrameBench& o, const Scene& scene, Renderer& rendere
     for (int i = 0; i < o.frames + 2; ++i) {
         auto start = std::chrono::steady_clock::now();
         times.stats = renderer.render(scene, view, target);
-        glFinish();
+        finishGpu();
         double t =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();

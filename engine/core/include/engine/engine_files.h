@@ -1,0 +1,26 @@
+#pragma once
+// Where the engine's own files are: its shaders (`shaders/*.shader`, what `builtin:` names),
+// its GLSL includes (`glsl/Loom.glsl`) and the image module (docs/game.md, docs/textures.md).
+//
+// Looked for, in order: under the prefix the installed package registered (a game built with
+// `find_package(Loom)` registers its prefix before main: share/loom and lib/loom); beside the
+// program as an installed tree lays it out (`<program>/../share/loom`, `<program>/../lib/loom`:
+// an installed `loom`, or a game shipped in that shape); in the source tree this build came
+// from (the programs and tests of the build tree).
+#include <filesystem>
+#include <vector>
+
+namespace loom {
+
+// The folder that holds `shaders/` and `glsl/`.
+const std::filesystem::path& engineDataDir();
+
+// Folders to look for the image module in, best first.
+std::vector<std::filesystem::path> engineModuleDirs();
+
+// Called by the installed package's registration (share/loom/cmake/loom_prefix.cpp) before
+// main: `prefix` is where `cmake --install` put Loom. Takes effect only before the first
+// engineDataDir() call.
+void registerInstallPrefix(const std::filesystem::path& prefix);
+
+}  // namespace loom

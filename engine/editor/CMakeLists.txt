@@ -1,0 +1,19 @@
+# editor: the ImGui shell with its plugin API, the asset browser, thumbnails, gizmos.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET GLOBAL imgui)
+loom_library(loom_editor EXPORT_NAME editor
+    SOURCES
+        src/editor.cpp
+        src/editor_actions.cpp
+        src/editor_browser.cpp
+        src/thumbnails.cpp
+        src/editor_layout.cpp
+        src/editor_panels.cpp
+        src/editor_gizmos.cpp
+        src/editor_materials.cpp
+    PUBLIC_DEPS
+        loom_renderer
+    PRIVATE_DEPS
+        PkgConfig::IMGUI
+        glfw
+)

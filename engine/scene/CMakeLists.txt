@@ -1,0 +1,20 @@
+# scene: meshes, the scene graph, picking, glTF reading, validating and writing, scene edits
+# with their undo history, `loom check`. No GL.
+find_package(TinyGLTF REQUIRED)
+loom_library(loom_scene EXPORT_NAME scene
+    SOURCES
+        src/mesh.cpp
+        src/pick.cpp
+        src/scene_edit.cpp
+        src/gltf_loader.cpp
+        src/gltf_validate.cpp
+        src/gltf_writer.cpp
+        src/gltf_value_writer.cpp
+        src/gltf_mesh_writer.cpp
+        src/gltf_json_writer.cpp
+        src/check.cpp
+    PUBLIC_DEPS
+        loom_effects
+    PRIVATE_DEPS
+        TinyGLTF::TinyGLTF
+)
