@@ -1,38 +1,38 @@
 # The shader graph library: plain C++, no GL, no ImGui, no engine (docs/architecture.md).
 loom_library(shadergraph
     SOURCES
-        src/builtins.cpp
-        src/compile_effect_writer.cpp
-        src/compile_glsl_text.cpp
-        src/compile_graph.cpp
-        src/compile_interpolators.cpp
-        src/compile_passes.cpp
-        src/compile_placement.cpp
-        src/diagnostics.cpp
-        src/flat_view.cpp
-        src/graph.cpp
-        src/group_operations.cpp
-        src/json_format.cpp
-        src/library.cpp
-        src/library_file.cpp
-        src/material_file.cpp
-        src/material_graph_reader.cpp
-        src/material_graph_writer.cpp
-        src/node_operations.cpp
-        src/nodes_channel.cpp
-        src/nodes_input.cpp
-        src/nodes_lighting.cpp
-        src/nodes_math.cpp
-        src/nodes_output.cpp
-        src/nodes_texture.cpp
-        src/nodes_transform.cpp
-        src/operations.cpp
-        src/optimise.cpp
-        src/reference_doc.cpp
-        src/resolve.cpp
-        src/rules.cpp
-        src/snippets.cpp
-        src/wire_operations.cpp
+        src/compiler/compile_effect_writer.cpp
+        src/compiler/compile_glsl_text.cpp
+        src/compiler/compile_graph.cpp
+        src/compiler/compile_interpolators.cpp
+        src/compiler/compile_passes.cpp
+        src/compiler/compile_placement.cpp
+        src/compiler/optimise.cpp
+        src/files/json_format.cpp
+        src/files/library_file.cpp
+        src/files/material_file.cpp
+        src/files/material_graph_reader.cpp
+        src/files/material_graph_writer.cpp
+        src/model/builtins.cpp
+        src/model/diagnostics.cpp
+        src/model/flat_view.cpp
+        src/model/graph.cpp
+        src/model/resolve.cpp
+        src/model/rules.cpp
+        src/nodes/library.cpp
+        src/nodes/nodes_channel.cpp
+        src/nodes/nodes_input.cpp
+        src/nodes/nodes_lighting.cpp
+        src/nodes/nodes_math.cpp
+        src/nodes/nodes_output.cpp
+        src/nodes/nodes_texture.cpp
+        src/nodes/nodes_transform.cpp
+        src/nodes/reference_doc.cpp
+        src/nodes/snippets.cpp
+        src/operations/group_operations.cpp
+        src/operations/node_operations.cpp
+        src/operations/operations.cpp
+        src/operations/wire_operations.cpp
     PUBLIC_DEPS
         nlohmann_json::nlohmann_json
 )

@@ -9,7 +9,7 @@
 
 #include <shadergraph/compiler.h>
 
-#include "../../shadergraph/src/optimise.h"
+#include "../../shadergraph/src/compiler/optimise.h"
 #include "sg_test_util.h"
 
 namespace loom::sg {

@@ -1,7 +1,7 @@
 #pragma once
 // The node library: every node type declared once (STYLE.md habit 6) — its ports, settings,
 // the GLSL it emits, the stage it forces and whether its result interpolates linearly — and
-// registered in one place. Built-in nodes are small C++ declarations (src/nodes_*.cpp);
+// registered in one place. Built-in nodes are small C++ declarations (src/nodes/nodes_*.cpp);
 // more nodes come from JSON data files (content/nodes/*.json), loaded at runtime, so a node
 // with a GLSL snippet is added without recompiling Loom (thesis §6.2.1). A group saved with
 // saveGroupDefinition() is a data file too, and instantiates as a copy of the group.
@@ -137,7 +137,7 @@ struct BuiltinValue {
 const std::vector<BuiltinValue>& builtinValues();
 const BuiltinValue* findBuiltin(std::string_view name);
 
-// The GLSL that converts `{In}` between two spaces (an explicit table, src/spaces.cpp),
+// The GLSL that converts `{In}` between two spaces (an explicit table, src/model/builtins.cpp),
 // and whether it keeps unit vectors unit.
 struct SpaceConversion {
     std::string glsl;
@@ -147,7 +147,7 @@ SpaceConversion spaceConversion(Space from, Space to, VectorKind kind);
 
 class NodeLibrary {
 public:
-    // Every node declared in src/nodes_*.cpp.
+    // Every node declared in src/nodes/nodes_*.cpp.
     static NodeLibrary builtIn();
 
     const NodeDefinition* find(std::string_view type) const;

@@ -59,7 +59,7 @@ enum class Stage { Either, Vertex, Fragment };
 std::string_view stageName(Stage stage);
 std::optional<Stage> stageFromName(std::string_view name);
 
-// [SECTION] The rules, each an explicit table (src/rules.cpp)
+// [SECTION] The rules, each an explicit table (src/model/rules.cpp)
 // Type compatibility for a connection between two concrete types: equal types connect; a
 // float connects into any vector or color (broadcast); anything else is refused, with the
 // reason the editor shows.

@@ -11,7 +11,7 @@
 #include <tuple>
 #include <type_traits>
 
-#include "operations_internal.h"
+#include "operations/operations_internal.h"
 #include "shadergraph/compile_graph.h"
 
 namespace loom::sg {

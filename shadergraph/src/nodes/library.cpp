@@ -3,8 +3,8 @@
 #include <cctype>
 #include <set>
 
-#include "node_declarations.h"
-#include "snippets.h"
+#include "nodes/node_declarations.h"
+#include "nodes/snippets.h"
 
 namespace loom::sg {
 namespace {

@@ -6,7 +6,7 @@
 // Placement::Thesis per vertex unless it reads a fragment-only value.
 #include <algorithm>
 
-#include "compiler_internal.h"
+#include "compiler/compiler_internal.h"
 
 namespace loom::sg::compiler {
 namespace {

@@ -9,8 +9,8 @@
 #include <cctype>
 #include <sstream>
 
-#include "compiler_internal.h"
-#include "optimise.h"
+#include "compiler/compiler_internal.h"
+#include "compiler/optimise.h"
 
 namespace loom::sg {
 

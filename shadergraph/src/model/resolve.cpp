@@ -1,5 +1,5 @@
 // Whole-graph rules: resolution written back into the slots, and validation.
-#include "flat_view.h"
+#include "model/flat_view.h"
 #include "shadergraph/compile_graph.h"
 
 namespace loom::sg {

@@ -8,8 +8,8 @@
 #include <map>
 #include <set>
 
-#include "operations_internal.h"
-#include "snippets.h"
+#include "nodes/snippets.h"
+#include "operations/operations_internal.h"
 
 namespace loom::sg::detail {
 

@@ -1,7 +1,7 @@
 // The Transform node: converts a vec3 between spaces. Connecting two slots of different
 // spaces inserts one (thesis fig. 5.3, 8.4); users may also place it themselves.
-#include "node_declarations.h"
-#include "snippets.h"
+#include "nodes/node_declarations.h"
+#include "nodes/snippets.h"
 
 namespace loom::sg {
 

@@ -1,6 +1,6 @@
 // Channel nodes: the explicit ways to change a vector's size (thesis §4.3: two vectors of
 // different sizes never connect, so the user says which components they mean).
-#include "node_declarations.h"
+#include "nodes/node_declarations.h"
 
 namespace loom::sg {
 

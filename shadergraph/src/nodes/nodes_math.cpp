@@ -2,7 +2,7 @@
 // §5.3.1), and a float input spreads over a vector (broadcast).
 #include <set>
 
-#include "node_declarations.h"
+#include "nodes/node_declarations.h"
 
 namespace loom::sg {
 

@@ -1,6 +1,6 @@
 // The flat view, the flood fill of types and spaces over it (thesis algorithm 2), and cycle
 // detection (thesis algorithm 1).
-#include "flat_view.h"
+#include "model/flat_view.h"
 
 #include <algorithm>
 #include <deque>

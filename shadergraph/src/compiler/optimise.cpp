@@ -2,7 +2,7 @@
 // One pass in topological order: each node's inputs are rewired first (to what a cancelled
 // transform forwarded, to a folded constant, to the node it duplicates), then the node itself
 // is tried for folding and sharing.
-#include "optimise.h"
+#include "compiler/optimise.h"
 
 #include <cmath>
 #include <functional>

@@ -10,8 +10,8 @@
 #include <functional>
 #include <optional>
 
-#include "compiler_internal.h"
-#include "snippets.h"
+#include "compiler/compiler_internal.h"
+#include "nodes/snippets.h"
 
 namespace loom::sg::compiler {
 

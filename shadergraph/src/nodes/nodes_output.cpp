@@ -3,8 +3,8 @@
 #include <set>
 #include <sstream>
 
-#include "node_declarations.h"
-#include "snippets.h"
+#include "nodes/node_declarations.h"
+#include "nodes/snippets.h"
 
 namespace loom::sg {
 

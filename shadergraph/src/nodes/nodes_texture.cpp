@@ -1,5 +1,5 @@
 // Texture nodes. They sample textures, so they run in the fragment stage.
-#include "node_declarations.h"
+#include "nodes/node_declarations.h"
 
 namespace loom::sg {
 

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "compiler_internal.h"
+#include "compiler/compiler_internal.h"
 
 namespace loom::sg::compiler {
 

@@ -9,9 +9,9 @@
 #include <set>
 #include <tuple>
 
+#include "nodes/snippets.h"
 #include "shadergraph/compile_graph.h"
 #include "shadergraph/material_file.h"
-#include "snippets.h"
 
 namespace loom::sg {
 namespace {

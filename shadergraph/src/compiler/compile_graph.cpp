@@ -9,8 +9,8 @@
 #include <map>
 #include <set>
 
-#include "flat_view.h"
-#include "snippets.h"
+#include "model/flat_view.h"
+#include "nodes/snippets.h"
 
 namespace loom::sg {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "operations_internal.h"
+#include "operations/operations_internal.h"
 #include "shadergraph/compile_graph.h"
 
 namespace loom::sg::detail {

@@ -1,5 +1,5 @@
 // Input nodes: constants, time, geometry, the camera and the light being drawn.
-#include "node_declarations.h"
+#include "nodes/node_declarations.h"
 
 namespace loom::sg {
 

@@ -3,8 +3,8 @@
 // disconnecting. Each takes the scratch document and gives the inverse, or a refusal.
 #include <optional>
 
-#include "flat_view.h"
-#include "operations_internal.h"
+#include "model/flat_view.h"
+#include "operations/operations_internal.h"
 #include "shadergraph/compile_graph.h"
 
 namespace loom::sg::detail {

@@ -1,4 +1,4 @@
-#include "snippets.h"
+#include "nodes/snippets.h"
 
 #include <cctype>
 #include <cstdio>

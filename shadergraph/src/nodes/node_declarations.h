@@ -1,6 +1,6 @@
 #pragma once
 // Helpers for declaring nodes, and the lists of built-in nodes by category
-// (src/nodes_*.cpp). NodeLibrary::builtIn() registers them all, in one place.
+// (src/nodes/nodes_*.cpp). NodeLibrary::builtIn() registers them all, in one place.
 #include <string>
 #include <vector>
 

@@ -4,7 +4,7 @@
 // other two are converted to tangent space for it (thesis §8.1), no Transform needed.
 // Radiance follows Loom's convention (content/shaders/glossy.shader): light color x
 // attenuation x shadow / pi.
-#include "node_declarations.h"
+#include "nodes/node_declarations.h"
 
 namespace loom::sg {
 

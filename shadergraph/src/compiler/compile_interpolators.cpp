@@ -6,7 +6,7 @@
 // an error on every node that feeds them.
 #include <algorithm>
 
-#include "compiler_internal.h"
+#include "compiler/compiler_internal.h"
 
 namespace loom::sg::compiler {
 namespace {
