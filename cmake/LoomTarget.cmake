@@ -22,15 +22,20 @@ function(loom_warnings target)
                                              -Wno-missing-field-initializers)
 endfunction()
 
-# loom_test(NAME SOURCES ... DEPS ...): one gtest executable; each TEST is its own ctest.
+# loom_test(NAME SOURCES ... DEPS ... [FIXTURE F]): one gtest executable; each TEST is its own
+# ctest (needing the ctest fixture F first, when given).
 function(loom_test name)
-    cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+    cmake_parse_arguments(ARG "" "FIXTURE" "SOURCES;DEPS" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})
     target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE
         LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         LOOM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     loom_warnings(${name})
+    set(fixture)
+    if(ARG_FIXTURE)
+        set(fixture FIXTURES_REQUIRED ${ARG_FIXTURE})
+    endif()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-        PROPERTIES ENVIRONMENT "LOOM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+        PROPERTIES ENVIRONMENT "LOOM_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${fixture})
 endfunction()

@@ -1,19 +1,19 @@
 # Each TEST() is its own ctest (gtest_discover_tests). Corpus files live in tests/corpus.
 loom_test(effect_parser_test SOURCES engine/effect_parser_test.cpp DEPS Loom::effects)
 loom_test(scene_test SOURCES engine/scene_test.cpp DEPS Loom::renderer)
-loom_test(scene_edit_test SOURCES engine/scene_edit_test.cpp DEPS Loom::scene)
-loom_test(gltf_validate_test SOURCES engine/gltf_validate_test.cpp DEPS Loom::graph)
+loom_test(scene_edit_test SOURCES engine/scene_edit_test.cpp DEPS Loom::renderer)
+loom_test(gltf_validate_test SOURCES engine/gltf_validate_test.cpp DEPS Loom::scene Loom::graph)
 # It checks the serializer's number layout (engine/scene/src/gltf_json.h) and saves graph materials.
 loom_test(scene_save_test SOURCES engine/scene_save_test.cpp DEPS Loom::renderer Loom::graph)
 target_include_directories(scene_save_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/scene/src)
 # It writes test images with OpenImageIO directly.
 loom_test(material_test SOURCES engine/material_test.cpp DEPS Loom::renderer PkgConfig::OIIO)
-loom_test(image_module_test SOURCES engine/image_module_test.cpp DEPS Loom::core)
-loom_test(png_reader_test SOURCES engine/png_reader_test.cpp DEPS Loom::core)
+loom_test(image_module_test SOURCES engine/image_module_test.cpp DEPS Loom::renderer)
+loom_test(png_reader_test SOURCES engine/png_reader_test.cpp DEPS Loom::renderer)
 loom_test(keywords_test SOURCES engine/keywords_test.cpp DEPS Loom::effects)
 loom_test(variants_test SOURCES engine/variants_test.cpp DEPS Loom::effects)
 loom_test(render_test SOURCES engine/render_test.cpp DEPS Loom::renderer)
-loom_test(check_test SOURCES engine/check_test.cpp DEPS Loom::graph)
+loom_test(check_test SOURCES engine/check_test.cpp DEPS Loom::scene Loom::graph)
 loom_test(golden_test SOURCES engine/golden_test.cpp DEPS Loom::renderer Loom::graph)
 loom_test(behaviour_test SOURCES engine/behaviour_test.cpp DEPS Loom::renderer)
 loom_test(shadow_reference_test SOURCES engine/shadow_reference_test.cpp DEPS Loom::renderer Loom::reference)
@@ -139,6 +139,26 @@ loom_test(graph_session_test SOURCES plugin/graph_session_test.cpp DEPS Loom::gr
 loom_test(editor_graph_test SOURCES plugin/editor_graph_test.cpp DEPS Loom::graph_editor glfw)
 loom_test(editor_kill_test SOURCES plugin/editor_kill_test.cpp DEPS Loom::graph_editor)
 loom_test(editor_startup_test SOURCES plugin/editor_startup_test.cpp DEPS Loom::graph_editor)
+
+# The arrows that are never drawn and the size rules (docs/architecture.md), on the tracked files.
+foreach(check engine-arrows engine-knows-no-graph graph-knows-no-engine gl-only-in-renderer
+              packages-where-used file-sizes folder-sizes citations)
+    add_test(NAME architecture.${check}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/architecture.sh ${check}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
+
+# The example game as its user builds it: Loom installed to a prefix, a copy of
+# examples/keyword-game outside this tree built against it (the fixture), then run.
+string(MD5 GAME_WORK_HASH "${PROJECT_BINARY_DIR}")
+set(GAME_WORK /tmp/loom-keyword-game-${GAME_WORK_HASH})
+add_test(NAME example_game.build
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/example_game_build.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${GAME_WORK})
+set_tests_properties(example_game.build PROPERTIES FIXTURES_SETUP keyword_game TIMEOUT 600)
+loom_test(keyword_game_test SOURCES examples/keyword_game_test.cpp DEPS Loom::core
+          FIXTURE keyword_game)
+target_compile_definitions(keyword_game_test PRIVATE LOOM_GAME_WORK="${GAME_WORK}")
 
 # The loaders' libFuzzer targets (docs/fuzzing.md, tools/fuzz.sh): -DLOOM_FUZZ=ON, clang only.
 option(LOOM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)

@@ -103,6 +103,9 @@ NS=
 exec 3>&-
 wait "$TEE" || true
 phase test
+# The example game built against the installed package, run, and its links checked.
+grep -E 'Test +#[0-9]+: (example_game\.build|KeywordGame\.)' "$LOG" ||
+    echo "fresh-check: the example game's tests did not run (see $LOG)"
 grep -E '^[0-9]+% tests passed|^Total Test time' "$LOG" || echo "fresh-check: no ctest summary (see $LOG)"
 exit "$status"
 }

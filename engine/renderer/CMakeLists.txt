@@ -8,6 +8,7 @@ loom_library(loom_renderer EXPORT_NAME renderer
     SOURCES
         src/gl_context.cpp
         src/gpu.cpp
+        src/input.cpp
         src/renderer.cpp
         src/shadow_maps.cpp
         src/renderer_shadows.cpp

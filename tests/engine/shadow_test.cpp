@@ -1,9 +1,10 @@
 // GPU shadows against the Embree reference on the content's shadow scenes, that the check
 // catches broken shadows, and SHADOW / cast-shadows switches taking effect the next frame.
+#include <engine/shadow_reference.h>
 #include <gtest/gtest.h>
 
 #include "render_support.h"
-#include "shadow_maps.h"  // engine/src: the fitting functions
+#include "shadow_maps.h"  // engine/renderer/src: the fitting functions
 
 #include <glm/gtc/matrix_transform.hpp>
 

@@ -24,11 +24,12 @@ bool holdsEngineData(const std::filesystem::path& dir) {
 }
 
 std::filesystem::path findDataDir() {
-    if (!registeredPrefix().empty() && holdsEngineData(registeredPrefix() / "share/loom"))
-        return registeredPrefix() / "share/loom";
     std::filesystem::path program = programDir();
     if (!program.empty() && holdsEngineData(program / "../share/loom"))
         return std::filesystem::weakly_canonical(program / "../share/loom");
+    // A program built against the installed package reads the package's files and no others
+    // (were they missing, a fallback to a source tree would hide it).
+    if (!registeredPrefix().empty()) return registeredPrefix() / "share/loom";
     return LOOM_SOURCE_ENGINE_DIR;  // the build tree: engine/shaders and engine/glsl
 }
 
@@ -45,12 +46,12 @@ const std::filesystem::path& engineDataDir() {
 
 std::vector<std::filesystem::path> engineModuleDirs() {
     std::vector<std::filesystem::path> dirs;
-    if (!registeredPrefix().empty()) dirs.push_back(registeredPrefix() / "lib/loom");
     std::filesystem::path program = programDir();
     if (!program.empty()) {
         dirs.push_back(program);  // the build tree puts every binary and the module in build/bin
         dirs.push_back(program / "../lib/loom");
     }
+    if (!registeredPrefix().empty()) dirs.push_back(registeredPrefix() / "lib/loom");
     return dirs;
 }
 

@@ -126,6 +126,12 @@ void GpuContext::swapBuffers() {
     if (mWindow) glfwSwapBuffers(mWindow);
 }
 
+bool GpuContext::pollEvents() {
+    if (!mWindow) return true;
+    glfwPollEvents();
+    return !glfwWindowShouldClose(mWindow);
+}
+
 // [SECTION] Render targets
 RenderTarget::RenderTarget(int width, int height) : mOffscreen(true) {
     resize(width, height);

@@ -2,11 +2,11 @@
 // Where the engine's own files are: its shaders (`shaders/*.shader`, what `builtin:` names),
 // its GLSL includes (`glsl/Loom.glsl`) and the image module (docs/game.md, docs/textures.md).
 //
-// Looked for, in order: under the prefix the installed package registered (a game built with
-// `find_package(Loom)` registers its prefix before main: share/loom and lib/loom); beside the
-// program as an installed tree lays it out (`<program>/../share/loom`, `<program>/../lib/loom`:
-// an installed `loom`, or a game shipped in that shape); in the source tree this build came
-// from (the programs and tests of the build tree).
+// Looked for, in order: beside the program as an installed tree lays it out
+// (`<program>/../share/loom`, `<program>/../lib/loom`: an installed `loom`, or a game shipped
+// in that shape, docs/game.md); under the prefix the installed package registered (a game built
+// with `find_package(Loom)` registers it before main: share/loom and lib/loom; such a program
+// looks nowhere else); in the source tree this build came from (the build tree's programs).
 #include <filesystem>
 #include <vector>
 

@@ -31,6 +31,9 @@ public:
     std::string renderer() const;                   // "llvmpipe (LLVM 15.0.6, 256 bits)"
     void framebufferSize(int& width, int& height) const;
     void swapBuffers();
+    // Handles the window's events (keys, resizing, closing); false once the user closed it.
+    // Offscreen: nothing to handle, always true.
+    bool pollEvents();
 
 private:
     GpuContext() = default;
@@ -73,7 +76,7 @@ public:
     UiTexture(const UiTexture&) = delete;
     UiTexture& operator=(const UiTexture&) = delete;
 
-    void set(const Image& image);  // the first call fixes the size; later ones of that size
+    void set(const Image& image);        // the first call fixes the size; later ones of that size
     unsigned id() const { return mId; }  // 0 until set
 
 private:
