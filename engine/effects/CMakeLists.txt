@@ -5,6 +5,7 @@ find_package(SPIRV-Tools-opt REQUIRED)
 loom_library(loom_effects EXPORT_NAME effects
     SOURCES
         src/effect_parser.cpp
+        src/effect_statements.cpp
         src/keywords.cpp
         src/variant_compiler.cpp
         src/material_asset.cpp

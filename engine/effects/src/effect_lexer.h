@@ -1,6 +1,6 @@
 #pragma once
-// Private to effect_parser.cpp: the tokens of an effect file. Programs (GLSLPROGRAM ...
-// ENDGLSL) are captured raw as one token; nothing inside them is tokenised.
+// Private to the effect parser (effect_parser.h): the tokens of an effect file. Programs
+// (GLSLPROGRAM ... ENDGLSL) are captured raw as one token; nothing inside them is tokenised.
 #include <string>
 #include <string_view>
 #include <vector>

@@ -1,6 +1,7 @@
 #pragma once
-// Private to effect_parser.cpp: the words of the effect format (states, factors, queues,
-// property types) and how values are read. docs/effect-files.md lists the same words.
+// Private to the effect parser (effect_parser.h): the words of the effect format (states,
+// factors, queues, property types) and how values are read. docs/effect-files.md lists the
+// same words.
 #include <algorithm>
 #include <charconv>
 #include <optional>
@@ -81,8 +82,14 @@ inline bool isWord(const Token& t, std::string_view word) {
     return t.kind == TokenKind::Ident && iequals(t.text, word);
 }
 
+// Built by appending: GCC 12 warns falsely (-Wrestrict) on "'" + std::string(s) when inlined.
 inline std::string quote(std::string_view s) {
-    return "'" + std::string(s) + "'";
+    std::string quoted;
+    quoted.reserve(s.size() + 2);
+    quoted += '\'';
+    quoted += s;
+    quoted += '\'';
+    return quoted;
 }
 
 inline std::optional<float> toFloat(std::string_view text) {
