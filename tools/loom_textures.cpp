@@ -458,7 +458,7 @@ Rgba shipColor(glm::vec2 uv) {
 
 // [SECTION] Sky
 // Face blocks of a horizontal cross and each face's texel directions, exactly as
-// engine/src/image.cpp cuts them (-X +Z +X -Z across the middle, +Y above +Z, -Y below; GL's
+// engine/core/src/image.cpp cuts them (-X +Z +X -Z across the middle, +Y above +Z, -Y below; GL's
 // cube-map face orientation with t = -1 at a face's top row).
 constexpr std::array<glm::ivec2, 6> kCrossBlocks{
     {{2, 1}, {0, 1}, {1, 0}, {1, 2}, {1, 1}, {3, 1}}};  // +X -X +Y -Y +Z -Z

@@ -1,5 +1,5 @@
-// Images, cube maps and built-in textures (engine/src/image.cpp) and `.mat` material assets
-// (engine/src/material_asset.cpp).
+// Images, cube maps and built-in textures (engine/core/src/image.cpp) and `.mat` material assets
+// (engine/effects/src/material_asset.cpp).
 #include <gtest/gtest.h>
 
 #include <unistd.h>

@@ -1,4 +1,4 @@
-// The engine's own PNG reader (engine/src/png_reader.cpp): the pixels OpenImageIO gives for
+// The engine's own PNG reader (engine/core/src/png_reader.cpp): the pixels OpenImageIO gives for
 // the same files (tests/corpus/png, values read with the image module), broken files as
 // diagnostics, and no image module loaded for any of it.
 #include <engine/image.h>

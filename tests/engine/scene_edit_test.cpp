@@ -1,5 +1,5 @@
 // Creating, duplicating and deleting nodes, and the scene's undo history
-// (engine/src/scene_edit.cpp), on the content's entrance scene.
+// (engine/scene/src/scene_edit.cpp), on the content's entrance scene.
 #include <gtest/gtest.h>
 
 #include "../test_support.h"

@@ -1,6 +1,6 @@
-// The Embree shadow reference and the shadow-mask comparison (engine/src/shadow_reference.cpp),
-// on CPU only: scenes built in code, floor points sampled analytically, shadows checked against
-// closed-form ray-box and ray-sphere tests.
+// The Embree shadow reference and the shadow-mask comparison
+// (engine/reference/src/shadow_reference.cpp), on CPU only: scenes built in code, floor points
+// sampled analytically, shadows checked against closed-form ray-box and ray-sphere tests.
 #include <engine/shadow_reference.h>
 #include <gtest/gtest.h>
 

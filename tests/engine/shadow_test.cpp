@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "render_support.h"
-#include "shadow_maps.h"  // engine/src: the fitting functions
+#include "shadow_maps.h"  // engine/renderer/src: the fitting functions
 
 #include <glm/gtc/matrix_transform.hpp>
 

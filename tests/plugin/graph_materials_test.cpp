@@ -18,7 +18,7 @@
 
 #include "../engine/render_support.h"
 #include "../shadergraph/sg_test_util.h"
-#include "graph_compiler.h"  // plugin/src: the build worker
+#include "graph_compiler.h"  // plugin/graph_editor/src: the build worker
 
 namespace loom {
 namespace {

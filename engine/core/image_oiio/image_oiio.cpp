@@ -1,6 +1,6 @@
-// The image module (engine/src/image_module.h): decoding from memory and PNG writing with
-// OpenImageIO, in a shared module of its own so that the engine loads OpenImageIO only when an
-// image is first read or written.
+// The image module (engine/core/src/image_module.h): decoding from memory with OpenImageIO, in a
+// shared module of its own so that the engine loads OpenImageIO only when it first reads an
+// image that is not a plain PNG (those it reads with libpng, png_reader.cpp).
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
