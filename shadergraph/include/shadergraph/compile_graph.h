@@ -1,8 +1,8 @@
 #pragma once
-// The two graphs (STYLE.md habit 4): the one the user edits, and the compile graph built
-// from it — groups expanded, conversions materialised as ordinary nodes, nodes that do not
-// reach the root pruned, topologically sorted. Every algorithm that follows wires (type and
-// space resolution, cycle detection, the compiler of issue 5) sees through groups as if the
+// The two graphs (docs/contributing.md, habit 11): the one the user edits, and the compile
+// graph built from it — groups expanded, conversions materialised as ordinary nodes, nodes
+// that do not reach the root pruned, topologically sorted. Every algorithm that follows wires
+// (type and space resolution, cycle detection, the compiler) sees through groups as if the
 // graph were flat; the user's graph is never changed by building a compile graph.
 //
 //     sg::CompileGraph compiled = sg::buildCompileGraph(doc.graph, library);

@@ -1,6 +1,6 @@
 #pragma once
-// Diagnostics are values (STYLE.md habit 7): every rule, operation and loader in the shader
-// graph library collects all the problems it finds and returns them as
+// Diagnostics are values (docs/contributing.md, habit 6): every rule, operation and loader in
+// the shader graph library collects all the problems it finds and returns them as
 // `{code, severity, node, slot, message}`. Nothing throws on bad content. Codes come from one
 // list, so tests (and the editor) match codes, never message text.
 //

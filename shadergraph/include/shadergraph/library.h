@@ -1,12 +1,13 @@
 #pragma once
-// The node library: every node type declared once (STYLE.md habit 6) — its ports, settings,
-// the GLSL it emits, the stage it forces and whether its result interpolates linearly — and
-// registered in one place. Built-in nodes are small C++ declarations (src/nodes/nodes_*.cpp);
-// more nodes come from JSON data files (content/nodes/*.json), loaded at runtime, so a node
-// with a GLSL snippet is added without recompiling Loom (thesis §6.2.1). A group saved with
-// saveGroupDefinition() is a data file too, and instantiates as a copy of the group.
+// The node library: every node type declared once (docs/contributing.md, habit 13) — its
+// ports, settings, the GLSL it emits, the stage it forces and whether its result interpolates
+// linearly — and registered in one place. Built-in nodes are small C++ declarations
+// (src/nodes/nodes_*.cpp); more nodes come from JSON data files (content/nodes/*.json), loaded
+// at runtime, so a node with a GLSL snippet is added without recompiling Loom (thesis §6.2.1).
+// A group saved with saveGroupDefinition() is a data file too, and instantiates as a copy of
+// the group.
 //
-// GLSL snippets (what issue 5's compiler emits for a node):
+// GLSL snippets (what the compiler emits for a node):
 //   {Port}       the variable of a port: for an input, its value (the connected variable,
 //                already converted to the port's type, or its default); for an output, the
 //                variable to assign. Texture and cube inputs expand to their sampler uniform.

@@ -1,7 +1,7 @@
-// The compile graph (STYLE.md habit 4): built from a resolved copy of the user's graph, so
-// the user's graph is never touched. Groups disappear (the flat view), conversions become
-// ordinary nodes, nodes that do not reach the root are pruned, and the rest is sorted so
-// every source comes before its readers.
+// The compile graph (docs/contributing.md, habit 11): built from a resolved copy of the user's
+// graph, so the user's graph is never touched. Groups disappear (the flat view), conversions
+// become ordinary nodes, nodes that do not reach the root are pruned, and the rest is sorted
+// so every source comes before its readers.
 #include "shadergraph/compile_graph.h"
 
 #include <algorithm>

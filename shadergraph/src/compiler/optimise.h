@@ -1,8 +1,8 @@
 #pragma once
-// Optimisation of the compile graph before emission (issue 5): transforms that cancel are
-// removed, nodes whose inputs are all constants fold into a constant, and nodes that compute
-// the same thing from the same inputs are shared. Readers are rewired; the nodes left behind
-// are simply not reached from the root any more.
+// Optimisation of the compile graph before emission: transforms that cancel are removed,
+// nodes whose inputs are all constants fold into a constant, and nodes that compute the same
+// thing from the same inputs are shared. Readers are rewired; the nodes left behind are simply
+// not reached from the root any more.
 #include <optional>
 #include <vector>
 

@@ -1,5 +1,5 @@
-// Built-in values the compiler provides to snippets, and the space conversion table. Both
-// are explicit tables (STYLE.md habit 5); the GLSL they use is engine/glsl/Loom.glsl.
+// Built-in values the compiler provides to snippets, and the space conversion table. Both are
+// explicit tables (docs/contributing.md, habit 12); the GLSL they use is engine/glsl/Loom.glsl.
 #include <array>
 
 #include "shadergraph/library.h"

@@ -1,4 +1,4 @@
-// The rules of the model as explicit tables (STYLE.md habit 5): type names, type
+// The rules of the model as explicit tables (docs/contributing.md, habit 12): type names, type
 // compatibility, components, spaces, stage names. Nothing here is arithmetic on enum values.
 #include <array>
 #include <cmath>

@@ -1,7 +1,7 @@
 #pragma once
-// Diagnostics are values (STYLE.md habit 7): every loader collects all the problems it can
-// find and returns them; none of them throws on bad content. Codes come from one list, so
-// tests assert codes, never message text.
+// Diagnostics are values (docs/contributing.md, habit 6): every loader collects all the
+// problems it can find and returns them; none of them throws on bad content. Codes come from
+// one list, so tests assert codes, never message text.
 //
 //     std::vector<loom::Diagnostic> problems;
 //     auto effect = loom::loadEffectFile("glossy.shader", problems);

@@ -1,7 +1,8 @@
 #pragma once
 // The GL device: an OpenGL 4.5 core context, offscreen (EGL surfaceless, for tools and
-// tests: no X server needed) or in a window (GLFW), and render targets. GL stays behind
-// this header and renderer.h (STYLE.md habit 9).
+// tests: no X server needed) or in a window (GLFW), and render targets. GL calls stay in the
+// renderer target (engine/renderer); every other target draws through this header and
+// renderer.h (docs/contributing.md, habit 4).
 //
 //     std::string error;
 //     auto gpu = loom::GpuContext::createOffscreen(error);
@@ -73,7 +74,8 @@ public:
     UiTexture(const UiTexture&) = delete;
     UiTexture& operator=(const UiTexture&) = delete;
 
-    void set(const Image& image);  // the first call fixes the size; later ones of that size
+    // The first call fixes the size; later ones, of that size, replace the pixels.
+    void set(const Image& image);
     unsigned id() const { return mId; }  // 0 until set
 
 private:
