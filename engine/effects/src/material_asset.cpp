@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <set>
 
-#include "engine/content_file.h"
 #include "engine/assets.h"
+#include "engine/content_file.h"
 #include "engine/engine_files.h"
 #include "engine/limits.h"
 #include "engine/project.h"
@@ -230,8 +230,7 @@ std::shared_ptr<EffectAsset> MaterialReader::resolveEffect(const Json& root) {
     bool builtin = name.rfind("builtin:", 0) == 0;
     std::optional<fs::path> project = builtin ? std::nullopt : resolve(name, at);
     if (!builtin && !project) return nullptr;
-    fs::path file =
-        builtin ? engineDataDir() / "shaders" / (name.substr(8) + ".shader") : *project;
+    fs::path file = builtin ? engineDataDir() / "shaders" / (name.substr(8) + ".shader") : *project;
     std::shared_ptr<EffectAsset> asset =
         builtin ? mAssets.builtinEffect(name.substr(8)) : mAssets.effect(file.string());
     std::error_code ec;

@@ -9,9 +9,9 @@
 #include <set>
 
 #include "engine/renderer.h"
+#include "engine/work_queue.h"
 #include "gpu_resources.h"
 #include "shadow_maps.h"
-#include "engine/work_queue.h"
 
 namespace loom {
 
