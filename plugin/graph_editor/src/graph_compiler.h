@@ -1,6 +1,6 @@
 #pragma once
-// The build worker (private to the plugin; tests reach it through plugin/src): it takes a copy
-// of a graph and gives back a validated build — the graph compiled to effect text
+// The build worker (private to the plugin; tests reach it through plugin/graph_editor/src): it
+// takes a copy of a graph and gives back a validated build — the graph compiled to effect text
 // (sg::compileGraph), the text parsed and every variant validated with glslang — and then,
 // off the critical path, the instruction counts of every variant (spirv-opt -O). The newest
 // request wins: an older one not yet started is dropped, and counting gives way to a newer

@@ -1,7 +1,7 @@
 #pragma once
 // Graph materials in the engine: the shader graph plugin's importer for the "graph" section
-// of a `.mat` file (engine/include/engine/assets.h), and the same steps for tools (`loom
-// compile`) and tests. The engine never calls this code by name: registerGraphMaterials()
+// of a `.mat` file (engine/effects/include/engine/assets.h), and the same steps for tools
+// (`loom compile`) and tests. The engine never calls this code by name: registerGraphMaterials()
 // hands it the importer, like any other plugin.
 //
 //     loom::plugin::registerGraphMaterials();

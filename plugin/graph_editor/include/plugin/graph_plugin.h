@@ -15,7 +15,7 @@
 //
 // The host needs only registerGraphEditor(); the rest is what tests and `loom bench edit`
 // watch in the running editor. The plugin's state (the worker thread, the panel's ImGui
-// widget, previews) lives behind mState, in plugin/src.
+// widget, previews) lives behind mState, in plugin/graph_editor/src.
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
