@@ -188,8 +188,8 @@ private:
         if (mIncludes) found = mIncludes(name, file.source.path);
         if (!found) {
             error(DiagnosticCode::EffectIncludeNotFound, file, lineNo, column,
-                  "cannot find " + quoted + " in the GLSL library or beside " +
-                      std::string(file.source.path));
+                  "cannot find " + quoted + " in the GLSL library (" + glslLibraryDir() +
+                      ") or beside " + std::string(file.source.path));
             return std::nullopt;
         }
         if (found->refused) {
