@@ -18,6 +18,10 @@ static int glfwKey(Key key) {
     return kOthers[k - int(Key::Space)];
 }
 
+Input::Input(const GpuContext& gpu) : mGpu(gpu) {
+    if (mGpu.window()) glfwSetInputMode(mGpu.window(), GLFW_STICKY_KEYS, GLFW_TRUE);
+}
+
 void Input::update() {
     mBefore = mNow;
     GLFWwindow* window = mGpu.window();

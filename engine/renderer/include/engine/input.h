@@ -26,7 +26,9 @@ enum class Key {
 
 class Input {
 public:
-    explicit Input(const GpuContext& gpu) : mGpu(gpu) {}
+    // A key pressed and let go between two updates (a tap shorter than a frame) still counts
+    // as pressed at the next update: the window's keys are sticky (GLFW_STICKY_KEYS).
+    explicit Input(const GpuContext& gpu);
 
     void update();                // reads every key; call once a frame, after pollEvents
     bool held(Key key) const;     // down now
