@@ -37,7 +37,8 @@ graph-knows-no-engine)  # the shader graph knows no engine, no plugin, no GL, no
     [ -z "$hits" ] || breach "$hits" ;;
 gl-only-in-renderer)  # GL calls and GL headers only in the renderer target
     hits=$(grep -nE '#include [<"](epoxy|GL)/|\bgl[A-Z][A-Za-z0-9]*\(' \
-               $(files engine plugin tools examples) | grep -v '^engine/renderer/')
+               $(files engine plugin tools examples tests) | grep -v '^engine/renderer/' |
+           grep -v '^tests/corpus/')
     [ -z "$hits" ] || breach "$hits" ;;
 packages-where-used)  # ImGui only in the editors, Embree only in the reference
     hits=$(grep -nE '#include [<"](imgui|backends/imgui)' $(files engine plugin tools examples) |

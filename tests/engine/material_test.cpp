@@ -176,7 +176,7 @@ namespace {
 
 // The OpenGL cube-map convention (GL 4.5 spec, table 8.19), written out independently of the
 // engine: the direction through face texel (s, t), both in -1..1, t = -1 on the first row.
-glm::vec3 glDirection(int face, float s, float t) {
+glm::vec3 openglFaceDirection(int face, float s, float t) {
     switch (face) {
         case 0: return {1, -t, -s};    // +X: sc = -rz, tc = -ry
         case 1: return {-1, -t, s};    // -X: sc = +rz, tc = -ry
@@ -194,7 +194,8 @@ std::array<uint8_t, 4> encode(glm::vec3 d) {
 }
 
 glm::vec3 texelDirection(int face, int x, int y, int size) {
-    return glDirection(face, 2.0f * (x + 0.5f) / size - 1.0f, 2.0f * (y + 0.5f) / size - 1.0f);
+    return openglFaceDirection(face, 2.0f * (x + 0.5f) / size - 1.0f,
+                               2.0f * (y + 0.5f) / size - 1.0f);
 }
 
 // Largest channel difference between each face texel and the color of its GL direction.

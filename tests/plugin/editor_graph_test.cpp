@@ -6,8 +6,6 @@
 #include <gtest/gtest.h>
 #include <imgui.h>
 
-#include <epoxy/gl.h>
-
 #include <GLFW/glfw3.h>
 
 #include <deque>
@@ -554,16 +552,6 @@ glm::vec2 onScreen(EditorContext& e, NodeId node, float up) {
     return e.viewOrigin + glm::vec2(ndc.x * 0.5f + 0.5f, 0.5f - ndc.y * 0.5f) * e.viewSize;
 }
 
-Image textureImage(unsigned texture) {
-    Image image;
-    glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_WIDTH, &image.width);
-    glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_HEIGHT, &image.height);
-    image.rgba.resize(size_t(image.width) * image.height * 4);
-    glGetTextureImage(texture, 0, GL_RGBA, GL_UNSIGNED_BYTE, GLsizei(image.rgba.size()),
-                      image.rgba.data());
-    return image;
-}
-
 TEST(EditorBrowser, SilverDraggedFromTheBrowserOntoThePedestalDrawsSavesAndUndoes) {
     if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
     plugin::registerGraphEditor();
@@ -659,7 +647,7 @@ TEST(EditorBrowser, AMaterialEditedInTheGraphGetsANewThumbnail) {
                !e.browser.thumbnailsBusy;  // the folder's other thumbnails are made
     });
     s.then([&](EditorContext& e, EditorInput&) {
-        old = textureImage(e.browser.thumbnailTexture[item]);
+        old = readTexture(e.browser.thumbnailTexture[item]);
         auto* session = plugin::GraphEditorPlugin::instance()->session();
         for (const auto& node : session->document().graph.nodes)
             if (node.type == "Color") {  // "Main Color", the first: red
@@ -672,7 +660,7 @@ TEST(EditorBrowser, AMaterialEditedInTheGraphGetsANewThumbnail) {
     s.then([&](EditorContext& e, EditorInput&) {
         if (e.browser.thumbnailRevision[item] == revision) return false;
         shown = std::chrono::steady_clock::now();
-        fresh = textureImage(e.browser.thumbnailTexture[item]);
+        fresh = readTexture(e.browser.thumbnailTexture[item]);
         return true;
     });
     ASSERT_EQ(runScript(content, s, 1280, 720, "Steel Wall", "materials"), 0);

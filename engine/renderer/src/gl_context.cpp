@@ -202,6 +202,16 @@ void UiTexture::set(const Image& image) {
                         image.rgba.data());
 }
 
+Image readTexture(unsigned texture) {
+    Image image;
+    glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_WIDTH, &image.width);
+    glGetTextureLevelParameteriv(texture, 0, GL_TEXTURE_HEIGHT, &image.height);
+    image.rgba.resize(size_t(image.width) * image.height * 4);
+    glGetTextureImage(texture, 0, GL_RGBA, GL_UNSIGNED_BYTE, GLsizei(image.rgba.size()),
+                      image.rgba.data());
+    return image;
+}
+
 void bindWindowForUi() {
     glDisable(GL_FRAMEBUFFER_SRGB);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);

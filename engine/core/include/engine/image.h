@@ -1,7 +1,7 @@
 #pragma once
-// CPU-side images and textures, decoded with OpenImageIO in the image module that the engine
-// loads the first time an image is read or written (docs/textures.md). GPU upload is the
-// renderer's job.
+// CPU-side images and textures: plain PNGs (8 bits per channel or fewer) decoded and PNGs
+// written with libpng, every other image with OpenImageIO in the image module the engine loads
+// the first time it meets one (docs/textures.md). GPU upload is the renderer's job.
 //
 //     std::vector<loom::Diagnostic> problems;
 //     auto tex = loom::loadTexture("content/textures/brick-color.png",

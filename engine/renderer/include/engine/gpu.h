@@ -85,6 +85,10 @@ private:
     unsigned mId = 0;
 };
 
+// The pixels of a texture of this context (a UiTexture's, a displayTexture()), RGBA8, rows as
+// GL stores them: for tests and tools that check what a UI shows.
+Image readTexture(unsigned texture);
+
 // The window's framebuffer, for a UI that draws after the scene: bound, without sRGB encoding
 // (ImGui's colours are already encoded). With a size, also the viewport, cleared to `clear`.
 void bindWindowForUi();
