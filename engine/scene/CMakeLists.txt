@@ -6,8 +6,8 @@ loom_library(loom_scene EXPORT_NAME scene
         src/mesh.cpp
         src/pick.cpp
         src/scene_edit.cpp
-        src/gltf_loader.cpp
-        src/gltf_validate.cpp
+        src/gltf/gltf_loader.cpp
+        src/gltf/gltf_validate.cpp
         src/gltf_writer.cpp
         src/gltf_value_writer.cpp
         src/gltf_mesh_writer.cpp

@@ -21,7 +21,7 @@
 #include "engine/project.h"
 #include "engine/scene.h"
 #include "gltf_transform.h"
-#include "gltf_validate.h"
+#include "gltf/gltf_validate.h"
 
 namespace loom {
 namespace fs = std::filesystem;

@@ -3,7 +3,7 @@
 // rules across objects (the scene, texture coordinates, min/max, extensions, versions), and
 // the accessor data as tinygltf read it (non-finite values, min/max, unit vectors).
 // Every access to the JSON is checked first (is_xxx, find): nothing here throws on content.
-#include "gltf_validate.h"
+#include "gltf/gltf_validate.h"
 
 #include <tiny_gltf.h>
 #include <nlohmann/json.hpp>
