@@ -6,6 +6,7 @@ loom_library(loom_scene EXPORT_NAME scene
         src/mesh.cpp
         src/pick.cpp
         src/scene_edit.cpp
+        src/gltf/gltf_accessor.cpp
         src/gltf/gltf_loader.cpp
         src/gltf/gltf_validate.cpp
         src/gltf_writer.cpp

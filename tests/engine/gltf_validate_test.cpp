@@ -15,7 +15,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/assets.h"
 #include "engine/check.h"
+#include "engine/scene.h"
 #include "plugin/graph_materials.h"
 #include "test_files.h"
 
@@ -25,6 +27,7 @@ static const bool kGraphMaterials = (loom::plugin::registerGraphMaterials(), tru
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 using namespace loom;
+using loom::test::codeMultiset;
 using loom::test::codeSet;
 using loom::test::describe;
 
@@ -202,6 +205,110 @@ TEST(GltfValidate, OnlyExtensionsLoomDrawsMayBeRequired) {
     auto problems = loadJson(doc);
     EXPECT_EQ(codeSet(problems), std::set<std::string>{"gltf.unsupported"}) << describe(problems);
     EXPECT_EQ(problems.size(), 1u);
+}
+
+// [SECTION] The loader and the validator read accessors alike
+// One decoder (engine/scene/src/gltf/gltf_accessor.h) reads accessors for both: an accessor
+// the loader draws is one the validator has no error for, and one the loader refuses is
+// reported once, by the loader (gltf.bad_accessor), not by the schema as well.
+namespace {
+
+std::string base64(const std::vector<uint8_t>& bytes) {
+    static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < bytes.size(); i += 3) {
+        size_t n = std::min<size_t>(3, bytes.size() - i);
+        uint32_t v = 0;
+        for (size_t k = 0; k < 3; ++k) v = v << 8 | (k < n ? bytes[i + k] : 0u);
+        for (size_t k = 0; k < 4; ++k) out += k <= n ? kDigits[(v >> (18 - 6 * k)) & 63] : '=';
+    }
+    return out;
+}
+
+// Accessor `index` of `doc` reads `values`, `components` to an element, stored as
+// `componentType` (`size` bytes each, little endian), from a buffer of their own with elements
+// `stride` bytes apart.
+void storeAs(Json& doc, size_t index, int componentType, size_t size, size_t components,
+             const std::vector<int>& values, size_t stride) {
+    std::vector<uint8_t> bytes(values.size() / components * stride, 0);
+    for (size_t i = 0; i < values.size(); ++i)
+        for (size_t b = 0; b < size; ++b)
+            bytes[i / components * stride + i % components * size + b] =
+                uint8_t(uint32_t(values[i]) >> (8 * b));
+    Json view = {{"buffer", doc["buffers"].size()}, {"byteLength", bytes.size()}};
+    if (stride != size * components) view["byteStride"] = stride;
+    doc["buffers"].push_back({{"byteLength", bytes.size()},
+                              {"uri", "data:application/gltf-buffer;base64," + base64(bytes)}});
+    doc["bufferViews"].push_back(view);
+    doc["accessors"][index]["bufferView"] = doc["bufferViews"].size() - 1;
+    doc["accessors"][index]["componentType"] = componentType;
+}
+
+// Whether the loader draws the triangle, and what `loom check` says of the same file.
+struct Verdict {
+    bool draws = false;
+    std::vector<Diagnostic> problems;
+};
+
+Verdict loadAndCheck(const Json& document) {
+    fs::path path = loom::test::testDir() / "accessor.gltf";
+    std::ofstream(path) << document.dump(1);
+    AssetCache assets;
+    std::vector<Diagnostic> loaded;
+    std::unique_ptr<Scene> scene = loadGltfScene(path.string(), assets, loaded);
+    NodeId node = scene ? scene->find("Triangle") : kNoNode;
+    return {node != kNoNode && !scene->node(node).renderers.empty(), load(path)};
+}
+
+const std::vector<int> kTriangle = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+
+}  // namespace
+
+// glTF 2.0 has no INT (5124) component type (the Khronos validator: VALUE_NOT_IN_LIST). The
+// loader used to read one as int32 and draw it while `loom check` called the file broken.
+TEST(GltfAccessors, AnIntComponentTypeIsRefusedByTheLoaderAndReportedOnce) {
+    Json doc = triangle();
+    storeAs(doc, 0, 5124, 4, 3, kTriangle, 12);
+    Verdict v = loadAndCheck(doc);
+    EXPECT_FALSE(v.draws);
+    EXPECT_EQ(codeMultiset(v.problems), std::multiset<std::string>{"gltf.bad_accessor"})
+        << describe(v.problems);
+}
+
+// A sparse block of no elements (sparse.count is at least 1): refused by both, once.
+TEST(GltfAccessors, AnEmptySparseBlockIsRefusedByTheLoaderAndReportedOnce) {
+    Json doc = triangle();
+    doc["accessors"][0]["sparse"] = {{"count", 0},
+                                     {"indices", {{"bufferView", 3}, {"componentType", 5123}}},
+                                     {"values", {{"bufferView", 0}}}};
+    Verdict v = loadAndCheck(doc);
+    EXPECT_FALSE(v.draws);
+    EXPECT_EQ(codeMultiset(v.problems), std::multiset<std::string>{"gltf.bad_accessor"})
+        << describe(v.problems);
+}
+
+// What glTF allows (KHR_mesh_quantization for integer positions) the loader draws and the
+// validator passes.
+TEST(GltfAccessors, EveryComponentTypeGltfAllowsDrawsWithoutProblems) {
+    // Positions of every integer type, 4-byte aligned (the triangle's own are floats).
+    for (auto [componentType, size] :
+         {std::pair<int, size_t>{5120, 1}, {5121, 1}, {5122, 2}, {5123, 2}}) {
+        Json doc = triangle();
+        storeAs(doc, 0, componentType, size, 3, kTriangle, (3 * size + 3) / 4 * 4);
+        doc["extensionsUsed"] = {"KHR_mesh_quantization"};
+        doc["extensionsRequired"] = {"KHR_mesh_quantization"};
+        Verdict v = loadAndCheck(doc);
+        EXPECT_TRUE(v.draws) << componentType;
+        EXPECT_TRUE(v.problems.empty()) << componentType << ":\n" << describe(v.problems);
+    }
+    // Indices of every unsigned type.
+    for (auto [componentType, size] : {std::pair<int, size_t>{5121, 1}, {5123, 2}, {5125, 4}}) {
+        Json doc = triangle();
+        storeAs(doc, 3, componentType, size, 1, {0, 1, 2}, size);
+        Verdict v = loadAndCheck(doc);
+        EXPECT_TRUE(v.draws) << componentType;
+        EXPECT_TRUE(v.problems.empty()) << componentType << ":\n" << describe(v.problems);
+    }
 }
 
 // [SECTION] The Khronos validator as the oracle

@@ -15,13 +15,14 @@
 #include <set>
 #include <sstream>
 
-#include "engine/content_file.h"
 #include "engine/assets.h"
+#include "engine/content_file.h"
 #include "engine/limits.h"
 #include "engine/project.h"
 #include "engine/scene.h"
-#include "gltf_transform.h"
+#include "gltf/gltf_accessor.h"
 #include "gltf/gltf_validate.h"
+#include "gltf_transform.h"
 
 namespace loom {
 namespace fs = std::filesystem;
@@ -185,51 +186,6 @@ glm::vec3 safeNormal(glm::dvec3 n) {
     return length > 0.0 ? glm::vec3(n / length) : glm::vec3(0.0f, 0.0f, 1.0f);
 }
 
-// [SECTION] Accessors
-// Element `i` of an accessor or sparse block lives at `first + i * stride`.
-struct ElementSpan {
-    const uint8_t* first = nullptr;
-    size_t stride = 0;
-};
-
-struct AccessorShape {
-    int componentType = 0;
-    int components = 0;
-    bool normalized = false;
-};
-
-double readComponent(const uint8_t* p, int componentType, bool normalized) {
-    auto load = [p](auto value) {
-        std::memcpy(&value, p, sizeof(value));
-        return value;
-    };
-    switch (componentType) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE: {
-            double c = load(int8_t{});
-            return normalized ? std::max(c / 127.0, -1.0) : c;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-            return normalized ? load(uint8_t{}) / 255.0 : load(uint8_t{});
-        case TINYGLTF_COMPONENT_TYPE_SHORT: {
-            double c = load(int16_t{});
-            return normalized ? std::max(c / 32767.0, -1.0) : c;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
-            return normalized ? load(uint16_t{}) / 65535.0 : load(uint16_t{});
-        case TINYGLTF_COMPONENT_TYPE_INT: return load(int32_t{});
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-            return normalized ? load(uint32_t{}) / 4294967295.0 : load(uint32_t{});
-        default: return double(load(float{}));
-    }
-}
-
-bool validComponentType(int t) {
-    return t >= TINYGLTF_COMPONENT_TYPE_BYTE && t <= TINYGLTF_COMPONENT_TYPE_FLOAT;
-}
-
-// More elements than this in one accessor is a broken count, not a mesh.
-constexpr size_t kMaxElements = size_t(1) << 28;
-
 // Which optional attributes a primitive supplied in readable form.
 struct AttributesRead {
     bool normals = false;
@@ -263,15 +219,9 @@ private:
                                            std::move(message)));
     }
 
-    // Accessors
-    std::optional<ElementSpan> span(int viewIndex, size_t byteOffset, size_t count,
-                                    size_t elementSize, bool viewStride, std::string& why) const;
+    // Accessors (gltf_accessor.h)
     std::optional<std::vector<double>> readAccessor(int index, int components,
                                                     const std::string& what);
-    bool fillValues(const tinygltf::Accessor& accessor, int components, std::vector<double>& values,
-                    std::string& why) const;
-    bool applySparse(const tinygltf::Accessor& accessor, const AccessorShape& shape,
-                     std::vector<double>& values, std::string& why) const;
     std::optional<std::vector<uint32_t>> readIndices(const tinygltf::Primitive& primitive,
                                                      size_t vertexCount, const std::string& what);
 
@@ -321,152 +271,50 @@ private:
 };
 
 // [SECTION] Reading accessors
-std::optional<ElementSpan> GltfReader::span(int viewIndex, size_t byteOffset, size_t count,
-                                            size_t elementSize, bool viewStride,
-                                            std::string& why) const {
-    if (viewIndex < 0 || size_t(viewIndex) >= mModel.bufferViews.size()) {
-        why = "bufferView " + std::to_string(viewIndex) + " does not exist";
-        return std::nullopt;
-    }
-    const tinygltf::BufferView& view = mModel.bufferViews[size_t(viewIndex)];
-    if (view.buffer < 0 || size_t(view.buffer) >= mModel.buffers.size()) {
-        why = "bufferView " + std::to_string(viewIndex) + " names a missing buffer";
-        return std::nullopt;
-    }
-    const std::vector<unsigned char>& data = mModel.buffers[size_t(view.buffer)].data;
-    if (view.byteOffset > data.size() || view.byteLength > data.size() - view.byteOffset) {
-        why = "bufferView " + std::to_string(viewIndex) + " runs past the end of its buffer";
-        return std::nullopt;
-    }
-    size_t stride = viewStride && view.byteStride != 0 ? view.byteStride : elementSize;
-    if (stride < elementSize) {
-        why = "byteStride " + std::to_string(stride) + " is smaller than an element";
-        return std::nullopt;
-    }
-    // Checked without multiplying first: count and stride come from the file.
-    bool fits =
-        byteOffset <= view.byteLength &&
-        (count == 0 || (elementSize <= view.byteLength - byteOffset &&
-                        (count - 1) <= (view.byteLength - byteOffset - elementSize) / stride));
-    if (!fits) {
-        why = std::to_string(count) + " elements at offset " + std::to_string(byteOffset) +
-              " do not fit in bufferView " + std::to_string(viewIndex) + " (" +
-              std::to_string(view.byteLength) + " bytes)";
-        return std::nullopt;
-    }
-    return ElementSpan{data.data() + view.byteOffset + byteOffset, stride};
-}
-
 std::optional<std::vector<double>> GltfReader::readAccessor(int index, int components,
                                                             const std::string& what) {
-    std::string why = "it does not exist";
-    std::vector<double> values;
-    if (index >= 0 && size_t(index) < mModel.accessors.size() &&
-        fillValues(mModel.accessors[size_t(index)], components, values, why))
-        return values;
-    error(DiagnosticCode::GltfBadAccessor,
-          what + ": accessor " + std::to_string(index) + ": " + why);
-    return std::nullopt;
-}
-
-bool GltfReader::fillValues(const tinygltf::Accessor& accessor, int components,
-                            std::vector<double>& values, std::string& why) const {
-    AccessorShape shape{accessor.componentType,
-                        tinygltf::GetNumComponentsInType(uint32_t(accessor.type)),
-                        accessor.normalized};
-    if (!validComponentType(shape.componentType)) {
-        why = "invalid component type " + std::to_string(shape.componentType);
-        return false;
-    }
-    if (shape.components != components) {
-        why = std::to_string(shape.components) + " components, expected " +
-              std::to_string(components);
-        return false;
-    }
-    if (accessor.count > kMaxElements) {
-        why = "impossible count " + std::to_string(accessor.count);
-        return false;
-    }
-    // Without a bufferView the accessor starts as zeros (glTF 2.0 §3.6.2.3).
-    values.assign(accessor.count * size_t(components), 0.0);
-    size_t componentSize = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(shape.componentType)));
-    if (accessor.bufferView >= 0) {
-        auto elements = span(accessor.bufferView, accessor.byteOffset, accessor.count,
-                             componentSize * size_t(components), true, why);
-        if (!elements) return false;
-        for (size_t i = 0; i < accessor.count; ++i)
-            for (int c = 0; c < components; ++c)
-                values[i * components + c] =
-                    readComponent(elements->first + i * elements->stride + c * componentSize,
-                                  shape.componentType, shape.normalized);
-    }
-    return !accessor.sparse.isSparse || applySparse(accessor, shape, values, why);
-}
-
-bool GltfReader::applySparse(const tinygltf::Accessor& accessor, const AccessorShape& shape,
-                             std::vector<double>& values, std::string& why) const {
-    const auto& sparse = accessor.sparse;
-    int indexType = sparse.indices.componentType;
-    if (sparse.count < 0 || (indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-                             indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-                             indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)) {
-        why = "malformed sparse block";
-        return false;
-    }
-    size_t count = size_t(sparse.count);
-    size_t indexSize = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(indexType)));
-    size_t componentSize = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(shape.componentType)));
-    size_t elementSize = componentSize * size_t(shape.components);
-    auto indices = span(sparse.indices.bufferView, size_t(std::max(sparse.indices.byteOffset, 0)),
-                        count, indexSize, false, why);
-    auto items = indices
-                     ? span(sparse.values.bufferView, size_t(std::max(sparse.values.byteOffset, 0)),
-                            count, elementSize, false, why)
-                     : std::nullopt;
-    if (!items) return false;
-    for (size_t i = 0; i < count; ++i) {
-        double target = readComponent(indices->first + i * indexSize, indexType, false);
-        if (target >= double(accessor.count)) {
-            why = "sparse index " + std::to_string(size_t(target)) + " past its count";
-            return false;
-        }
-        for (int c = 0; c < shape.components; ++c)
-            values[size_t(target) * shape.components + c] =
-                readComponent(items->first + i * elementSize + c * componentSize,
-                              shape.componentType, shape.normalized);
-    }
-    return true;
+    gltf::AccessorProblem problem;
+    std::optional<std::vector<double>> values =
+        gltf::readFloats(mModel, index, components, problem);
+    if (!values)
+        error(DiagnosticCode::GltfBadAccessor,
+              what + ": accessor " + std::to_string(index) + ": " + problem.why);
+    return values;
 }
 
 std::optional<std::vector<uint32_t>> GltfReader::readIndices(const tinygltf::Primitive& primitive,
                                                              size_t vertexCount,
                                                              const std::string& what) {
-    std::vector<uint32_t> indices;
     if (primitive.indices < 0) {
+        std::vector<uint32_t> indices;
         for (size_t i = 0; i < vertexCount; ++i) indices.push_back(uint32_t(i));
         return indices;
     }
     int type = size_t(primitive.indices) < mModel.accessors.size()
                    ? mModel.accessors[size_t(primitive.indices)].componentType
                    : 0;
-    if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-        type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-        type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+    if (!gltf::isIndexComponentType(type)) {
         error(DiagnosticCode::GltfBadAccessor, what + ": indices accessor " +
                                                    std::to_string(primitive.indices) +
                                                    " must hold unsigned integers");
         return std::nullopt;
     }
-    auto values = readAccessor(primitive.indices, 1, what + " indices");
-    if (!values) return std::nullopt;
-    for (double v : *values) {
-        if (v >= double(vertexCount)) {
-            error(DiagnosticCode::GltfBadAccessor, what + ": index " + std::to_string(uint64_t(v)) +
+    gltf::AccessorProblem problem;
+    std::optional<std::vector<uint32_t>> indices =
+        gltf::readIndices(mModel, primitive.indices, problem);
+    if (!indices) {
+        error(
+            DiagnosticCode::GltfBadAccessor,
+            what + " indices: accessor " + std::to_string(primitive.indices) + ": " + problem.why);
+        return std::nullopt;
+    }
+    for (uint32_t index : *indices) {
+        if (index >= vertexCount) {
+            error(DiagnosticCode::GltfBadAccessor, what + ": index " + std::to_string(index) +
                                                        " is out of range (" +
                                                        std::to_string(vertexCount) + " vertices)");
             return std::nullopt;
         }
-        indices.push_back(uint32_t(v));
     }
     return indices;
 }

@@ -5,6 +5,8 @@
 // Every access to the JSON is checked first (is_xxx, find): nothing here throws on content.
 #include "gltf/gltf_validate.h"
 
+#include "gltf/gltf_accessor.h"
+
 #include <tiny_gltf.h>
 #include <nlohmann/json.hpp>
 
@@ -125,21 +127,24 @@ Rule materialRule() {
 }
 
 Rule accessorRule() {
-    Rule sparse =
-        object({{"count", integer(1), true},
-                {"indices",
-                 object({{"bufferView", index("/bufferViews"), true},
-                         {"byteOffset", integer(0)},
-                         {"componentType", codes({5121, 5123, 5125}), true}}),
-                 true},
-                {"values",
-                 object({{"bufferView", index("/bufferViews"), true}, {"byteOffset", integer(0)}}),
-                 true}});
+    Rule sparse = object(
+        {{"count", integer(1), true},
+         {"indices",
+          object({{"bufferView", index("/bufferViews"), true},
+                  {"byteOffset", integer(0)},
+                  {"componentType",
+                   codes({gltf::kIndexComponentTypes.begin(), gltf::kIndexComponentTypes.end()}),
+                   true}}),
+          true},
+         {"values",
+          object({{"bufferView", index("/bufferViews"), true}, {"byteOffset", integer(0)}}),
+          true}});
     return object(
         {{"name", string()},
          {"bufferView", index("/bufferViews")},
          {"byteOffset", integer(0)},
-         {"componentType", codes({5120, 5121, 5122, 5123, 5125, 5126}), true},
+         {"componentType", codes({gltf::kComponentTypes.begin(), gltf::kComponentTypes.end()}),
+          true},
          {"normalized", boolean()},
          {"count", integer(1), true},
          {"type", names({"SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4"}), true},
@@ -378,9 +383,11 @@ int componentsOf(const Json& accessor) {
 // problem in its own words (gltf.bad_node, gltf.bad_mesh, ...): the validator says nothing
 // there. It mirrors the loader's rules; tinygltf's reading of the JSON (an integer property of
 // another type is absent, an array with one bad element is empty) is why they look at types.
+// An accessor it does not mirror: it asks the loader's decoder (gltf_accessor.h), on
+// tinygltf's model, what it refuses and where.
 class LoaderChecks {
 public:
-    explicit LoaderChecks(const Json& document);
+    LoaderChecks(const Json& document, const tinygltf::Model& model);
     bool covers(const std::string& pointer) const { return mCovered.count(pointer) > 0; }
 
 private:
@@ -402,11 +409,13 @@ private:
     void readTexture(const Json& info, const std::string& where);
 
     const Json& mDocument;
+    const tinygltf::Model& mModel;  // tinygltf's reading of mDocument
     std::set<std::string> mCovered;
     std::set<int64_t> mNodes, mMeshes, mAccessors, mMaterials, mLights;
 };
 
-LoaderChecks::LoaderChecks(const Json& document) : mDocument(document) {
+LoaderChecks::LoaderChecks(const Json& document, const tinygltf::Model& model)
+    : mDocument(document), mModel(model) {
     readNodes(sceneRoots());
 }
 
@@ -569,25 +578,11 @@ void LoaderChecks::readPrimitive(const Json& primitive, const std::string& where
     if (material && !outOfRange(material, "/materials")) readMaterial(*material);
 }
 
-// The loader refuses a component type tinygltf let through, a missing bufferView or buffer,
-// and a stride smaller than an element.
+// What the loader's decoder refuses in an accessor (gltf_accessor.h) the loader reports.
 void LoaderChecks::readAccessor(int64_t index) {
     if (!mAccessors.insert(index).second) return;
-    const Json& accessor = mDocument["accessors"][size_t(index)];
-    std::string where = "/accessors/" + std::to_string(index);
-    int64_t type = integerMember(accessor, "componentType").value_or(0);
-    if (type >= 5127 && type <= 5130) cover(where + "/componentType");
-    std::optional<int64_t> view = integerMember(accessor, "bufferView");
-    if (view && *view >= 0 && outOfRange(view, "/bufferViews")) cover(where + "/bufferView");
-    if (!view || outOfRange(view, "/bufferViews")) return;
-    const Json& bufferView = mDocument["bufferViews"][size_t(*view)];
-    std::string viewAt = "/bufferViews/" + std::to_string(*view);
-    if (outOfRange(integerMember(bufferView, "buffer"), "/buffers")) cover(viewAt + "/buffer");
-    int64_t size = type >= 5120 && type <= 5126
-                       ? tinygltf::GetComponentSizeInBytes(uint32_t(type)) * componentsOf(accessor)
-                       : 0;
-    int64_t stride = integerMember(bufferView, "byteStride").value_or(0);
-    if (stride > 0 && stride < size) cover(viewAt + "/byteStride");
+    gltf::AccessorProblem problem;
+    if (!gltf::AccessorData::open(mModel, int(index), problem)) cover(problem.pointer);
 }
 
 // A glTF material mapped to the default one (no extras.material): its base color and
@@ -898,138 +893,9 @@ void checkRotations(const Json& document, Report& report) {
 }
 
 // [SECTION] Accessor data
-// An accessor's elements as stored (not normalized), read one at a time from tinygltf's
-// buffers: a large accessor is never copied.
-double readRaw(const uint8_t* p, int componentType) {
-    auto load = [p](auto value) {
-        std::memcpy(&value, p, sizeof(value));
-        return double(value);
-    };
-    switch (componentType) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE: return load(int8_t{});
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return load(uint8_t{});
-        case TINYGLTF_COMPONENT_TYPE_SHORT: return load(int16_t{});
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return load(uint16_t{});
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return load(uint32_t{});
-        default: return load(float{});
-    }
-}
-
-double normalize(double value, int componentType) {
-    switch (componentType) {
-        case TINYGLTF_COMPONENT_TYPE_BYTE: return std::max(value / 127.0, -1.0);
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return value / 255.0;
-        case TINYGLTF_COMPONENT_TYPE_SHORT: return std::max(value / 32767.0, -1.0);
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return value / 65535.0;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return value / 4294967295.0;
-        default: return value;
-    }
-}
-
-bool validComponentType(int type) {
-    return type >= TINYGLTF_COMPONENT_TYPE_BYTE && type <= TINYGLTF_COMPONENT_TYPE_FLOAT &&
-           type != TINYGLTF_COMPONENT_TYPE_INT;
-}
-
-// `count` elements of `size` bytes, `stride` apart from `offset` in bufferView `view`, or
-// nullptr if they do not all fit in it and its buffer.
-const uint8_t* viewBytes(const tinygltf::Model& model, int view, size_t offset, size_t count,
-                         size_t size, size_t stride) {
-    if (view < 0 || size_t(view) >= model.bufferViews.size()) return nullptr;
-    const tinygltf::BufferView& v = model.bufferViews[size_t(view)];
-    if (v.buffer < 0 || size_t(v.buffer) >= model.buffers.size()) return nullptr;
-    const std::vector<unsigned char>& data = model.buffers[size_t(v.buffer)].data;
-    if (v.byteOffset > data.size() || v.byteLength > data.size() - v.byteOffset) return nullptr;
-    if (count == 0 || offset > v.byteLength || size > v.byteLength - offset ||
-        (count - 1) > (v.byteLength - offset - size) / stride)
-        return nullptr;
-    return data.data() + v.byteOffset + offset;
-}
-
-class AccessorReader {
-public:
-    // nullopt when the accessor's bytes cannot be read (the loader or the schema says why).
-    static std::optional<AccessorReader> open(const tinygltf::Model& model, size_t index);
-
-    size_t count = 0;
-    int components = 0;
-    int componentType = 0;
-    bool normalized = false;
-
-    // Element `i`'s components, as stored.
-    void read(size_t i, double* out) const {
-        auto sparse = mSparse.find(i);
-        const uint8_t* p = sparse != mSparse.end() ? sparse->second
-                           : mFirst                ? mFirst + i * mStride
-                                                   : nullptr;
-        for (int c = 0; c < components; ++c)
-            out[c] = p ? readRaw(p + size_t(c) * mComponentSize, componentType) : 0.0;
-    }
-
-private:
-    bool openBase(const tinygltf::Model& model, const tinygltf::Accessor& accessor);
-    bool openSparse(const tinygltf::Model& model, const tinygltf::Accessor& accessor);
-
-    const uint8_t* mFirst = nullptr;  // no bufferView: zeros (glTF 2.0 §3.6.2.3)
-    size_t mStride = 0, mComponentSize = 0;
-    std::map<size_t, const uint8_t*> mSparse;  // element -> its substitute's bytes
-};
-
-std::optional<AccessorReader> AccessorReader::open(const tinygltf::Model& model, size_t index) {
-    const tinygltf::Accessor& accessor = model.accessors[index];
-    AccessorReader r;
-    r.count = accessor.count;
-    r.componentType = accessor.componentType;
-    r.components = tinygltf::GetNumComponentsInType(uint32_t(accessor.type));
-    r.normalized = accessor.normalized;
-    // More elements than this in one accessor is a broken count (the loader refuses it too).
-    constexpr size_t kMaxElements = size_t(1) << 28;
-    if (!validComponentType(r.componentType) || r.components <= 0 || r.count == 0 ||
-        r.count > kMaxElements)
-        return std::nullopt;
-    r.mComponentSize = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(r.componentType)));
-    if (!r.openBase(model, accessor)) return std::nullopt;
-    if (accessor.sparse.isSparse && !r.openSparse(model, accessor)) return std::nullopt;
-    return r;
-}
-
-bool AccessorReader::openBase(const tinygltf::Model& model, const tinygltf::Accessor& accessor) {
-    if (accessor.bufferView < 0) return true;
-    size_t elementSize = mComponentSize * size_t(components);
-    size_t viewStride = size_t(accessor.bufferView) < model.bufferViews.size()
-                            ? model.bufferViews[size_t(accessor.bufferView)].byteStride
-                            : 0;
-    mStride = viewStride > 0 ? viewStride : elementSize;
-    if (mStride < elementSize) return false;
-    mFirst =
-        viewBytes(model, accessor.bufferView, accessor.byteOffset, count, elementSize, mStride);
-    return mFirst != nullptr;
-}
-
-bool AccessorReader::openSparse(const tinygltf::Model& model, const tinygltf::Accessor& accessor) {
-    const auto& sparse = accessor.sparse;
-    int indexType = sparse.indices.componentType;
-    if (sparse.count <= 0 || (indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-                              indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-                              indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
-        return false;
-    size_t n = size_t(sparse.count);
-    size_t indexSize = size_t(tinygltf::GetComponentSizeInBytes(uint32_t(indexType)));
-    size_t elementSize = mComponentSize * size_t(components);
-    const uint8_t* indices =
-        viewBytes(model, sparse.indices.bufferView, size_t(std::max(sparse.indices.byteOffset, 0)),
-                  n, indexSize, indexSize);
-    const uint8_t* values =
-        viewBytes(model, sparse.values.bufferView, size_t(std::max(sparse.values.byteOffset, 0)), n,
-                  elementSize, elementSize);
-    if (!indices || !values) return false;
-    for (size_t i = 0; i < n; ++i) {
-        double target = readRaw(indices + i * indexSize, indexType);
-        if (target >= double(count)) return false;
-        mSparse[size_t(target)] = values + i * elementSize;
-    }
-    return true;
-}
+// Read with the loader's decoder (gltf_accessor.h), one element at a time: what it cannot
+// open, the loader or the schema says why.
+using gltf::AccessorData;
 
 // What one pass over an accessor's elements found.
 struct AccessorStats {
@@ -1047,7 +913,7 @@ struct AccessorUse {
 };
 
 // `unit`: the xyz of every element must be unit length; `sign`: its w 1 or -1.
-void addElement(const AccessorReader& r, const double* v, size_t i, bool unit, bool sign,
+void addElement(const AccessorData& r, const double* v, size_t i, bool unit, bool sign,
                 AccessorStats& s) {
     double length = 0;
     for (int c = 0; c < r.components; ++c) {
@@ -1057,14 +923,14 @@ void addElement(const AccessorReader& r, const double* v, size_t i, bool unit, b
         }
         s.min[size_t(c)] = std::min(s.min[size_t(c)], v[c]);
         s.max[size_t(c)] = std::max(s.max[size_t(c)], v[c]);
-        double n = r.normalized ? normalize(v[c], r.componentType) : v[c];
+        double n = r.normalized ? gltf::normalizedValue(v[c], r.componentType) : v[c];
         if (c < 3) length += n * n;
         if (c == 3 && sign && n != 1.0 && n != -1.0) ++s.badSign;
     }
     if (unit && std::isfinite(length) && std::abs(std::sqrt(length) - 1.0) > 0.00674) ++s.notUnit;
 }
 
-AccessorStats gather(const AccessorReader& r, const std::string& semantic) {
+AccessorStats gather(const AccessorData& r, const std::string& semantic) {
     AccessorStats s;
     s.min.assign(size_t(r.components), kInf);
     s.max.assign(size_t(r.components), -kInf);
@@ -1073,7 +939,7 @@ AccessorStats gather(const AccessorReader& r, const std::string& semantic) {
     bool sign = semantic == "TANGENT" && r.components == 4;
     std::vector<double> v(size_t(r.components));
     for (size_t i = 0; i < r.count; ++i) {
-        r.read(i, v.data());
+        r.readStored(i, v.data());
         addElement(r, v.data(), i, unit, sign, s);
     }
     return s;
@@ -1102,7 +968,7 @@ public:
 
 private:
     void reportFinite(size_t index, const AccessorStats& stats);
-    void reportBound(size_t index, const AccessorReader& r, const AccessorStats& stats, bool isMax);
+    void reportBound(size_t index, const AccessorData& r, const AccessorStats& stats, bool isMax);
     void reportUnit(const AccessorUse& use, size_t count, const AccessorStats& stats);
 
     const Json& mDocument;
@@ -1115,7 +981,8 @@ void DataCheck::run() {
     const Json* accessors = arrayMember(mDocument, "accessors");
     size_t count = std::min(mModel.accessors.size(), accessors ? accessors->size() : 0);
     for (size_t i = 0; i < count; ++i) {
-        std::optional<AccessorReader> reader = AccessorReader::open(mModel, i);
+        gltf::AccessorProblem problem;
+        std::optional<AccessorData> reader = AccessorData::open(mModel, int(i), problem);
         if (!reader) continue;
         auto use = mUses.find(i);
         AccessorStats stats = gather(*reader, use != mUses.end() ? use->second.semantic : "");
@@ -1139,7 +1006,7 @@ void DataCheck::reportFinite(size_t index, const AccessorStats& s) {
 
 // The declared min or max is the data's, compared as the data's type (float32 for floats,
 // the stored integers for normalized ones, as the Khronos validator does).
-void DataCheck::reportBound(size_t index, const AccessorReader& r, const AccessorStats& s,
+void DataCheck::reportBound(size_t index, const AccessorData& r, const AccessorStats& s,
                             bool isMax) {
     const Json* bound = arrayMember(mDocument["accessors"][index], isMax ? "max" : "min");
     if (!bound || bound->size() != size_t(r.components)) return;
@@ -1173,7 +1040,7 @@ void DataCheck::reportUnit(const AccessorUse& use, size_t count, const AccessorS
 void validate(const std::string& path, const Json& document, const tinygltf::Model* model,
               std::vector<Diagnostic>& problems) {
     std::optional<LoaderChecks> loader;
-    if (model) loader.emplace(document);
+    if (model) loader.emplace(document, *model);
     Report report(path, problems, model ? &*loader : nullptr);
     SchemaCheck(document, report).check(documentRule(), document, "", false);
     checkExtensions(document, report);
