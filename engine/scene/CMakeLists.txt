@@ -9,6 +9,11 @@ loom_library(loom_scene EXPORT_NAME scene
         src/gltf/gltf_accessor.cpp
         src/gltf/gltf_loader.cpp
         src/gltf/gltf_validate.cpp
+        src/gltf/gltf_validate_schema.cpp
+        src/gltf/gltf_validate_walk.cpp
+        src/gltf/gltf_validate_loader.cpp
+        src/gltf/gltf_validate_rules.cpp
+        src/gltf/gltf_validate_data.cpp
         src/gltf_writer.cpp
         src/gltf_value_writer.cpp
         src/gltf_mesh_writer.cpp
