@@ -8,6 +8,8 @@ loom_library(loom_scene EXPORT_NAME scene
         src/scene_edit.cpp
         src/gltf/gltf_accessor.cpp
         src/gltf/gltf_loader.cpp
+        src/gltf/gltf_loader_scene.cpp
+        src/gltf/gltf_loader_mesh.cpp
         src/gltf/gltf_validate.cpp
         src/gltf/gltf_validate_schema.cpp
         src/gltf/gltf_validate_walk.cpp
