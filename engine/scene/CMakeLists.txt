@@ -1,5 +1,6 @@
 # scene: meshes, the scene graph, picking, glTF reading, validating and writing, scene edits
-# with their undo history, `loom check`. No GL.
+# with their undo history, `loom check`. No GL. Reading and validating glTF: src/gltf/ (the
+# loader, the validator and the accessor decoder they share); writing it: src/gltf_*writer.cpp.
 find_package(TinyGLTF REQUIRED)
 loom_library(loom_scene EXPORT_NAME scene
     SOURCES

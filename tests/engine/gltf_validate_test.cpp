@@ -1,7 +1,8 @@
-// glTF validation in the Khronos validator's classes (engine/src/gltf_validate.cpp), through
-// `loom check` (checkFile): the corpus of files the Khronos validator rejects
+// glTF validation in the Khronos validator's classes (engine/scene/src/gltf/gltf_validate*.cpp)
+// through `loom check` (checkFile): the corpus of files the Khronos validator rejects
 // (tests/corpus/gltf-invalid), the validator-clean ones, the content scenes, and small
-// documents for the rules the corpus does not pin down (severity, what the loader reports).
+// documents for the rules the corpus does not pin down (severity, what the loader reports,
+// that the loader and the validator agree on which accessors can be read).
 #include <gtest/gtest.h>
 
 #include <algorithm>
