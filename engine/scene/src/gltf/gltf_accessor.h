@@ -7,11 +7,12 @@
 // UNSIGNED_BYTE, 5122 SHORT, 5123 UNSIGNED_SHORT, 5125 UNSIGNED_INT, 5126 FLOAT; not 5124),
 // a known type, a count that is not absurd, that the bufferView and buffer exist, that every
 // element lies inside them at its stride, a sparse block of at least one element with
-// unsigned indices inside the count — and reads or allocates nothing; a failure says where
-// (as a JSON pointer) and why:
+// unsigned indices inside the count — before any value is allocated (of the data it reads
+// only a sparse block's indices, to check them); a failure says where (as a JSON pointer)
+// and why:
 //
 //     gltf::AccessorProblem problem;
-//     auto positions = gltf::readFloats(model, index, 3, problem);  // normalized as stored
+//     auto positions = gltf::readFloats(model, index, 3, problem);  // normalized if it says
 //     if (!positions) report("accessor " + std::to_string(index) + ": " + problem.why);
 #include <array>
 #include <cstddef>
