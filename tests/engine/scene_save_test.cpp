@@ -1,4 +1,4 @@
-// Saving scenes (engine/src/gltf_writer.cpp, docs/scene-files.md): an unchanged scene saves
+// Saving scenes (engine/scene/src/gltf_writer.cpp, docs/scene-files.md): an unchanged scene saves
 // to the very bytes it was read from; an edit changes only the lines of what it edited; nodes
 // added and deleted, and geometry made in code, save to files that load again, pass
 // `loom check` and, where it is installed, the Khronos validator.

@@ -1,4 +1,4 @@
-// Meshes, cameras, the scene graph and the glTF loader (engine/src/mesh.cpp, gltf_loader.cpp).
+// Meshes, cameras, the scene graph and the glTF loader (engine/scene/src: mesh.cpp, gltf/).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
