@@ -148,6 +148,12 @@ foreach(check engine-arrows engine-knows-no-graph graph-knows-no-engine gl-only-
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
 
+# The runtime alone configures without the editor's and the reference's packages.
+add_test(NAME package.runtime_only_needs_no_imgui_nor_embree
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/runtime_only_configure.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/runtime-only)
+set_tests_properties(package.runtime_only_needs_no_imgui_nor_embree PROPERTIES TIMEOUT 120)
+
 # The example game as its user builds it: Loom installed to a prefix, a copy of
 # examples/keyword-game outside this tree built against it (the fixture), then run.
 string(MD5 GAME_WORK_HASH "${PROJECT_BINARY_DIR}")
