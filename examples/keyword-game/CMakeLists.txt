@@ -16,3 +16,4 @@ find_package(Loom REQUIRED)
 add_executable(keyword-game main.cpp)
 # The runtime draws scenes; graph draws the shader graph's .mat files.
 target_link_libraries(keyword-game PRIVATE Loom::runtime Loom::graph)
+target_compile_options(keyword-game PRIVATE -Wall -Wextra -Wpedantic)

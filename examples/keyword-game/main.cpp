@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <string>
 
 // The game's own behaviour: its node bobs up and down.
@@ -70,18 +71,21 @@ int main(int argc, char** argv) {
     auto scene = loom::loadGltfScene(o.scene, assets, problems);
     std::vector<loom::Diagnostic> fromAssets = assets.problems();  // its materials' and effects'
     problems.insert(problems.end(), fromAssets.begin(), fromAssets.end());
-    for (const loom::Diagnostic& d : problems) std::cerr << d.format() << '\n';
-    if (!scene) return 1;
-
+    if (!scene) {
+        for (const loom::Diagnostic& d : problems) std::cerr << d.format() << '\n';
+        return 1;
+    }
     loom::BehaviourRunner behaviours(*scene, problems);  // those the scene's nodes name
+    for (const loom::Diagnostic& d : problems) std::cerr << d.format() << '\n';
     if (loom::NodeId sphere = scene->find("Sphere"); sphere != loom::kNoNode)
         behaviours.attach(sphere, std::make_unique<Hover>());
     loom::NodeId floor = scene->find("Floor");
 
     loom::Renderer renderer(assets);
     loom::Input input(*gpu);
-    loom::RenderTarget offscreen(640, 360), window;
-    loom::RenderTarget& target = o.screenshot.empty() ? window : offscreen;
+    bool windowed = o.screenshot.empty();  // no size: the window's framebuffer
+    auto target = windowed ? std::make_unique<loom::RenderTarget>()
+                           : std::make_unique<loom::RenderTarget>(640, 360);
     bool shadows = true, floorShadows = true;
     size_t reported = 0;
     auto last = std::chrono::steady_clock::now();
@@ -109,17 +113,20 @@ int main(int argc, char** argv) {
         behaviours.update(o.frames ? 1.0f / 60.0f
                                    : std::chrono::duration<float>(now - last).count());
         last = now;
-        int w = target.width(), h = target.height();
-        if (&target == &window) gpu->framebufferSize(w, h), window.resize(w, h);
-        if (w <= 0 || h <= 0) continue;
+        int w = target->width(), h = target->height();
+        if (windowed) {
+            gpu->framebufferSize(w, h);
+            target->resize(w, h);
+        }
+        if (w <= 0 || h <= 0) continue;  // minimised
         renderer.time = behaviours.time();
         renderer.render(*scene, loom::sceneCameraView(*scene, scene->firstCamera(), float(w) / h),
-                        target);
+                        *target);
         for (; reported < renderer.problems().size(); ++reported)  // a shader that failed
             std::cerr << renderer.problems()[reported].format() << '\n';
         gpu->swapBuffers();
     }
-    if (!o.screenshot.empty() && !loom::writePng(o.screenshot, offscreen.readPixels()))
+    if (!windowed && !loom::writePng(o.screenshot, target->readPixels()))
         return std::cerr << "keyword-game: cannot write " << o.screenshot << '\n', 1;
     return 0;
 }
