@@ -14,7 +14,7 @@ function(loom_fuzz_target name)
     loom_warnings(${name}_fuzz)
 endfunction()
 
-loom_fuzz_target(gltf Loom::graph)
+loom_fuzz_target(gltf Loom::scene Loom::graph)
 loom_fuzz_target(material Loom::graph)
 loom_fuzz_target(effect Loom::effects)
 loom_fuzz_target(nodes shadergraph)
