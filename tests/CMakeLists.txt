@@ -8,6 +8,7 @@ loom_test(scene_save_test SOURCES engine/scene_save_test.cpp DEPS Loom::renderer
 target_include_directories(scene_save_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/scene/src)
 # It writes test images with OpenImageIO directly.
 loom_test(material_test SOURCES engine/material_test.cpp DEPS Loom::renderer PkgConfig::OIIO)
+loom_test(project_test SOURCES engine/project_test.cpp DEPS Loom::core)
 loom_test(image_module_test SOURCES engine/image_module_test.cpp DEPS Loom::renderer)
 loom_test(png_reader_test SOURCES engine/png_reader_test.cpp DEPS Loom::renderer)
 loom_test(keywords_test SOURCES engine/keywords_test.cpp DEPS Loom::effects)

@@ -80,6 +80,13 @@ bool insideRoot(const fs::path& path, const fs::path& root) {
     return within(resolved(path), root);
 }
 
+std::string pathInProject(const fs::path& file) {
+    fs::path path = resolved(file);
+    fs::path root = projectRootOf(file);
+    return within(path, root) ? path.lexically_relative(root).generic_string()
+                              : path.filename().string();
+}
+
 ResolvedReference resolveReference(std::string_view target, const fs::path& referrer) {
     if (target.empty()) return {};
     if (std::any_of(target.begin(), target.end(),

@@ -189,9 +189,10 @@ void drawInspector(EditorState& s) {
                                  ? "Renderer (primitive " + std::to_string(i) + ")###renderer"
                                  : std::string("Renderer###renderer");
         if (ImGui::CollapsingHeader(header.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
-            std::string material =
-                r.material ? (r.material->path.empty() ? r.material->name : r.material->path)
-                           : "(none)";
+            std::string material =  // as the project names it, not where it is on the machine
+                !r.material                ? "(none)"
+                : r.material->path.empty() ? r.material->name
+                                           : pathInProject(r.material->path);
             ImGui::TextWrapped("Material: %s", material.c_str());
             drawMaterialPicker(s, id, i);
             if (r.material && r.material->effect && r.material->effect->effect)

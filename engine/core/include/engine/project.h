@@ -38,6 +38,10 @@ std::filesystem::path projectRootOf(const std::filesystem::path& file);
 // Whether `path` lies inside `root` once symlinks are followed (`root` as projectRootOf gives).
 bool insideRoot(const std::filesystem::path& path, const std::filesystem::path& root);
 
+// How the editor names a file to the user: its path from its project root with forward slashes
+// ("materials/silver.mat"), or only its file name when it lies outside its root.
+std::string pathInProject(const std::filesystem::path& file);
+
 struct ResolvedReference {
     std::string path;  // referrer's folder / target, lexically normal; empty when refused
     std::optional<DiagnosticCode> refused;  // PathAbsolute or PathOutsideProject
