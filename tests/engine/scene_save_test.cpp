@@ -289,6 +289,70 @@ TEST(SceneSaveCanonical, AChangedComponentLeavesTheOthersAsWritten) {
     EXPECT_EQ(after[change.first], "   \"rotation\": [-0.02, 0.0, 0.0, 0.9999152684523684],");
 }
 
+// A loaded camera's edit is saved in the camera's own lines, and reads back.
+TEST(SceneSaveNodes, ALoadedCamerasEditIsSavedAndReadsBack) {
+    fs::path file = scratchContent() / "scenes" / "entrance.gltf";
+    std::vector<std::string> before = linesOf(readText(file));
+    AssetCache assets;
+    auto scene = load(file, assets);
+    ASSERT_TRUE(scene);
+    NodeId main = scene->find("Main");
+    ASSERT_TRUE(scene->node(main).camera);
+    scene->node(main).camera->yfov = 1.0f;
+    ASSERT_TRUE(save(*scene, file));
+    std::string saved = readText(file);
+    std::vector<std::string> after = linesOf(saved);
+    Change change = changedLines(before, after);
+    ASSERT_EQ(change.afterEnd - change.first, 1u);
+    EXPECT_EQ(change.beforeEnd - change.first, 1u);
+    EXPECT_NE(after[change.first].find("\"yfov\": 1.0"), std::string::npos) << after[change.first];
+
+    AssetCache again;
+    auto reloaded = load(file, again);
+    ASSERT_TRUE(reloaded);
+    EXPECT_EQ(reloaded->node(reloaded->find("Main")).camera->yfov, 1.0f);
+    ASSERT_TRUE(save(*reloaded, file));
+    EXPECT_EQ(readText(file), saved) << "saved again unchanged: the same bytes";
+}
+
+// Behaviours of loaded nodes: a changed parameter, one added, and a list removed, all saved.
+TEST(SceneSaveNodes, ALoadedNodesBehaviourEditsAreSavedAndReadBack) {
+    fs::path file = scratchContent() / "scenes" / "entrance.gltf";
+    AssetCache assets;
+    auto scene = load(file, assets);
+    ASSERT_TRUE(scene);
+    NodeId toggle = scene->find("Shadow Switch"), floor = scene->find("Floor");
+    ASSERT_EQ(scene->node(toggle).behaviours.size(), 1u);
+    scene->node(toggle).behaviours[0].parameters["period"] = 2.5;
+    scene->node(floor).behaviours.push_back(
+        {"Rotate", nlohmann::json{{"axis", {0, 1, 0}}, {"degreesPerSecond", 30}}});
+    ASSERT_TRUE(save(*scene, file));
+    std::string saved = readText(file);
+
+    AssetCache again;
+    auto reloaded = load(file, again);
+    ASSERT_TRUE(reloaded);
+    const Node& switched = reloaded->node(reloaded->find("Shadow Switch"));
+    ASSERT_EQ(switched.behaviours.size(), 1u);
+    EXPECT_EQ(switched.behaviours[0].type, "ToggleKeyword");
+    EXPECT_EQ(switched.behaviours[0].parameters["period"], 2.5);
+    EXPECT_EQ(switched.behaviours[0].parameters["keyword"], "SHADOW");
+    const Node& turned = reloaded->node(reloaded->find("Floor"));
+    ASSERT_EQ(turned.behaviours.size(), 1u);
+    EXPECT_EQ(turned.behaviours[0].type, "Rotate");
+    EXPECT_EQ(turned.behaviours[0].parameters["degreesPerSecond"], 30);
+    ASSERT_TRUE(save(*reloaded, file));
+    EXPECT_EQ(readText(file), saved) << "saved again unchanged: the same bytes";
+
+    reloaded->node(reloaded->find("Shadow Switch")).behaviours.clear();
+    ASSERT_TRUE(save(*reloaded, file));
+    AssetCache third;
+    auto cleared = load(file, third);
+    ASSERT_TRUE(cleared);
+    EXPECT_TRUE(cleared->node(cleared->find("Shadow Switch")).behaviours.empty());
+    EXPECT_EQ(readText(file).find("ToggleKeyword"), std::string::npos);
+}
+
 // [SECTION] (d), (e) Nodes added and deleted, geometry made in code
 TEST(SceneSaveNodes, AddedAndDeletedNodesSaveAndLoadAgain) {
     AssetCache assets;

@@ -42,6 +42,11 @@ void writeTransform(Json& node, const Transform& now);
 void writeShadowFlags(Json& node, const Node& n);  // the extras the loader gives every renderer
 void writeLight(Json& light, const Light& now);    // a KHR_lights_punctual light
 Json cameraEntry(const Node& n);                   // for a new node's camera
+// A loaded glTF camera made `now`, where the loader read it; nothing written when it is the same.
+void writeCamera(Json& camera, const Camera& now);
+// What the loader made of a node's extras.behaviours; the list written anew when it differs.
+std::vector<BehaviourSpec> loadedBehaviours(const Json& node);
+void writeBehaviours(Json& node, const std::vector<BehaviourSpec>& now);
 
 // [SECTION] The writer
 // One save: the document being edited, and where it goes.
@@ -79,6 +84,7 @@ private:
     void writeNode(Json& json, NodeId id);
     void writeNodeLight(Json& json, const Node& n);
     void writeFreshParts(Json& json, const Node& n);
+    void writeLoadedParts(Json& json, const Node& n);
     void remapScenesSkinsAnimations();
     void writeAmbient();
 

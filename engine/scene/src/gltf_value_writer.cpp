@@ -2,6 +2,7 @@
 // holds stays as it is written while the scene's value is still what the loader made of it;
 // a key the source lacks is added only when the scene's value is not what its absence means.
 #include <algorithm>
+#include <tuple>
 
 #include "gltf_save.h"
 #include "gltf_transform.h"
@@ -198,6 +199,107 @@ void writeLight(Json& light, const Light& now) {
         extrasOf(light)["shadowResolution"] = now.shadowResolution;
     float bias = extras ? floatOf(*extras, "shadowBias", 1.0f) : 1.0f;
     if (now.shadowBias != bias) extrasOf(light)["shadowBias"] = floatNumber(now.shadowBias);
+}
+
+// What the loader made of a glTF camera (its defaults, and tinygltf's, for what it lacks).
+Camera loadedCamera(const Json& camera) {
+    Camera c;
+    const Json* type = member(camera, "type");
+    c.perspective = !(type && type->is_string() && type->get<std::string>() == "orthographic");
+    const Json* values = member(camera, c.perspective ? "perspective" : "orthographic");
+    Json none = Json::object();
+    const Json& v = values && values->is_object() ? *values : none;
+    if (c.perspective) {
+        float yfov = floatOf(v, "yfov", 0.0f), znear = floatOf(v, "znear", 0.0f);
+        float zfar = floatOf(v, "zfar", 0.0f);
+        if (yfov > 0.0f) c.yfov = yfov;
+        c.aspectRatio = std::max(floatOf(v, "aspectRatio", 0.0f), 0.0f);
+        if (znear > 0.0f) c.znear = znear;
+        c.zfar = zfar > znear ? zfar : 0.0f;
+    } else {
+        c.xmag = floatOf(v, "xmag", 0.0f);
+        c.ymag = floatOf(v, "ymag", 0.0f);
+        c.znear = floatOf(v, "znear", 0.0f);
+        c.zfar = floatOf(v, "zfar", 0.0f);
+    }
+    return c;
+}
+
+void writeCamera(Json& camera, const Camera& now) {
+    Camera loaded = loadedCamera(camera);
+    if (loaded == now) return;
+    const char* kind = now.perspective ? "perspective" : "orthographic";
+    if (loaded.perspective != now.perspective) {  // another kind: its values anew
+        camera.erase(loaded.perspective ? "perspective" : "orthographic");
+        slot(camera, "type") = kind;
+        loaded = Camera{now.perspective, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    }
+    Json& v = slot(camera, kind);
+    if (!v.is_object()) v = Json::object();
+    writeFloat(v, "znear", now.znear, loaded.znear);
+    if (!now.perspective) {
+        writeFloat(v, "xmag", now.xmag, loaded.xmag);
+        writeFloat(v, "ymag", now.ymag, loaded.ymag);
+        writeFloat(v, "zfar", now.zfar, loaded.zfar);
+        return;
+    }
+    writeFloat(v, "yfov", now.yfov, loaded.yfov);
+    // 0 is glTF's leaving them out: an infinite far plane, the viewport's aspect.
+    for (auto [key, value, before] :
+         {std::tuple{"zfar", now.zfar, loaded.zfar},
+          std::tuple{"aspectRatio", now.aspectRatio, loaded.aspectRatio}})
+        if (value <= 0.0f)
+            v.erase(key);
+        else
+            writeFloat(v, key, value, before);
+}
+
+// `value` with its number texts as plain numbers, as the loader sees it.
+static nlohmann::json plainJson(const Json& value) {
+    if (value.is_binary()) return *gltfjson::numberValue(value);
+    if (value.is_array()) {
+        nlohmann::json array = nlohmann::json::array();
+        for (const Json& item : value) array.push_back(plainJson(item));
+        return array;
+    }
+    if (value.is_object()) {
+        nlohmann::json object = nlohmann::json::object();
+        for (const auto& [key, item] : value.items()) object[key] = plainJson(item);
+        return object;
+    }
+    return nlohmann::json::parse(value.dump());
+}
+
+// What the loader made of a node's `extras.behaviours` (items without a string type skipped).
+std::vector<BehaviourSpec> loadedBehaviours(const Json& node) {
+    std::vector<BehaviourSpec> specs;
+    const Json* extras = member(node, "extras");
+    const Json* list = extras ? member(*extras, "behaviours") : nullptr;
+    if (!list || !list->is_array()) return specs;
+    for (const Json& item : *list) {
+        const Json* type = member(item, "type");
+        if (!item.is_object() || !type || !type->is_string()) continue;
+        BehaviourSpec spec{type->get<std::string>(), plainJson(item)};
+        spec.parameters.erase("type");
+        specs.push_back(std::move(spec));
+    }
+    return specs;
+}
+
+void writeBehaviours(Json& node, const std::vector<BehaviourSpec>& now) {
+    if (now.empty()) {
+        if (!member(node, "extras")) return;
+        node["extras"].erase("behaviours");
+        if (node["extras"].empty()) node.erase("extras");
+        return;
+    }
+    Json& list = extrasOf(node)["behaviours"] = Json::array();
+    for (const BehaviourSpec& spec : now) {
+        Json item = {{"type", spec.type}};
+        if (spec.parameters.is_object())
+            for (const auto& [key, value] : spec.parameters.items()) item[key] = Json(value);
+        list.push_back(std::move(item));
+    }
 }
 
 Json cameraEntry(const Node& n) {

@@ -184,7 +184,10 @@ void SceneWriter::writeNode(Json& json, NodeId id) {
     else if (now < 0 && current >= 0)
         json.erase("mesh");
     writeNodeLight(json, n);
-    if (fresh) writeFreshParts(json, n);
+    if (fresh)
+        writeFreshParts(json, n);
+    else
+        writeLoadedParts(json, n);
     writeNodeList(json, "children", n.children);
 }
 
@@ -222,7 +225,7 @@ void SceneWriter::writeNodeLight(Json& json, const Node& n) {
     writeLight(mRoot["extensions"]["KHR_lights_punctual"]["lights"][size_t(index)], *n.light);
 }
 
-// What only a new node writes: its camera and its behaviours (a loaded node keeps its own).
+// A new node's camera and behaviours.
 void SceneWriter::writeFreshParts(Json& json, const Node& n) {
     if (n.camera) {
         Json& cameras = slot(mRoot, "cameras");
@@ -230,14 +233,27 @@ void SceneWriter::writeFreshParts(Json& json, const Node& n) {
         cameras.push_back(cameraEntry(n));
         slot(json, "camera") = cameras.size() - 1;
     }
-    if (n.behaviours.empty()) return;
-    Json& list = extrasOf(json)["behaviours"] = Json::array();
-    for (const BehaviourSpec& spec : n.behaviours) {
-        Json item = {{"type", spec.type}};
-        if (spec.parameters.is_object())
-            for (const auto& [key, value] : spec.parameters.items()) item[key] = Json(value);
-        list.push_back(std::move(item));
+    if (!n.behaviours.empty()) writeBehaviours(json, n.behaviours);
+}
+
+// A loaded node's camera (the glTF camera it names, made the scene's; a new one for a node
+// that had none; the reference dropped when the node has none any more) and its behaviours,
+// each written only when it differs from what the loader read. Nodes sharing a glTF camera
+// share its edits.
+void SceneWriter::writeLoadedParts(Json& json, const Node& n) {
+    const Json* ref = member(json, "camera");
+    long long index = ref ? indexValue(*ref) : -1;
+    Json* cameras = mRoot.contains("cameras") ? &mRoot["cameras"] : nullptr;
+    if (!cameras || !cameras->is_array() || index >= (long long)cameras->size()) index = -1;
+    if (!n.camera && index >= 0) json.erase("camera");  // the editor removed it
+    if (n.camera && index >= 0) writeCamera((*cameras)[size_t(index)], *n.camera);
+    if (n.camera && index < 0) {
+        Json& list = slot(mRoot, "cameras");
+        if (!list.is_array()) list = Json::array();
+        list.push_back(cameraEntry(n));
+        slot(json, "camera") = list.size() - 1;
     }
+    if (loadedBehaviours(json) != n.behaviours) writeBehaviours(json, n.behaviours);
 }
 
 // [SECTION] Scenes, skins, animations, ambient

@@ -168,9 +168,9 @@ std::unique_ptr<Scene> loadGltfScene(const std::string& path, AssetCache& assets
 // canonical layout (docs/scene-files.md): the file it was loaded from, with its key order
 // and every number the scene did not change as the file wrote it, so an unchanged scene saves
 // to the same bytes and an edit changes only its own lines. Loaded nodes keep their glTF node
-// (name, transform, light, shadow flags and the `.mat` of their primitives as they are now);
-// a source node no scene node comes from any more is deleted and every node index
-// renumbered; a node with sourceIndex -1 is added (its mesh: sourceMesh, or a copy of it when
+// (name, transform, light, camera, behaviours, shadow flags and the `.mat` of their primitives
+// as they are now); a source node no scene node comes from any more is deleted and every node
+// index renumbered; a node with sourceIndex -1 is added (its mesh: sourceMesh, or a copy of it when
 // it draws other `.mat`s, or its geometry made in code in `<stem>.editor.bin`; its light,
 // camera, behaviours and children too). Atomic: written beside, then renamed, so a crash
 // leaves the old or the new file. Returns false (with problems) when it cannot.
