@@ -353,6 +353,41 @@ TEST(SceneSaveNodes, ALoadedNodesBehaviourEditsAreSavedAndReadBack) {
     EXPECT_EQ(readText(file).find("ToggleKeyword"), std::string::npos);
 }
 
+// A deleted node's mesh leaves the file when no other node draws it; the others move up.
+TEST(SceneSaveNodes, ADeletedNodesMeshLeavesTheFileWhenNothingElseDrawsIt) {
+    fs::path file = scratchContent() / "scenes" / "entrance.gltf";
+    AssetCache assets;
+    auto loaded = load(file, assets);
+    ASSERT_TRUE(loaded);
+    size_t meshes = Json::parse(readText(file))["meshes"].size();
+    // The pedestal goes; the left pillar's duplicate draws the left pillar's mesh, which stays.
+    NodeId copy = duplicate(*loaded, loaded->find("Pillar Left"), "Pillar Copy", {0, 0, 1});
+    (void)copy;
+    auto scene = without(*loaded, loaded->find("Pedestal"));
+    scene = without(*scene, scene->find("Pillar Left"));
+    ASSERT_TRUE(save(*scene, file));
+
+    Json saved = Json::parse(readText(file));
+    ASSERT_EQ(saved["meshes"].size(), meshes - 1);
+    for (const Json& mesh : saved["meshes"]) EXPECT_NE(mesh["name"], "Pedestal");
+    for (const Json& node : saved["nodes"])
+        if (node.contains("mesh")) EXPECT_LT(node["mesh"].get<size_t>(), meshes - 1);
+    std::vector<Diagnostic> problems = checkFile(file.string());
+    EXPECT_FALSE(hasErrors(problems)) << describe(problems);
+    EXPECT_TRUE(problems.empty()) << describe(problems);
+
+    AssetCache again;
+    auto reloaded = load(file, again);
+    ASSERT_TRUE(reloaded);
+    EXPECT_EQ(reloaded->find("Pedestal"), kNoNode);
+    NodeId silver = reloaded->find("Silver Sphere"), pillar = reloaded->find("Pillar Copy");
+    ASSERT_NE(silver, kNoNode);
+    ASSERT_NE(pillar, kNoNode);
+    EXPECT_EQ(materialFile(reloaded->node(silver)), "silver.mat") << "the meshes after it moved up";
+    EXPECT_EQ(reloaded->node(pillar).renderers.size(),
+              scene->node(scene->find("Pillar Copy")).renderers.size());
+}
+
 // [SECTION] (d), (e) Nodes added and deleted, geometry made in code
 TEST(SceneSaveNodes, AddedAndDeletedNodesSaveAndLoadAgain) {
     AssetCache assets;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,8 @@ private:
     void writeNodeLight(Json& json, const Node& n);
     void writeFreshParts(Json& json, const Node& n);
     void writeLoadedParts(Json& json, const Node& n);
+    std::set<long long> meshesDrawn() const;
+    void dropMeshesNoLongerDrawn(const std::set<long long>& drawnBefore);
     void remapScenesSkinsAnimations();
     void writeAmbient();
 

@@ -256,6 +256,41 @@ void SceneWriter::writeLoadedParts(Json& json, const Node& n) {
     if (loadedBehaviours(json) != n.behaviours) writeBehaviours(json, n.behaviours);
 }
 
+// [SECTION] Meshes no node draws any more
+// The glTF meshes the file's nodes draw.
+std::set<long long> SceneWriter::meshesDrawn() const {
+    std::set<long long> drawn;
+    if (const Json* nodes = member(mRoot, "nodes"); nodes && nodes->is_array())
+        for (const Json& node : *nodes)
+            if (const Json* mesh = member(node, "mesh"); mesh && indexValue(*mesh) >= 0)
+                drawn.insert(indexValue(*mesh));
+    return drawn;
+}
+
+// A mesh that a node drew when the scene was loaded and none draws now (its nodes deleted, or
+// given a copy) leaves the file, and the meshes after it move up. A mesh no node drew before
+// stays: an unchanged file saves to its own bytes. Its accessors and bytes stay (glTF allows
+// unused accessors; the validators note them, no more).
+void SceneWriter::dropMeshesNoLongerDrawn(const std::set<long long>& drawnBefore) {
+    Json* meshes = mRoot.contains("meshes") ? &mRoot["meshes"] : nullptr;
+    if (!meshes || !meshes->is_array()) return;
+    std::set<long long> drawnNow = meshesDrawn();
+    std::vector<long long> to(meshes->size());
+    long long next = 0;
+    for (size_t m = 0; m < meshes->size(); ++m)
+        to[m] = drawnBefore.count((long long)m) && !drawnNow.count((long long)m) ? -1 : next++;
+    if (next == (long long)meshes->size()) return;  // none gone
+    Json kept = Json::array();
+    for (size_t m = 0; m < meshes->size(); ++m)
+        if (to[m] >= 0) kept.push_back(std::move((*meshes)[m]));
+    *meshes = std::move(kept);
+    for (Json& node : mRoot["nodes"]) {
+        const Json* mesh = member(node, "mesh");
+        long long index = mesh ? indexValue(*mesh) : -1;
+        if (index >= 0 && size_t(index) < to.size()) node["mesh"] = to[size_t(index)];
+    }
+}
+
 // [SECTION] Scenes, skins, animations, ambient
 void SceneWriter::remapScenesSkinsAnimations() {
     if (Json* scenes = mRoot.contains("scenes") ? &mRoot["scenes"] : nullptr;
@@ -363,7 +398,9 @@ bool SceneWriter::write() {
             if (const Json* mesh = member(nodes[i], "mesh")) ++mMeshUsers[indexValue(*mesh)];
     fs::path from = fs::absolute(mScene.path).parent_path().lexically_normal();
     rebasePaths(mRoot, from, fs::absolute(mDir).lexically_normal());
+    std::set<long long> drawnBefore = meshesDrawn();
     writeNodes();
+    dropMeshesNoLongerDrawn(drawnBefore);
     remapScenesSkinsAnimations();
     writeAmbient();
     return finishBuffer() && !mRefused;
