@@ -730,6 +730,57 @@ TEST(EditorBrowser, RenameUpdatesTheSceneDeleteIsRefusedWhileReferencedDuplicate
     EXPECT_TRUE(unsavedAfterRename) << "the scene file still names the old file";
 }
 
+// A renamed texture is named by every file that named it, as in Unity and Godot: the three
+// materials that use the sky read the renamed file when loaded from disk again.
+TEST(EditorBrowser, RenamingATextureRewritesTheMaterialsThatNameIt) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path content = contentCopy("editor-browser-rename-texture");
+    std::string message;
+    Script s;
+    s.press("asset:textures/sky-cross.png", 1);
+    s.press("Rename asset", 0);
+    s.then([](EditorContext&, EditorInput& in) {
+        in.keys = {GLFW_KEY_A};
+        in.ctrl = true;  // all of the name, to type over it
+        return true;
+    });
+    s.wait(1);
+    s.then([](EditorContext&, EditorInput& in) {
+        in.keys.clear();
+        in.ctrl = false;
+        in.text = "sky";
+        return true;
+    });
+    s.wait(1);
+    s.keys({GLFW_KEY_ENTER}, false);
+    s.wait(3);
+    s.then([&](EditorContext& e, EditorInput&) {
+        for (const Diagnostic& d : e.log)
+            if (d.message.find("renamed") != std::string::npos) message = d.message;
+        return true;
+    });
+    ASSERT_EQ(runScript(content, s, 1280, 720, "", "textures"), 0);
+    ASSERT_TRUE(s.steps.empty());
+    EXPECT_FALSE(fs::exists(content / "textures/sky-cross.png"));
+    ASSERT_TRUE(fs::exists(content / "textures/sky.png"));
+    for (const char* name : {"glass-door.mat", "silver.mat", "stone-floor.mat"}) {
+        fs::path file = content / "materials" / name;
+        std::string text = readText(file);
+        EXPECT_EQ(text.find("sky-cross.png"), std::string::npos) << name;
+        EXPECT_NE(text.find("\"../textures/sky.png\""), std::string::npos) << name;
+        EXPECT_NE(message.find(std::string("materials/") + name), std::string::npos) << message;
+        AssetCache fresh;  // read from disk again
+        std::shared_ptr<Material> material = fresh.material(file.string());
+        EXPECT_FALSE(hasErrors(fresh.problems())) << name << ": " << describe(fresh.problems());
+        bool sky = false;
+        for (const auto& [property, value] : material->values)
+            if (auto* texture = std::get_if<std::shared_ptr<Texture>>(&value))
+                sky |= *texture && fs::path((*texture)->path).filename() == "sky.png";
+        EXPECT_TRUE(sky) << name << " draws the renamed sky";
+    }
+}
+
 // Another scene opens from the browser, as in Unity: with unsaved changes the editor asks
 // first (Cancel keeps the scene, Don't Save opens the other and leaves the file as it was);
 // the hierarchy, selection and history are then the new scene's.

@@ -60,17 +60,40 @@ std::optional<std::string> readText(const fs::path& file) {
     return text.str();
 }
 
-// Whether `text` (of a file in `folder`) has a quoted string that resolves to `target`.
-bool names(const std::string& text, const fs::path& folder, const fs::path& target) {
+// Written beside, then renamed over `file`: a crash leaves the old text or the new one.
+bool writeTextAtomically(const fs::path& file, const std::string& text) {
+    fs::path temporary = fs::path(file).concat(".renaming");
+    {
+        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+        out << text;
+        if (!out.flush()) return false;
+    }
+    std::error_code ec;
+    fs::rename(temporary, file, ec);
+    return !ec;
+}
+
+// Where `text` (of a file in `folder`) has quoted strings that resolve to `target`: the
+// offset and length of each string's contents.
+std::vector<std::pair<size_t, size_t>> namings(const std::string& text, const fs::path& folder,
+                                               const fs::path& target) {
+    std::vector<std::pair<size_t, size_t>> found;
     std::string name = target.filename().string();
+    if (name.empty()) return found;
     for (size_t at = text.find(name); at != std::string::npos; at = text.find(name, at + 1)) {
         size_t open = text.rfind('"', at), close = text.find('"', at);
         if (open == std::string::npos || close == std::string::npos) continue;
         std::string written = text.substr(open + 1, close - open - 1);
         if (written.find('\n') != std::string::npos) continue;
-        if ((folder / written).lexically_normal() == target) return true;
+        if ((folder / written).lexically_normal() != target) continue;
+        if (found.empty() || found.back().first != open + 1)
+            found.push_back({open + 1, close - open - 1});
     }
-    return false;
+    return found;
+}
+
+bool names(const std::string& text, const fs::path& folder, const fs::path& target) {
+    return !namings(text, folder, target).empty();
 }
 
 }  // namespace
@@ -101,6 +124,17 @@ std::vector<std::string> filesReferring(const fs::path& root, const fs::path& fi
     }
     std::sort(found.begin(), found.end());
     return found;
+}
+
+std::string withReferenceMoved(const std::string& text, const fs::path& folder,
+                               const fs::path& from, const fs::path& to) {
+    std::string moved = text;
+    std::string written =
+        to.lexically_normal().lexically_relative(folder.lexically_normal()).generic_string();
+    auto found = namings(text, folder.lexically_normal(), from.lexically_normal());
+    for (auto it = found.rbegin(); it != found.rend(); ++it)  // from the end: offsets hold
+        moved.replace(it->first, it->second, written);
+    return moved;
 }
 
 fs::path copyName(const fs::path& file) {
@@ -215,14 +249,32 @@ void rename(EditorState& s, const std::string& item, std::string name) {
     }
     Referrers r = referrersOfTree(s, item);
     bool folder = fs::is_directory(from, ec);
-    if (!r.files.empty() || (folder && !r.nodes.empty())) {
+    if (folder && r.any()) {
         s.context->message(item + " is not renamed: " + r.describe(s.scene->path) +
-                           " refer to it (rename it there first)");
+                           " refer to files in it (rename them there first)");
         return;
     }
     tellPlugins(s, from, to);  // a plugin holding the file saves it first
+    // The files that name it name the new file, as in Unity and Godot: each rewritten (and
+    // put back if anything after fails), then the file renamed; hot reload reads them again.
+    std::vector<std::pair<fs::path, std::string>> rewritten;  // file, its text before
+    auto putBack = [&] {
+        for (auto& [file, text] : rewritten) writeTextAtomically(file, text);
+    };
+    for (const std::string& by : r.files) {
+        fs::path file = absoluteOf(s, by);
+        std::optional<std::string> text = readText(file);
+        if (!text ||
+            !writeTextAtomically(file, withReferenceMoved(*text, file.parent_path(), from, to))) {
+            putBack();
+            s.context->message(item + " is not renamed: " + by + " could not be rewritten");
+            return;
+        }
+        rewritten.push_back({file, *text});
+    }
     fs::rename(from, to, ec);
     if (ec) {
+        putBack();
         s.context->message(item + " could not be renamed: " + ec.message());
         return;
     }
@@ -233,7 +285,10 @@ void rename(EditorState& s, const std::string& item, std::string name) {
     }
     b.selected = itemPath(to, b.root);
     refresh(b);
-    s.context->message("renamed " + item + " to " + b.selected);
+    std::string also;
+    for (const std::string& by : r.files) also += (also.empty() ? "; " : ", ") + by;
+    s.context->message("renamed " + item + " to " + b.selected +
+                       (also.empty() ? "" : also + " name it now"));
 }
 
 void duplicate(EditorState& s, const std::string& item) {

@@ -30,6 +30,11 @@ std::vector<std::string> filesReferring(const std::filesystem::path& root,
                                         const std::filesystem::path& file,
                                         const std::filesystem::path& except);
 
+// `text`, of a file in `folder`, with every quoted string that names `from` (as filesReferring
+// reads them) naming `to` instead, relative to `folder` with '/' (how references are written).
+std::string withReferenceMoved(const std::string& text, const std::filesystem::path& folder,
+                               const std::filesystem::path& from, const std::filesystem::path& to);
+
 // The first free name for a copy of `file` in its folder: "silver-2.mat", "silver-3.mat".
 std::filesystem::path copyName(const std::filesystem::path& file);
 
