@@ -629,3 +629,145 @@ TEST(MaterialImporter, AGraphMaterialWithoutThePluginSaysSo) {
     EXPECT_EQ(problems[0].code, DiagnosticCode::MaterialNoShader);
     EXPECT_NE(problems[0].message.find("shader graph plugin"), std::string::npos);
 }
+
+// [SECTION] Material instances (docs/materials.md, "Material instances")
+namespace {
+
+// Writes `json` as the file `name` in the test's folder; returns its path.
+std::string writeMaterial(const std::string& name, const Json& json) {
+    std::string path = (testDir() / name).string();
+    std::ofstream(path) << json.dump(2);
+    return path;
+}
+
+// Polls until `assets` reloads something (a changed stamp is seen within a second).
+std::vector<std::string> pollUntilReloaded(AssetCache& assets) {
+    std::vector<std::string> reloaded;
+    for (int i = 0; i < 50 && reloaded.empty(); ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        reloaded = assets.poll(std::chrono::milliseconds(0));
+    }
+    return reloaded;
+}
+
+// Rewrites a file with a stamp later than its last one, so a poll sees the change at once.
+void rewrite(const std::string& path, const Json& json) {
+    fs::file_time_type before = fs::last_write_time(path);
+    std::ofstream(path) << json.dump(2);
+    fs::last_write_time(path, before + std::chrono::seconds(1));
+}
+
+}  // namespace
+
+TEST(MaterialInstance, InheritsTheParentsEffectValuesAndKeywords) {
+    AssetCache assets;
+    writeMaterial("base.mat", {{"shader", validShader()},
+                               {"properties", {{"_Color", {0, 1, 0}}, {"_Scale", 3}}},
+                               {"keywords", {{"SHADOW", false}}}});
+    std::string path =
+        writeMaterial("red.mat", {{"parent", "base.mat"}, {"properties", {{"Color", {1, 0, 0}}}}});
+    auto parent = assets.material((testDir() / "base.mat").string());
+    uint64_t effectRevision = parent->effect->revision;
+    auto instance = assets.material(path);
+    EXPECT_TRUE(assets.problems().empty()) << describe(assets.problems());
+    EXPECT_EQ(instance->effect, parent->effect);  // shared: nothing parsed or compiled for it
+    EXPECT_EQ(parent->effect->revision, effectRevision);
+    EXPECT_EQ(instance->parent, parent->path);
+    EXPECT_EQ(value<glm::vec4>(*instance, "_Color"), glm::vec4(1, 0, 0, 1));  // by display name
+    EXPECT_EQ(value<float>(*instance, "_Scale"), 3.0f);                       // inherited
+    EXPECT_EQ(instance->keywords.at("SHADOW"), false);
+    EXPECT_EQ(value<glm::vec4>(*parent, "_Color"), glm::vec4(0, 1, 0, 1));  // untouched
+    ASSERT_EQ(assets.parentChain(*instance).size(), 1u);
+    EXPECT_EQ(assets.parentChain(*instance)[0], parent);
+    EXPECT_TRUE(assets.parentChain(*parent).empty());
+}
+
+TEST(MaterialInstance, AnInstanceOfAnInstanceOverridesItsKeywordsAndValues) {
+    AssetCache assets;
+    writeMaterial("base.mat", {{"shader", validShader()}, {"properties", {{"_Scale", 3}}}});
+    writeMaterial("mid.mat", {{"parent", "base.mat"}, {"keywords", {{"SHADOW", false}}}});
+    std::string path = writeMaterial(
+        "top.mat",
+        {{"parent", "mid.mat"}, {"keywords", {{"SHADOW", true}}}, {"properties", {{"_Scale", 5}}}});
+    auto top = assets.material(path);
+    EXPECT_TRUE(assets.problems().empty()) << describe(assets.problems());
+    EXPECT_EQ(top->keywords.at("SHADOW"), true);
+    EXPECT_EQ(value<float>(*top, "_Scale"), 5.0f);
+    auto chain = assets.parentChain(*top);
+    ASSERT_EQ(chain.size(), 2u);
+    EXPECT_EQ(chain[0]->name, "mid");
+    EXPECT_EQ(chain[1]->name, "base");
+    EXPECT_EQ(top->effect, chain[1]->effect);
+}
+
+TEST(MaterialInstance, AnOverrideTheParentLacksIsAWarningAndIsKept) {
+    AssetCache assets;
+    writeMaterial("base.mat", {{"shader", validShader()}});
+    Material m;
+    auto parsed = parseIn(
+        "odd.mat", Json{{"parent", "base.mat"}, {"properties", {{"_Gone", {1, 2, 3}}}}}.dump(),
+        assets, m);
+    EXPECT_TRUE(parsed.ok);
+    ASSERT_EQ(codeSet(parsed.problems), std::set<std::string>{"material.unknown_property"});
+    EXPECT_EQ(parsed.problems[0].severity, Severity::Warning);
+    EXPECT_NE(parsed.problems[0].message.find("_Gone"), std::string::npos);
+    EXPECT_FALSE(m.values.count("_Gone"));
+    EXPECT_EQ(m.unknownOverrides.at("_Gone"), "[1,2,3]");
+}
+
+TEST(MaterialInstance, CyclesMissingAndOutsideParentsAreErrors) {
+    AssetCache assets;
+    std::string a = writeMaterial("a.mat", {{"parent", "b.mat"}});
+    writeMaterial("b.mat", {{"parent", "a.mat"}});
+    std::string self = writeMaterial("self.mat", {{"parent", "self.mat"}});
+    std::string missing = writeMaterial("lost.mat", {{"parent", "nowhere.mat"}});
+    std::string outside = writeMaterial("out.mat", {{"parent", "../../../x.mat"}});
+    std::string shader = writeMaterial("both.mat", {{"parent", "a.mat"}, {"shader", "x.shader"}});
+    auto codesOf = [&](const std::string& path) {
+        AssetCache fresh;
+        auto m = fresh.material(path);
+        EXPECT_FALSE(m->effect) << path;
+        std::set<std::string> codes;
+        for (const Diagnostic& d : fresh.problems())
+            if (d.where.file == m->path) codes.insert(std::string(codeName(d.code)));
+        return codes;
+    };
+    EXPECT_EQ(codesOf(a), std::set<std::string>{"material.parent_cycle"});
+    EXPECT_EQ(codesOf(self), std::set<std::string>{"material.parent_cycle"});
+    EXPECT_EQ(codesOf(missing), std::set<std::string>{"material.parent_not_found"});
+    EXPECT_EQ(codesOf(outside), std::set<std::string>{"path.outside_project"});
+    EXPECT_EQ(codesOf(shader), std::set<std::string>{"material.bad_parent"});
+    // Both ends of the cycle report it; neither reads the other for ever.
+    auto m = assets.material(a);
+    EXPECT_EQ(codeSet(assets.problems()), std::set<std::string>{"material.parent_cycle"});
+    EXPECT_EQ(assets.problems().size(), 2u);
+    EXPECT_TRUE(assets.parentChain(*m).size() <= 1u);
+}
+
+TEST(MaterialInstance, AParentWithErrorsIsABadParent) {
+    AssetCache assets;
+    writeMaterial("broken.mat", {{"shader", "missing.shader"}});
+    Material m;
+    auto parsed = parseIn("child.mat", Json{{"parent", "broken.mat"}}.dump(), assets, m);
+    EXPECT_FALSE(parsed.ok);
+    EXPECT_EQ(codeSet(parsed.problems), std::set<std::string>{"material.bad_parent"});
+}
+
+TEST(MaterialInstance, AChangeOfTheParentOnDiskReloadsTheInstance) {
+    AssetCache assets;
+    std::string base =
+        writeMaterial("base.mat", {{"shader", validShader()}, {"properties", {{"_Scale", 3}}}});
+    std::string path = writeMaterial("child.mat", {{"parent", "base.mat"}});
+    std::string grandchild = writeMaterial("grandchild.mat", {{"parent", "child.mat"}});
+    auto instance = assets.material(path);
+    auto last = assets.material(grandchild);
+    EXPECT_EQ(value<float>(*instance, "_Scale"), 3.0f);
+    uint64_t revision = instance->revision;
+    rewrite(base, {{"shader", validShader()}, {"properties", {{"_Scale", 7}}}});
+    std::vector<std::string> reloaded = pollUntilReloaded(assets);
+    EXPECT_EQ(reloaded.size(), 3u);
+    EXPECT_GT(instance->revision, revision);
+    EXPECT_EQ(value<float>(*instance, "_Scale"), 7.0f);
+    EXPECT_EQ(value<float>(*last, "_Scale"), 7.0f);
+    EXPECT_TRUE(assets.problems().empty()) << describe(assets.problems());
+}

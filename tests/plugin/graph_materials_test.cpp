@@ -9,6 +9,7 @@
 
 #include <engine/assets.h>
 #include <engine/check.h>
+#include <engine/startup.h>
 #include <engine/variants.h>
 #include <plugin/graph_materials.h>
 #include <shadergraph/material_file.h>
@@ -518,6 +519,135 @@ TEST(GraphDiagnostics, AGlslErrorOfAGraphMaterialNamesTheNodeWhoseCodeItIs) {
         glsl->format().find(": error: node 1 'Custom GLSL': 'brightnes' : undeclared identifier"),
         std::string::npos)
         << glsl->format();
+}
+
+// [SECTION] Material instances (docs/materials.md, "Material instances")
+// A copy of content/ (with its loom.project) holding a red instance of glossy-graph.mat.
+struct InstanceContent {
+    fs::path dir = scratchDir("content");
+    std::string parent, instance;
+    InstanceContent() {
+        fs::copy(sourcePath("content"), dir, fs::copy_options::recursive);
+        parent = (dir / "materials" / "glossy-graph.mat").string();
+        instance = (dir / "materials" / "red-glossy.mat").string();
+        writeFile(
+            instance,
+            R"({"parent": "glossy-graph.mat", "properties": {"Main Color": [1.0, 0.05, 0.05]}})");
+    }
+};
+
+// LitSphere's ball, light and camera, drawn with `material` by `renderer`.
+Image drawSphere(Renderer& renderer, const std::shared_ptr<Material>& material,
+                 FrameStats* stats = nullptr) {
+    Scene scene;
+    scene.ambient = glm::vec3(0.0f);
+    addMeshNode(scene, "Ball", makeSphere(1.0f, 16, 24), material);
+    NodeId camera = addTopCamera(scene, 1.2f);
+    Light light;
+    light.type = LightType::Point;
+    light.intensity = 1.2f;
+    light.castShadows = false;
+    addLight(scene, light, {0.9f, 1.3f, 0.2f}, {0.0f, -1.0f, 0.0f});
+    RenderTarget target(256, 256);
+    FrameStats frame = renderer.render(scene, sceneCameraView(scene, camera, 1.0f), target);
+    if (stats) *stats = frame;
+    EXPECT_TRUE(renderer.problems().empty()) << describe(renderer.problems());
+    return target.readPixels();
+}
+
+// Pixels where channel `c` of `a` and `b` differ by more than `tolerance`.
+int differingIn(const Image& a, const Image& b, int c, int tolerance) {
+    int n = 0;
+    for (size_t i = 0; i < a.rgba.size(); i += 4)
+        n += std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c])) > tolerance;
+    return n;
+}
+
+TEST(GraphInstance, AnInstanceDrawsItsColorWithTheParentsShadingAndEffect) {
+    gpu();
+    InstanceContent content;
+    AssetCache assets;
+    auto parent = assets.material(content.parent);
+    auto instance = assets.material(content.instance);
+    ASSERT_TRUE(assets.problems().empty()) << describe(assets.problems());
+    EXPECT_EQ(instance->effect, parent->effect);
+    EXPECT_EQ(std::get<glm::vec4>(instance->values.at("_MainColor")),
+              glm::vec4(1.0f, 0.05f, 0.05f, 1.0f));
+    // The parent's brick texture (an importer's value) is inherited.
+    EXPECT_EQ(std::get<std::shared_ptr<Texture>>(instance->values.at("_BaseRGBGlossA")),
+              std::get<std::shared_ptr<Texture>>(parent->values.at("_BaseRGBGlossA")));
+    Renderer renderer(assets);
+    Image white = drawSphere(renderer, parent), red = drawSphere(renderer, instance);
+    // Main Color multiplies the texture: green and blue fall where the ball is, red stays,
+    // and the highlight (Specular Color, not multiplied) and the background are the same.
+    EXPECT_GT(differingIn(white, red, 1, 16), 5000);
+    EXPECT_GT(differingIn(white, red, 2, 16), 5000);
+    EXPECT_LT(differingIn(white, red, 0, 2), 256 * 256 / 100);
+    EXPECT_EQ(pixel(white, 2, 2), pixel(red, 2, 2));
+}
+
+TEST(GraphInstance, LoadingAndDrawingAnInstanceCompilesNothing) {
+    gpu();
+    InstanceContent content;
+    AssetCache assets;
+    auto parent = assets.material(content.parent);
+    Renderer renderer(assets);
+    FrameStats first;
+    drawSphere(renderer, parent, &first);
+    EXPECT_GT(first.programsBuilt, 0);
+    double graphs = startup::total(startup::Part::Graphs);
+    double glslang = startup::total(startup::Part::Validation);
+    uint64_t revision = parent->effect->revision;
+    size_t effects = assets.effects().size();
+    auto instance = assets.material(content.instance);
+    ASSERT_TRUE(assets.problems().empty()) << describe(assets.problems());
+    EXPECT_EQ(startup::total(startup::Part::Graphs), graphs);  // no graph compiled
+    EXPECT_EQ(parent->effect->revision, revision);             // no effect parsed
+    EXPECT_EQ(assets.effects().size(), effects);
+    FrameStats second;
+    drawSphere(renderer, instance, &second);
+    EXPECT_EQ(second.programsBuilt, 0);  // no GL link: the parent's programs draw it
+    EXPECT_EQ(startup::total(startup::Part::Validation), glslang);  // no glslang
+}
+
+TEST(GraphInstance, AGraphEditOfTheParentShowsOnTheInstance) {
+    gpu();
+    InstanceContent content;
+    AssetCache assets;
+    auto instance = assets.material(content.instance);
+    auto parent = assets.loadedMaterial(content.parent);
+    ASSERT_TRUE(parent);
+    Image before = [&] {
+        Renderer renderer(assets);
+        return drawSphere(renderer, instance);
+    }();
+    uint64_t effectRevision = instance->effect->revision, revision = instance->revision;
+    // The graph's Specular Color default, which the instance does not override: from gray
+    // to none.
+    std::string text = readText(content.parent);
+    const std::string from = R"("Specular": {"value": [0.6, 0.6, 0.6])";
+    size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, from.size(), R"("Specular": {"value": [0.0, 0.0, 0.0])");
+    fs::file_time_type stamp = fs::last_write_time(content.parent);
+    writeFile(content.parent, text);
+    fs::last_write_time(content.parent, stamp + std::chrono::seconds(1));
+    std::vector<std::string> reloaded;
+    for (int i = 0; i < 50 && reloaded.empty(); ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        reloaded = assets.poll(std::chrono::milliseconds(0));
+    }
+    EXPECT_TRUE(std::count(reloaded.begin(), reloaded.end(), parent->path));
+    EXPECT_TRUE(std::count(reloaded.begin(), reloaded.end(), instance->path));
+    ASSERT_TRUE(assets.problems().empty()) << describe(assets.problems());
+    EXPECT_EQ(instance->effect, parent->effect);
+    EXPECT_GT(instance->effect->revision, effectRevision);
+    EXPECT_GT(instance->revision, revision);
+    EXPECT_EQ(std::get<glm::vec4>(instance->values.at("_MainColor")),
+              glm::vec4(1.0f, 0.05f, 0.05f, 1.0f));
+    Renderer renderer(assets);
+    Image after = drawSphere(renderer, instance);
+    EXPECT_GT(differing(before, after, 8), 100);
 }
 
 }  // namespace

@@ -157,6 +157,22 @@ std::shared_ptr<Material> AssetCache::material(const std::string& path) {
     return material;
 }
 
+std::shared_ptr<Material> AssetCache::loadedMaterial(const std::string& path) const {
+    auto it = mMaterials.find(key(path));
+    return it == mMaterials.end() ? nullptr : it->second;
+}
+
+std::vector<std::shared_ptr<Material>> AssetCache::parentChain(const Material& material) const {
+    std::vector<std::shared_ptr<Material>> chain;
+    std::set<const Material*> seen{&material};
+    for (std::string k = material.parent; !k.empty(); k = chain.back()->parent) {
+        std::shared_ptr<Material> parent = loadedMaterial(k);
+        if (!parent || !seen.insert(parent.get()).second) break;
+        chain.push_back(parent);
+    }
+    return chain;
+}
+
 // Reads `path` into `material` (which takes its key as path) and watches it.
 void AssetCache::readMaterial(const std::string& path, const std::shared_ptr<Material>& material) {
     std::string k = key(path);
@@ -256,6 +272,10 @@ std::shared_ptr<Texture> AssetCache::cubeTexture(const std::vector<std::string>&
 // [SECTION] What the assets are made of
 std::vector<std::string> AssetCache::filesOf(const Material& material) const {
     std::set<std::string> all{material.path};
+    for (const std::shared_ptr<Material>& parent : parentChain(material)) {
+        std::vector<std::string> files = filesOf(*parent);
+        all.insert(files.begin(), files.end());
+    }
     if (material.effect && mWatched.count(material.effect->path)) all.insert(material.effect->path);
     for (const auto& [name, value] : material.values)
         if (const auto* t = std::get_if<std::shared_ptr<Texture>>(&value))
@@ -286,7 +306,26 @@ std::vector<std::string> AssetCache::poll(std::chrono::milliseconds interval) {
         reloaded.push_back(path);
         if (onReload) onReload(path, ok);
     }
+    reloadInstances(reloaded);
     return reloaded;
+}
+
+// An instance copied its parent's values when it was read: it is read again after the
+// parent, and its own instances after it (each once, so a cycle ends).
+void AssetCache::reloadInstances(std::vector<std::string>& reloaded) {
+    std::set<std::string> done(reloaded.begin(), reloaded.end());
+    for (size_t i = 0; i < reloaded.size(); ++i) {
+        std::vector<std::string> instances;
+        for (const auto& [path, material] : mMaterials)
+            if (material->parent == reloaded[i] && !done.count(path)) instances.push_back(path);
+        for (const std::string& path : instances) {
+            auto entry = mWatched.find(path);
+            if (entry == mWatched.end() || !done.insert(path).second) continue;
+            bool ok = entry->second.reload();
+            reloaded.push_back(path);
+            if (onReload) onReload(path, ok);
+        }
+    }
 }
 
 void AssetCache::wrote(const std::string& path) {

@@ -5,6 +5,9 @@
 //                       "_BumpMap": {"path": "n.png", "linear": true},
 //                       "_Env": {"cube": "sky.png"} },
 //       "keywords": { "SHADOW": false } }
+//
+// or, for an instance, a parent `.mat` in place of the shader (docs/materials.md, "Material
+// instances"):  { "parent": "silver.mat", "properties": { "Main Color": [0.8, 0.1, 0.1] } }
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -104,6 +107,11 @@ private:
     std::optional<fs::path> resolve(const std::string& target, Position at);
     std::shared_ptr<EffectAsset> resolveEffect(const Json& root);
     std::shared_ptr<EffectAsset> importEffect(const Json& root);
+    bool readInstance(const Json& root);
+    std::shared_ptr<Material> resolveParent(const Json& root);
+    bool closesCycle(const std::string& parentKey) const;
+    std::string parentError(const std::string& parentKey) const;
+    const Property* findDeclared(const Effect& effect, const std::string& name) const;
     void readProperties(const Json& properties, const Effect* effect);
     void readProperty(const std::string& name, const Json& value, const Effect* effect);
     void readNumber(const std::string& name, const Json& value, const Property* declared);
@@ -121,6 +129,9 @@ private:
     std::vector<Diagnostic>& mProblems;
     size_t mSection = 0;  // where "properties" or "keywords" starts, to find keys inside it
     Json mImported = Json::object();  // property values an importer made (texture paths)
+    bool mInstance = false;           // the material names a parent
+    std::string mTarget;  // the effect's name of the property being read (an instance may
+                          // write a graph's published name, "Main Color" for _MainColor)
 };
 
 Position MaterialReader::positionOf(size_t offset) const {
@@ -201,8 +212,11 @@ bool MaterialReader::read() {
     if (!root) return false;
     mInto.values.clear();
     mInto.keywords.clear();
+    mInto.parent.clear();
+    mInto.unknownOverrides.clear();
     mInto.name = fs::path(mPath).stem().string();
     mInto.path = mPath;
+    if (root->contains("parent")) return readInstance(*root);
     mInto.effect = resolveEffect(*root);
     const Effect* effect = mInto.effect && mInto.effect->effect ? &*mInto.effect->effect : nullptr;
     if (!mImported.empty()) readProperties(mImported, effect);
@@ -268,6 +282,107 @@ std::shared_ptr<EffectAsset> MaterialReader::importEffect(const Json& root) {
     return nullptr;
 }
 
+// [SECTION] Instances
+// An instance starts as a copy of its parent's effect (the same EffectAsset: nothing is
+// compiled for it), values and keywords; its own properties and keywords go over them. The
+// asset cache reads it again whenever the parent reloads (AssetCache::poll).
+bool MaterialReader::readInstance(const Json& root) {
+    mInstance = true;
+    std::shared_ptr<Material> parent = resolveParent(root);
+    mInto.effect = parent ? parent->effect : nullptr;
+    if (parent) {
+        mInto.values = parent->values;
+        mInto.keywords = parent->keywords;
+    }
+    const Effect* effect = mInto.effect && mInto.effect->effect ? &*mInto.effect->effect : nullptr;
+    if (root.contains("properties")) {
+        mSection = offsetOf("properties");
+        readProperties(root["properties"], effect);
+    }
+    if (root.contains("keywords")) {
+        mSection = offsetOf("keywords");
+        readKeywords(root["keywords"], effect);
+    }
+    ++mInto.revision;
+    return effect != nullptr;
+}
+
+std::shared_ptr<Material> MaterialReader::resolveParent(const Json& root) {
+    Position at = locate("parent");
+    if (!root["parent"].is_string()) {
+        error(DiagnosticCode::MaterialBadParent, at, "\"parent\" must be a path string");
+        return nullptr;
+    }
+    // The effect is the parent's: a "shader" or an importer's section of its own would be
+    // silently unused.
+    std::vector<std::string> sections = effectImporterSections();
+    sections.insert(sections.begin(), {"shader", "graph"});
+    for (const std::string& section : sections)
+        if (root.contains(section)) {
+            error(DiagnosticCode::MaterialBadParent, locate(section),
+                  "an instance draws with its parent's effect: it has no \"" + section + "\"");
+            return nullptr;
+        }
+    std::string name = root["parent"].get<std::string>();
+    std::optional<fs::path> file = resolve(name, at);
+    if (!file) return nullptr;
+    std::string key = cacheKey(*file);
+    mInto.parent = key;
+    std::error_code ec;
+    if (!fs::is_regular_file(*file, ec)) {
+        error(DiagnosticCode::MaterialParentNotFound, at, "parent \"" + name + "\" not found");
+        return nullptr;
+    }
+    // The cache holds a material while it reads it, so a parent that leads back here gets
+    // this one, half read, and its own read reports the cycle too.
+    std::shared_ptr<Material> parent =
+        closesCycle(key) ? nullptr : mAssets.material(file->string());
+    if (!parent || closesCycle(key)) {
+        error(DiagnosticCode::MaterialParentCycle, at,
+              "parent \"" + name + "\" leads back to this material through its parents");
+        return nullptr;
+    }
+    if (!parent->effect || !parent->effect->effect) {
+        error(DiagnosticCode::MaterialBadParent, at,
+              "parent \"" + name + "\" has errors" + parentError(key));
+        return nullptr;
+    }
+    return parent;
+}
+
+// Whether following parents from `parentKey` comes back to this material (or goes round a
+// loop of others).
+bool MaterialReader::closesCycle(const std::string& parentKey) const {
+    std::string self = cacheKey(mPath);
+    std::set<std::string> seen;
+    for (std::string k = parentKey; !k.empty();) {
+        if (k == self || !seen.insert(k).second) return true;
+        std::shared_ptr<Material> m = mAssets.loadedMaterial(k);
+        if (!m) return false;
+        k = m->parent;
+    }
+    return false;
+}
+
+// ": <the parent's first error>", or nothing.
+std::string MaterialReader::parentError(const std::string& parentKey) const {
+    for (const Diagnostic& d : mAssets.problems())
+        if (d.severity == Severity::Error && d.where.file == parentKey)
+            return ": " + fs::path(d.where.file).filename().string() + ":" +
+                   std::to_string(d.where.line) + ": " + d.message;
+    return "";
+}
+
+// An effect's property by name or, in an instance, by its display name: the name a graph
+// publishes ("Main Color") is the one its author knows.
+const Property* MaterialReader::findDeclared(const Effect& effect, const std::string& name) const {
+    if (const Property* p = effect.findProperty(name)) return p;
+    if (!mInstance) return nullptr;
+    for (const Property& p : effect.properties)
+        if (p.displayName == name) return &p;
+    return nullptr;
+}
+
 // [SECTION] Properties
 void MaterialReader::readProperties(const Json& properties, const Effect* effect) {
     if (!properties.is_object()) {
@@ -280,12 +395,21 @@ void MaterialReader::readProperties(const Json& properties, const Effect* effect
 
 void MaterialReader::readProperty(const std::string& name, const Json& value,
                                   const Effect* effect) {
-    const Property* declared = effect ? effect->findProperty(name) : nullptr;
+    const Property* declared = effect ? findDeclared(*effect, name) : nullptr;
+    if (effect && !declared && mInstance) {
+        // Kept as written, so that a save of the instance keeps it; it draws nothing.
+        report(DiagnosticCode::MaterialUnknownProperty, Severity::Warning, locate(name, mSection),
+               "the parent's effect \"" + effect->name + "\" has no property " + name +
+                   " (kept, unused)");
+        mInto.unknownOverrides[name] = value.dump();
+        return;
+    }
     if (effect && !declared) {
         error(DiagnosticCode::MaterialUnknownProperty, locate(name, mSection),
               "effect \"" + effect->name + "\" has no property " + name);
         return;
     }
+    mTarget = declared ? declared->name : name;
     std::optional<PropertyType> type = declared ? declared->type : shapeType(value);
     if (!type) {
         error(DiagnosticCode::MaterialBadValue, locate(name, mSection),
@@ -316,7 +440,7 @@ void MaterialReader::readNumber(const std::string& name, const Json& value,
                name + " = " + std::to_string(v) + " is outside its Range(" +
                    std::to_string(declared->rangeMin) + ", " + std::to_string(declared->rangeMax) +
                    ")");
-    mInto.setFloat(name, v);
+    mInto.setFloat(mTarget, v);
 }
 
 void MaterialReader::readVector(const std::string& name, const Json& value, PropertyType type) {
@@ -330,7 +454,7 @@ void MaterialReader::readVector(const std::string& name, const Json& value, Prop
     // A color without alpha is opaque; a vector without w is a direction.
     glm::vec4 v(0.0f, 0.0f, 0.0f, type == PropertyType::Color ? 1.0f : 0.0f);
     for (size_t i = 0; i < value.size(); ++i) v[int(i)] = value[i].get<float>();
-    mInto.setVector(name, v);
+    mInto.setVector(mTarget, v);
 }
 
 // [SECTION] Textures
@@ -393,7 +517,7 @@ void MaterialReader::setTexture(const std::string& name, std::shared_ptr<Texture
             report(d.code, d.severity, locate(name, mSection),
                    name + ": " + d.where.file + ": " + d.message);
     }
-    if (texture) mInto.setTexture(name, std::move(texture));
+    if (texture) mInto.setTexture(mTarget, std::move(texture));
 }
 
 // [SECTION] Keywords

@@ -63,7 +63,10 @@ namespace loom {
     X(MaterialUnknownProperty, "material.unknown_property")                                  \
     X(MaterialBadValue, "material.bad_value")                                                \
     X(MaterialUnknownKeyword, "material.unknown_keyword")                                    \
-    X(MaterialImport, "material.import") /* an importer's problem (a graph node's) */        \
+    X(MaterialImport, "material.import")        /* an importer's problem (a graph node's) */ \
+    X(MaterialBadParent, "material.bad_parent") /* not a path, or the parent has errors */   \
+    X(MaterialParentNotFound, "material.parent_not_found")                                   \
+    X(MaterialParentCycle, "material.parent_cycle") /* a.mat -> b.mat -> a.mat */            \
     /* textures */                                                                           \
     X(TextureNotFound, "texture.not_found")                                                  \
     X(TextureBadImage, "texture.bad_image")                                                  \

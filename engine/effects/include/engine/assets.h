@@ -55,6 +55,13 @@ public:
 
     std::shared_ptr<EffectAsset> effect(const std::string& path);
     std::shared_ptr<Material> material(const std::string& path);
+    // The material the cache holds for `path` (loaded, or being read), without reading it;
+    // null when it has none.
+    std::shared_ptr<Material> loadedMaterial(const std::string& path) const;
+    // An instance's parents, nearest first (docs/materials.md, "Material instances"); empty
+    // for a material that is no instance. Stops before a parent that is not loaded or that
+    // closes a cycle.
+    std::vector<std::shared_ptr<Material>> parentChain(const Material& material) const;
     std::shared_ptr<Texture> texture(const std::string& path, ColorSpace colorSpace);
     std::shared_ptr<Texture> cubeTexture(const std::vector<std::string>& paths);
 
@@ -74,8 +81,9 @@ public:
         std::shared_ptr<VariantCompiler> compiled = nullptr,
         std::shared_ptr<const Effect> parsed = nullptr);
 
-    // Reloads changed files when at least `interval` has passed since the last check.
-    // Returns the paths reloaded (successfully or not).
+    // Reloads changed files when at least `interval` has passed since the last check, then
+    // the instances of every material reloaded (and theirs). Returns the paths reloaded
+    // (successfully or not).
     std::vector<std::string> poll(
         std::chrono::milliseconds interval = std::chrono::milliseconds(250));
 
@@ -91,7 +99,8 @@ public:
     // An importer's dependencies of `material` (ImportedEffect::dependencies).
     void dependsOn(const std::string& material, const std::vector<std::string>& files);
     // The files `material` (loaded) is made of: its own, its effect file, its textures', its
-    // importer's dependencies, and every engine effect loaded (the renderer's own). Sorted.
+    // importer's dependencies, its parents' files, and every engine effect loaded (the
+    // renderer's own). Sorted.
     std::vector<std::string> filesOf(const Material& material) const;
 
     // Every effect loaded so far (for `loom check`, which compiles their variants).
@@ -113,6 +122,7 @@ private:
     void watch(const std::string& path, std::function<bool()> reload,
                std::vector<Diagnostic>* problems);
     void readMaterial(const std::string& path, const std::shared_ptr<Material>& material);
+    void reloadInstances(std::vector<std::string>& reloaded);
 
     std::map<std::string, std::shared_ptr<EffectAsset>> mEffects;
     std::map<std::string, std::shared_ptr<Material>> mMaterials;

@@ -52,6 +52,13 @@ public:
     std::shared_ptr<EffectAsset> effect;
     std::map<std::string, MaterialValue> values;  // overrides of the effect's defaults
     KeywordSwitches keywords;
+    // An instance (docs/materials.md, "Material instances"): the parent `.mat` it names, as
+    // the asset cache's key; empty for any other material. `effect`, `values` and `keywords`
+    // then hold the parent's, with the instance's own values and keywords over them.
+    std::string parent;
+    // An instance's overrides of properties its parent lacks, as the JSON text written (kept
+    // for a save; they draw nothing).
+    std::map<std::string, std::string> unknownOverrides;
 
     void setFloat(const std::string& property, float v) { set(property, v); }
     void setColor(const std::string& property, glm::vec4 v) { set(property, v); }
