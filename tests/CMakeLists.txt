@@ -86,6 +86,21 @@ loom_cli_test(check_names_the_graph_node_and_its_title 1
     check ${CORPUS}/graphs/cycle.mat)
 loom_cli_test(variants_graph_material 0 "custom_ok\\.mat: 7 variants"
     variants ${CORPUS}/compile/custom_ok.mat)
+# Material instances (docs/materials.md): named with their parents, never compiled themselves.
+loom_cli_test(check_instance_names_its_parents 0
+    "custom_ok_instance_of_instance\\.mat: instance of compile/custom_ok_instance\\.mat \\(instance\\) of compile/custom_ok\\.mat \\(graph\\). it compiles nothing of its own"
+    check ${CORPUS}/compile/custom_ok_instance_of_instance.mat)
+loom_cli_test(check_instance_cycle_exits_1 1
+    "parent_cycle_a\\.mat:[0-9]+:[0-9]+: error: .*\\[material\\.parent_cycle\\]"
+    check ${CORPUS}/materials/parent_cycle_a.mat)
+loom_cli_test(variants_instance_names_its_parent 0
+    "custom_ok_instance\\.mat: instance of compile/custom_ok\\.mat \\(graph\\). it compiles nothing of its own: these are its parent's variants"
+    variants ${CORPUS}/compile/custom_ok_instance.mat)
+loom_cli_test(variants_instance_lists_the_parents_variants 0 "custom_ok_instance\\.mat: 7 variants"
+    variants ${CORPUS}/compile/custom_ok_instance.mat)
+loom_cli_test(compile_instance_exits_1_naming_the_parent 1
+    "custom_ok_instance\\.mat: error: an instance of compile/custom_ok\\.mat \\(graph\\) compiles nothing of its own. compile its parent: loom compile .*/compile/custom_ok\\.mat"
+    compile ${CORPUS}/compile/custom_ok_instance.mat)
 loom_cli_test(bench_frame_keeps_only_the_named_light 0
     "\"base_passes\":9,.*\"light_passes\":9,.*\"lights\":1,.*\"shadow_maps\":1,"
     bench frame --flat --light Sun --frames 1 --width 64 --height 36 --json)

@@ -58,6 +58,15 @@ std::string contentPath(const std::string& relative);
 std::optional<Effect> loadEffectOrMaterial(const std::string& file,
                                            std::vector<Diagnostic>& problems,
                                            std::function<void(Diagnostic&)>& explain);
+// A material instance (docs/materials.md, "Material instances"): its parents nearest first,
+// each as its path in the project and what it is, and the file of the last one; nullopt for
+// a file that names no "parent".
+struct InstanceChain {
+    std::string text;  // "instance of materials/silver.mat (graph)"
+    std::string root;  // the file of the material at the end of the chain
+    bool rootIsGraph = false;
+};
+std::optional<InstanceChain> instanceChain(const std::string& file);
 // Prints problems to stderr; returns true when there was an error among them.
 bool printProblems(const std::vector<Diagnostic>& problems);
 

@@ -3,10 +3,13 @@
 #include <iostream>
 
 #include <engine/assets.h>
+#include <engine/content_file.h>
+#include <engine/limits.h>
 #include <engine/project.h>
 #include <engine/startup.h>
 #include <plugin/graph_materials.h>
 #include <plugin/graph_plugin.h>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 
@@ -27,6 +30,43 @@ std::optional<Effect> loadEffectOrMaterial(const std::string& file,
     if (!material->effect || !material->effect->effect) return std::nullopt;
     explain = material->effect->explain;
     return material->effect->effect;
+}
+
+std::optional<InstanceChain> instanceChain(const std::string& file) {
+    namespace fs = std::filesystem;
+    // Only a material with a "parent" is read again (a graph is not compiled twice).
+    std::vector<Diagnostic> ignored;
+    if (fs::path(file).extension() != ".mat" || !checkOpenedFile(file, ignored))
+        return std::nullopt;
+    std::optional<std::string> text =
+        readContentFile(file, limits::kTextFileBytes, "material file", ignored);
+    nlohmann::json root = text ? nlohmann::json::parse(*text, nullptr, false) : nlohmann::json();
+    if (!root.is_object() || !root.contains("parent")) return std::nullopt;
+    AssetCache assets;
+    std::shared_ptr<Material> material = assets.material(file);
+    fs::path project = projectRootOf(file);
+    auto inProject = [&](const std::string& path) {
+        std::error_code ec;
+        fs::path relative = fs::path(path).lexically_relative(fs::weakly_canonical(project, ec));
+        return relative.empty() ? path : relative.generic_string();
+    };
+    InstanceChain chain;
+    chain.text = "instance";
+    std::vector<std::shared_ptr<Material>> parents = assets.parentChain(*material);
+    for (const std::shared_ptr<Material>& parent : parents) {
+        std::string kind = "instance";
+        if (parent->parent.empty() && parent->effect) {
+            size_t hash = parent->effect->path.rfind('#');
+            kind = hash != std::string::npos ? parent->effect->path.substr(hash + 1)
+                                             : "effect " + inProject(parent->effect->path);
+        }
+        chain.text += " of " + inProject(parent->path) + " (" + kind + ")";
+        chain.root = parent->path;
+        chain.rootIsGraph = parent->parent.empty() && kind == "graph";
+    }
+    if (parents.empty() || !parents.back()->parent.empty())
+        chain.text += " of a parent that did not load";
+    return chain;
 }
 
 bool printProblems(const std::vector<Diagnostic>& problems) {

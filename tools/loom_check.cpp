@@ -62,10 +62,16 @@ Run addCheck(CLI::App& app) {
         nlohmann::json checked = nlohmann::json::array();
         for (const std::string& file : *files) {
             std::vector<Diagnostic> problems = checkAnyFile(file);
-            if (*json)
+            // An instance's effect is its parent's: the variants checked are the parent's.
+            std::optional<InstanceChain> instance = instanceChain(file);
+            std::string note = instance ? instance->text + "; it compiles nothing of its own" : "";
+            if (*json) {
                 checked.push_back(toJson(file, problems));
-            else
+                if (instance) checked.back()["instance"] = note;
+            } else {
                 printProblems(problems);
+                if (instance) std::cerr << file << ": " << note << '\n';
+            }
             for (const Diagnostic& d : problems)
                 ++(d.severity == Severity::Error ? errors : warnings);
         }

@@ -31,6 +31,16 @@ Run addCompile(CLI::App& app) {
     cmd->add_flag("--source-map", o->sourceMap,
                   "print 'line node' pairs of the source map to standard error");
     return [o] {
+        // An instance has no graph: its effect, and so its compile, is the parent's.
+        if (std::optional<InstanceChain> instance = instanceChain(o->file)) {
+            std::cerr << o->file << ": error: an " << instance->text
+                      << " compiles nothing of its own; "
+                      << (instance->rootIsGraph
+                              ? "compile its parent: loom compile " + instance->root
+                              : std::string("its parent has no graph to compile"))
+                      << '\n';
+            return 1;
+        }
         sg::Diagnostics problems;
         sg::CompilerOptions options;
         options.placement = o->placement == "thesis" ? sg::Placement::Thesis : sg::Placement::Exact;

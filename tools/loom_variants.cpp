@@ -21,6 +21,7 @@ struct VariantRow {
 
 struct VariantReport {
     std::string file;
+    std::string instance;  // what the material is an instance of, or empty
     uint64_t variants = 0, uniqueVertex = 0, uniqueFragment = 0;
     double compileMs = 0.0;
     std::vector<VariantRow> rows;
@@ -33,6 +34,11 @@ std::optional<VariantReport> analyse(const std::string& file) {
     if (printProblems(problems) || !effect || effect->subShaders.empty()) return std::nullopt;
     VariantReport report;
     report.file = file;
+    // An instance draws with its parent's variants: those are the ones listed.
+    if (std::optional<InstanceChain> chain = instanceChain(file))
+        report.instance = chain->text +
+                          "; it compiles nothing of its own: these are its parent's variants, "
+                          "which it draws with";
     VariantCompiler compiler(true);
     CompileStats stats = compiler.compileAll(*effect);
     report.variants = stats.variants;
@@ -73,12 +79,14 @@ nlohmann::json toJson(const VariantReport& r) {
                           {"fragment_instructions", row.fragmentInstructions},
                           {"interpolator_slots", row.interpolatorSlots},
                           {"ok", row.ok}});
-    return {{"file", r.file},
-            {"variants", r.variants},
-            {"unique_vertex", r.uniqueVertex},
-            {"unique_fragment", r.uniqueFragment},
-            {"compile_ms", r.compileMs},
-            {"passes", passes}};
+    nlohmann::json out = {{"file", r.file},
+                          {"variants", r.variants},
+                          {"unique_vertex", r.uniqueVertex},
+                          {"unique_fragment", r.uniqueFragment},
+                          {"compile_ms", r.compileMs},
+                          {"passes", passes}};
+    if (!r.instance.empty()) out["instance"] = r.instance;
+    return out;
 }
 
 std::string joined(const std::vector<std::string>& words) {
@@ -88,6 +96,7 @@ std::string joined(const std::vector<std::string>& words) {
 }
 
 void printText(const VariantReport& r) {
+    if (!r.instance.empty()) std::printf("%s: %s\n", r.file.c_str(), r.instance.c_str());
     std::printf(
         "%s: %llu variants; distinct stage programs: %llu vertex, %llu fragment; "
         "compiled in %.1f ms\n",
