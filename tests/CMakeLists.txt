@@ -52,6 +52,9 @@ loom_cli_test(bench_variants_json 0 "\"stage_compiles\":13,.*\"variants\":768"
 # Two editor processes (one fills the Mesa cache): the final frame is reached and reported.
 loom_cli_test(bench_open_json 0 "\"cold\":false,\"final_ms\":[1-9][0-9.]*,\"first_frame_ms\":[1-9]"
     bench open --warm --runs 1 --width 640 --height 360 --json)
+# Six instances of one graph material, each its own color: the final frame is reached.
+loom_cli_test(bench_open_generate_instances_json 0 "\"final_ms\":[1-9][0-9.]*,.*\"instances\":6,\"materials\":0,"
+    bench open --generate-instances 6 --warm --runs 1 --width 640 --height 360 --json)
 loom_cli_test(render_lights 0 "wrote .*lights-cli\\.png \\(160x90, [0-9]+ draws: 3 base, 9 light, [0-9]+ into 3 shadow maps"
     render content/scenes/lights.gltf -o ${CMAKE_CURRENT_BINARY_DIR}/lights-cli.png
            --width 160 --height 90)

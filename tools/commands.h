@@ -40,7 +40,7 @@ int benchBrowser(const BrowserBench& options);
 
 struct OpenBench {
     std::string scene;  // default: the entrance scene
-    int generateMaterials = 0, width = 1280, height = 720, runs = 3;
+    int generateMaterials = 0, generateInstances = 0, width = 1280, height = 720, runs = 3;
     bool json = false, coldOnly = false, warmOnly = false;
 };
 int benchOpen(const OpenBench& options);
@@ -49,6 +49,12 @@ int benchOpen(const OpenBench& options);
 // its own unpublished constant color, so that each compiles to a shader of its own; texture
 // paths are made relative to `folder` from the content folder `content`.
 void writeGeneratedMaterials(const std::filesystem::path& content,
+                             const std::filesystem::path& folder, int count);
+
+// Writes `count` material instances of glossy-graph.mat into `folder` (i000.mat, ...), each
+// with its own "Main Color" (docs/materials.md, "Material instances"): one graph, one
+// shader, `count` materials.
+void writeGeneratedInstances(const std::filesystem::path& content,
                              const std::filesystem::path& folder, int count);
 
 // The content folder of the source tree (for default scene and effect paths).

@@ -287,6 +287,11 @@ Bench addOpenBench(CLI::App& cmd) {
                      "open a generated scene instead: this many spheres, each with a graph "
                      "material of its own")
         ->check(CLI::Range(1, 1000));
+    open->add_option("--generate-instances", b->generateInstances,
+                     "open a generated scene instead: this many spheres, each with its own "
+                     "instance (its own color) of one graph material")
+        ->check(CLI::Range(1, 1000))
+        ->excludes("--generate-materials");
     open->add_option("--runs", b->runs, "runs of each kind (the median is reported)")
         ->check(CLI::Range(1, 50));
     open->add_option("--width", b->width)->check(CLI::Range(320, 8192));

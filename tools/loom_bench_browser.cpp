@@ -75,6 +75,21 @@ void writeGeneratedMaterials(const fs::path& content, const fs::path& folder, in
     }
 }
 
+void writeGeneratedInstances(const fs::path& content, const fs::path& folder, int count) {
+    fs::create_directories(folder);
+    std::string parent =
+        (fs::relative(content / "materials", folder) / "glossy-graph.mat").generic_string();
+    for (int i = 0; i < count; ++i) {
+        float r = float(i % 10) / 9.0f, g = float(i / 10 % 10) / 9.0f,
+              b = float(i / 100 % 10) / 9.0f;
+        nlohmann::ordered_json doc = {{"parent", parent},
+                                      {"properties", {{"Main Color", {r, g, 1.0f - b}}}}};
+        char name[32];
+        std::snprintf(name, sizeof name, "i%03d.mat", i);
+        std::ofstream(folder / name) << doc.dump(2) << '\n';
+    }
+}
+
 namespace {
 
 // [SECTION] Graph edits

@@ -24,13 +24,17 @@ namespace {
 namespace fs = std::filesystem;
 
 // A copy of the content with a scene of `count` spheres in rows, each with a generated graph
-// material of its own (writeGeneratedMaterials), lit by a point light with shadows and a
+// material of its own (writeGeneratedMaterials) or, with `instances`, its own instance of one
+// graph material (writeGeneratedInstances), lit by a point light with shadows and a
 // directional one.
-fs::path makeGeneratedScene(const fs::path& dir, int count, std::string& error) {
+fs::path makeGeneratedScene(const fs::path& dir, int count, bool instances, std::string& error) {
     fs::copy(contentPath(""), dir / "content", fs::copy_options::recursive);
     fs::remove_all(dir / "content" / ".loom");
     fs::path folder = dir / "content" / "materials" / "generated";
-    writeGeneratedMaterials(dir / "content", folder, count);
+    if (instances)
+        writeGeneratedInstances(dir / "content", folder, count);
+    else
+        writeGeneratedMaterials(dir / "content", folder, count);
     // Saving writes into a source scene (docs/scene-files.md): an empty one, the nodes added.
     fs::path file = dir / "content" / "scenes" / "generated.gltf";
     std::ofstream(file)
@@ -45,7 +49,7 @@ fs::path makeGeneratedScene(const fs::path& dir, int count, std::string& error) 
                      float(i / side) * 1.5f - side * 0.75f);
         NodeId node = createNode(scene, assets, CreateKind::Sphere, at);
         char name[32];
-        std::snprintf(name, sizeof name, "m%03d.mat", i);
+        std::snprintf(name, sizeof name, instances ? "i%03d.mat" : "m%03d.mat", i);
         for (MeshRenderer& r : scene.node(node).renderers)
             r.material = assets.material((folder / name).string());
     }
@@ -141,9 +145,11 @@ int benchOpen(const OpenBench& o) {
     fs::create_directories(dir);
     fs::path scene = fs::path(o.scene.empty() ? contentPath("scenes/entrance.gltf") : o.scene);
     std::string error;
-    if (o.generateMaterials > 0) scene = makeGeneratedScene(dir, o.generateMaterials, error);
-    nlohmann::json result = {{"scene", o.generateMaterials > 0 ? "generated" : scene.string()},
+    int generated = o.generateInstances > 0 ? o.generateInstances : o.generateMaterials;
+    if (generated > 0) scene = makeGeneratedScene(dir, generated, o.generateInstances > 0, error);
+    nlohmann::json result = {{"scene", generated > 0 ? "generated" : scene.string()},
                              {"materials", o.generateMaterials},
+                             {"instances", o.generateInstances},
                              {"width", o.width},
                              {"height", o.height}};
     if (!error.empty()) {
