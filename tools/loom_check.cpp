@@ -52,11 +52,13 @@ Run addCheck(CLI::App& app) {
     auto files = std::make_shared<std::vector<std::string>>();
     auto json = std::make_shared<bool>(false);
     cmd->add_option("files", *files, "files to check")->required();
-    cmd->add_flag("--json", *json,
-                  "one JSON object on standard output: {files: [{file, problems: [{file, line, "
-                  "column, severity, code, message, source_line?, origin?: {code, node, "
-                  "node_title, slot}}]}], errors, warnings}; origin is the shader graph's own "
-                  "code and node for a graph material's problem");
+    cmd->add_flag(
+        "--json", *json,
+        "one JSON object on standard output: {files: [{file, instance?, problems: [{file, "
+        "line, column, severity, code, message, source_line?, origin?: {code, node, "
+        "node_title, slot}}]}], errors, warnings}; origin is the shader graph's own "
+        "code and node for a graph material's problem, instance what a material "
+        "instance is an instance of");
     return [files, json] {
         int errors = 0, warnings = 0;
         nlohmann::json checked = nlohmann::json::array();
