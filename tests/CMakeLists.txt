@@ -53,6 +53,9 @@ loom_cli_test(bench_variants_json 0 "\"stage_compiles\":13,.*\"variants\":768"
 # Two editor processes (one fills the Mesa cache): the final frame is reached and reported.
 loom_cli_test(bench_open_json 0 "\"cold\":false,\"final_ms\":[1-9][0-9.]*,\"first_frame_ms\":[1-9]"
     bench open --warm --runs 1 --width 640 --height 360 --json)
+# Six instances of one graph material, each its own color: the final frame is reached.
+loom_cli_test(bench_open_generate_instances_json 0 "\"final_ms\":[1-9][0-9.]*,.*\"instances\":6,\"materials\":0,"
+    bench open --generate-instances 6 --warm --runs 1 --width 640 --height 360 --json)
 loom_cli_test(render_lights 0 "wrote .*lights-cli\\.png \\(160x90, [0-9]+ draws: 3 base, 9 light, [0-9]+ into 3 shadow maps"
     render content/scenes/lights.gltf -o ${CMAKE_CURRENT_BINARY_DIR}/lights-cli.png
            --width 160 --height 90)
@@ -87,6 +90,21 @@ loom_cli_test(check_names_the_graph_node_and_its_title 1
     check ${CORPUS}/graphs/cycle.mat)
 loom_cli_test(variants_graph_material 0 "custom_ok\\.mat: 7 variants"
     variants ${CORPUS}/compile/custom_ok.mat)
+# Material instances (docs/materials.md): named with their parents, never compiled themselves.
+loom_cli_test(check_instance_names_its_parents 0
+    "custom_ok_instance_of_instance\\.mat: instance of compile/custom_ok_instance\\.mat \\(instance\\) of compile/custom_ok\\.mat \\(graph\\). it compiles nothing of its own"
+    check ${CORPUS}/compile/custom_ok_instance_of_instance.mat)
+loom_cli_test(check_instance_cycle_exits_1 1
+    "parent_cycle_a\\.mat:[0-9]+:[0-9]+: error: .*\\[material\\.parent_cycle\\]"
+    check ${CORPUS}/materials/parent_cycle_a.mat)
+loom_cli_test(variants_instance_names_its_parent 0
+    "custom_ok_instance\\.mat: instance of compile/custom_ok\\.mat \\(graph\\). it compiles nothing of its own: these are its parent's variants"
+    variants ${CORPUS}/compile/custom_ok_instance.mat)
+loom_cli_test(variants_instance_lists_the_parents_variants 0 "custom_ok_instance\\.mat: 7 variants"
+    variants ${CORPUS}/compile/custom_ok_instance.mat)
+loom_cli_test(compile_instance_exits_1_naming_the_parent 1
+    "custom_ok_instance\\.mat: error: an instance of compile/custom_ok\\.mat \\(graph\\) compiles nothing of its own. compile its parent: loom compile .*/compile/custom_ok\\.mat"
+    compile ${CORPUS}/compile/custom_ok_instance.mat)
 loom_cli_test(bench_frame_keeps_only_the_named_light 0
     "\"base_passes\":9,.*\"light_passes\":9,.*\"lights\":1,.*\"shadow_maps\":1,"
     bench frame --flat --light Sun --frames 1 --width 64 --height 36 --json)

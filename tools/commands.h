@@ -40,7 +40,7 @@ int benchBrowser(const BrowserBench& options);
 
 struct OpenBench {
     std::string scene;  // default: the entrance scene
-    int generateMaterials = 0, width = 1280, height = 720, runs = 3;
+    int generateMaterials = 0, generateInstances = 0, width = 1280, height = 720, runs = 3;
     bool json = false, coldOnly = false, warmOnly = false;
 };
 int benchOpen(const OpenBench& options);
@@ -51,6 +51,12 @@ int benchOpen(const OpenBench& options);
 void writeGeneratedMaterials(const std::filesystem::path& content,
                              const std::filesystem::path& folder, int count);
 
+// Writes `count` material instances of glossy-graph.mat into `folder` (i000.mat, ...), each
+// with its own "Main Color" (docs/materials.md, "Material instances"): one graph, one
+// shader, `count` materials.
+void writeGeneratedInstances(const std::filesystem::path& content,
+                             const std::filesystem::path& folder, int count);
+
 // The content folder of the source tree (for default scene and effect paths).
 std::string contentPath(const std::string& relative);
 // An effect file, or the effect of a material (a graph material's generated effect, with
@@ -58,6 +64,15 @@ std::string contentPath(const std::string& relative);
 std::optional<Effect> loadEffectOrMaterial(const std::string& file,
                                            std::vector<Diagnostic>& problems,
                                            std::function<void(Diagnostic&)>& explain);
+// A material instance (docs/materials.md, "Material instances"): its parents nearest first,
+// each as its path in the project and what it is, and the file of the last one; nullopt for
+// a file that names no "parent".
+struct InstanceChain {
+    std::string text;  // "instance of materials/silver.mat (graph)"
+    std::string root;  // the file of the material at the end of the chain
+    bool rootIsGraph = false;
+};
+std::optional<InstanceChain> instanceChain(const std::string& file);
 // Prints problems to stderr; returns true when there was an error among them.
 bool printProblems(const std::vector<Diagnostic>& problems);
 

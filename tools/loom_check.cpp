@@ -52,20 +52,28 @@ Run addCheck(CLI::App& app) {
     auto files = std::make_shared<std::vector<std::string>>();
     auto json = std::make_shared<bool>(false);
     cmd->add_option("files", *files, "files to check")->required();
-    cmd->add_flag("--json", *json,
-                  "one JSON object on standard output: {files: [{file, problems: [{file, line, "
-                  "column, severity, code, message, source_line?, origin?: {code, node, "
-                  "node_title, slot}}]}], errors, warnings}; origin is the shader graph's own "
-                  "code and node for a graph material's problem");
+    cmd->add_flag(
+        "--json", *json,
+        "one JSON object on standard output: {files: [{file, instance?, problems: [{file, "
+        "line, column, severity, code, message, source_line?, origin?: {code, node, "
+        "node_title, slot}}]}], errors, warnings}; origin is the shader graph's own "
+        "code and node for a graph material's problem, instance what a material "
+        "instance is an instance of");
     return [files, json] {
         int errors = 0, warnings = 0;
         nlohmann::json checked = nlohmann::json::array();
         for (const std::string& file : *files) {
             std::vector<Diagnostic> problems = checkAnyFile(file);
-            if (*json)
+            // An instance's effect is its parent's: the variants checked are the parent's.
+            std::optional<InstanceChain> instance = instanceChain(file);
+            std::string note = instance ? instance->text + "; it compiles nothing of its own" : "";
+            if (*json) {
                 checked.push_back(toJson(file, problems));
-            else
+                if (instance) checked.back()["instance"] = note;
+            } else {
                 printProblems(problems);
+                if (instance) std::cerr << file << ": " << note << '\n';
+            }
             for (const Diagnostic& d : problems)
                 ++(d.severity == Severity::Error ? errors : warnings);
         }
