@@ -44,12 +44,7 @@ std::optional<InstanceChain> instanceChain(const std::string& file) {
     if (!root.is_object() || !root.contains("parent")) return std::nullopt;
     AssetCache assets;
     std::shared_ptr<Material> material = assets.material(file);
-    fs::path project = projectRootOf(file);
-    auto inProject = [&](const std::string& path) {
-        std::error_code ec;
-        fs::path relative = fs::path(path).lexically_relative(fs::weakly_canonical(project, ec));
-        return relative.empty() ? path : relative.generic_string();
-    };
+    auto inProject = [](const std::string& path) { return pathInProject(path); };
     InstanceChain chain;
     chain.text = "instance";
     std::vector<std::shared_ptr<Material>> parents = assets.parentChain(*material);

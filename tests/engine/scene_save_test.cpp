@@ -370,8 +370,11 @@ TEST(SceneSaveNodes, ADeletedNodesMeshLeavesTheFileWhenNothingElseDrawsIt) {
     Json saved = Json::parse(readText(file));
     ASSERT_EQ(saved["meshes"].size(), meshes - 1);
     for (const Json& mesh : saved["meshes"]) EXPECT_NE(mesh["name"], "Pedestal");
-    for (const Json& node : saved["nodes"])
-        if (node.contains("mesh")) EXPECT_LT(node["mesh"].get<size_t>(), meshes - 1);
+    for (const Json& node : saved["nodes"]) {
+        if (node.contains("mesh")) {
+            EXPECT_LT(node["mesh"].get<size_t>(), meshes - 1);
+        }
+    }
     std::vector<Diagnostic> problems = checkFile(file.string());
     EXPECT_FALSE(hasErrors(problems)) << describe(problems);
     EXPECT_TRUE(problems.empty()) << describe(problems);
