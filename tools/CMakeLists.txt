@@ -15,9 +15,7 @@ add_executable(loom
     open_scene.cpp
 )
 find_package(CLI11 REQUIRED)
-find_package(glfw3 3.3 REQUIRED)
-target_link_libraries(loom PRIVATE Loom::editor Loom::reference Loom::graph_editor CLI11::CLI11
-                                   glfw)
+target_link_libraries(loom PRIVATE Loom::editor Loom::reference Loom::graph_editor CLI11::CLI11)
 target_compile_definitions(loom PRIVATE LOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 loom_warnings(loom)
 # Installed beside the image module's lib/loom (the engine looks in ../lib/loom from the

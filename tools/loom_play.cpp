@@ -1,7 +1,6 @@
 #include <engine/behaviour.h>
+#include <engine/input.h>
 #include <engine/renderer.h>
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 
 #include <chrono>
 #include <iostream>
@@ -44,9 +43,10 @@ int play(const PlayOptions& o) {
     RenderTarget window;
     size_t reported = 0;
     auto last = std::chrono::steady_clock::now();
-    for (int frame = 0; !glfwWindowShouldClose(gpu.window()); ++frame) {
-        glfwPollEvents();
-        if (glfwGetKey(gpu.window(), GLFW_KEY_ESCAPE) == GLFW_PRESS) break;
+    Input input(gpu);
+    for (int frame = 0; gpu.pollEvents(); ++frame) {
+        input.update();
+        if (input.held(Key::Escape)) break;
         auto now = std::chrono::steady_clock::now();
         behaviours.update(std::chrono::duration<float>(now - last).count());
         last = now;
