@@ -44,7 +44,6 @@ std::optional<InstanceChain> instanceChain(const std::string& file) {
     if (!root.is_object() || !root.contains("parent")) return std::nullopt;
     AssetCache assets;
     std::shared_ptr<Material> material = assets.material(file);
-    auto inProject = [](const std::string& path) { return pathInProject(path); };
     InstanceChain chain;
     chain.text = "instance";
     std::vector<std::shared_ptr<Material>> parents = assets.parentChain(*material);
@@ -53,9 +52,9 @@ std::optional<InstanceChain> instanceChain(const std::string& file) {
         if (parent->parent.empty() && parent->effect) {
             size_t hash = parent->effect->path.rfind('#');
             kind = hash != std::string::npos ? parent->effect->path.substr(hash + 1)
-                                             : "effect " + inProject(parent->effect->path);
+                                             : "effect " + pathInProject(parent->effect->path);
         }
-        chain.text += " of " + inProject(parent->path) + " (" + kind + ")";
+        chain.text += " of " + pathInProject(parent->path) + " (" + kind + ")";
         chain.root = parent->path;
         chain.rootIsGraph = parent->parent.empty() && kind == "graph";
     }

@@ -9,9 +9,9 @@ rm -rf "$work"
 cmake -S "$source" -B "$work" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLOOM_RUNTIME_ONLY=ON \
       >"$work.log" 2>&1 || { echo "FAILED: the runtime alone does not configure:"; tail -20 "$work.log"; exit 1; }
 status=0
-for target in loom_core loom_effects loom_scene loom_renderer loom_runtime shadergraph loom_graph; do
-    grep -q "^build [^:]*lib$target\.a:\|^build $target:" "$work/build.ninja" ||
-        { [ "$target" = loom_runtime ] || { echo "FAILED: no target $target"; status=1; }; }
+for target in loom_core loom_effects loom_scene loom_renderer shadergraph loom_graph; do
+    grep -q "^build [^:]*lib$target\.a:" "$work/build.ninja" ||
+        { echo "FAILED: no target $target"; status=1; }
 done
 for target in loom_reference loom_editor loom_graph_editor loom; do
     ! grep -q "lib$target\.a:\|bin/$target:" "$work/build.ninja" ||

@@ -168,6 +168,27 @@ struct Script {
         });
         wait(1);
     }
+    // The asset browser's Rename on `item` (right-click, Rename), its name typed over with
+    // `name`, Enter.
+    void renameAsset(const std::string& item, const std::string& name) {
+        press("asset:" + item, 1);
+        press("Rename asset", 0);
+        then([](EditorContext&, EditorInput& in) {
+            in.keys = {GLFW_KEY_A};
+            in.ctrl = true;  // all of the name, to type over it
+            return true;
+        });
+        wait(1);
+        then([name](EditorContext&, EditorInput& in) {
+            in.keys.clear();
+            in.ctrl = false;
+            in.text = name;
+            return true;
+        });
+        wait(1);
+        keys({GLFW_KEY_ENTER}, false);
+        wait(3);
+    }
     // Until the scene view draws the graph the session holds now (and one more frame).
     void waitForShader() {
         then([](EditorContext&, EditorInput&) {
@@ -694,23 +715,7 @@ TEST(EditorBrowser, RenameUpdatesTheSceneDeleteIsRefusedWhileReferencedDuplicate
     s.press("asset:materials/silver.mat", 1);
     s.press("Duplicate asset", 0);
     s.wait(3);
-    s.press("asset:materials/glass-door.mat", 1);
-    s.press("Rename asset", 0);
-    s.then([](EditorContext&, EditorInput& in) {
-        in.keys = {GLFW_KEY_A};
-        in.ctrl = true;  // all of the name, to type over it
-        return true;
-    });
-    s.wait(1);
-    s.then([](EditorContext&, EditorInput& in) {
-        in.keys.clear();
-        in.ctrl = false;
-        in.text = "frosted";
-        return true;
-    });
-    s.wait(1);
-    s.keys({GLFW_KEY_ENTER}, false);
-    s.wait(3);
+    s.renameAsset("materials/glass-door.mat", "frosted");
     s.then([&](EditorContext& e, EditorInput&) {
         pedestalMaterial =
             e.scene.node(e.scene.find("Glass Door Left")).renderers.at(0).material->path;
@@ -738,23 +743,7 @@ TEST(EditorBrowser, RenamingATextureRewritesTheMaterialsThatNameIt) {
     fs::path content = contentCopy("editor-browser-rename-texture");
     std::string message;
     Script s;
-    s.press("asset:textures/sky-cross.png", 1);
-    s.press("Rename asset", 0);
-    s.then([](EditorContext&, EditorInput& in) {
-        in.keys = {GLFW_KEY_A};
-        in.ctrl = true;  // all of the name, to type over it
-        return true;
-    });
-    s.wait(1);
-    s.then([](EditorContext&, EditorInput& in) {
-        in.keys.clear();
-        in.ctrl = false;
-        in.text = "sky";
-        return true;
-    });
-    s.wait(1);
-    s.keys({GLFW_KEY_ENTER}, false);
-    s.wait(3);
+    s.renameAsset("textures/sky-cross.png", "sky");
     s.then([&](EditorContext& e, EditorInput&) {
         for (const Diagnostic& d : e.log)
             if (d.message.find("renamed") != std::string::npos) message = d.message;

@@ -1,9 +1,29 @@
 #include "engine/content_file.h"
 
+#include <unistd.h>
+
+#include <atomic>
 #include <fstream>
 
 namespace loom {
 namespace fs = std::filesystem;
+
+bool writeFileAtomically(const fs::path& path, std::string_view text) {
+    static std::atomic<unsigned> calls{0};
+    fs::path temporary = path;
+    temporary += ".tmp" + std::to_string(getpid()) + "-" + std::to_string(++calls);
+    {
+        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+        if (!out.write(text.data(), std::streamsize(text.size())) || !out.flush()) {
+            std::error_code ignored;
+            fs::remove(temporary, ignored);
+            return false;
+        }
+    }
+    std::error_code ec;
+    fs::rename(temporary, path, ec);
+    return !ec;
+}
 
 std::optional<std::string> readContentFile(const fs::path& path, size_t maxBytes,
                                            std::string_view what,

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "editor_internal.h"
+#include "engine/content_file.h"
 #include "engine/project.h"
 
 namespace loom::editor {
@@ -58,19 +59,6 @@ std::optional<std::string> readText(const fs::path& file) {
     std::ostringstream text;
     text << in.rdbuf();
     return text.str();
-}
-
-// Written beside, then renamed over `file`: a crash leaves the old text or the new one.
-bool writeTextAtomically(const fs::path& file, const std::string& text) {
-    fs::path temporary = fs::path(file).concat(".renaming");
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        out << text;
-        if (!out.flush()) return false;
-    }
-    std::error_code ec;
-    fs::rename(temporary, file, ec);
-    return !ec;
 }
 
 // Where `text` (of a file in `folder`) has quoted strings that resolve to `target`: the
@@ -259,13 +247,13 @@ void rename(EditorState& s, const std::string& item, std::string name) {
     // put back if anything after fails), then the file renamed; hot reload reads them again.
     std::vector<std::pair<fs::path, std::string>> rewritten;  // file, its text before
     auto putBack = [&] {
-        for (auto& [file, text] : rewritten) writeTextAtomically(file, text);
+        for (auto& [file, text] : rewritten) writeFileAtomically(file, text);
     };
     for (const std::string& by : r.files) {
         fs::path file = absoluteOf(s, by);
         std::optional<std::string> text = readText(file);
         if (!text ||
-            !writeTextAtomically(file, withReferenceMoved(*text, file.parent_path(), from, to))) {
+            !writeFileAtomically(file, withReferenceMoved(*text, file.parent_path(), from, to))) {
             putBack();
             s.context->message(item + " is not renamed: " + by + " could not be rewritten");
             return;

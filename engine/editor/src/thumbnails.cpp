@@ -10,13 +10,13 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include "engine/assets.h"
+#include "engine/content_file.h"
 #include "engine/limits.h"
 #include "engine/renderer.h"
 #include "engine/scene_edit.h"
@@ -93,26 +93,6 @@ std::vector<std::string> readLines(const fs::path& file) {
     for (std::string line; std::getline(in, line);)
         if (!line.empty()) lines.push_back(line);
     return lines;
-}
-
-// For a file written beside another: unique to the process and the call (two workers, two
-// editors on one project).
-std::string uniqueSuffix() {
-    static std::atomic<unsigned> calls{0};
-    return std::to_string(getpid()) + "-" + std::to_string(++calls);
-}
-
-// Written beside and renamed into place: a reader never sees half a file.
-bool writeAtomically(const fs::path& file, const std::string& text) {
-    fs::path temporary = file;
-    temporary += ".tmp" + uniqueSuffix();
-    {
-        std::ofstream out(temporary, std::ios::binary);
-        if (!(out << text)) return false;
-    }
-    std::error_code ec;
-    fs::rename(temporary, file, ec);
-    return !ec;
 }
 
 bool writePngAtomically(const fs::path& file, const Image& image) {
@@ -230,7 +210,7 @@ ThumbnailImage makeThumbnail(const std::string& file, ThumbnailKind kind, const 
             std::string lines;
             for (const std::string& s : sources) lines += s + "\n";
             writePngAtomically(cacheDir / (*key + ".png"), made.image);
-            writeAtomically(*list, lines);
+            writeFileAtomically(*list, lines);
         }
     }
     for (const std::string& s : sources) made.sources.push_back({s, stampOf(s)});

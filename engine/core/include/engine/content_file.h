@@ -17,6 +17,10 @@ std::optional<std::string> readContentFile(const std::filesystem::path& path, si
                                            std::string_view what,
                                            std::vector<Diagnostic>& problems);
 
+// Writes `text` beside `path` (a name unique to this process and call), then renames it over
+// `path`: a reader never sees half a file, a crash leaves the old one. False when it cannot.
+bool writeFileAtomically(const std::filesystem::path& path, std::string_view text);
+
 // The 1-based line and column of the first place where `text` (JSON) nests arrays and
 // objects deeper than `maxDepth`, or nullopt. Strings are skipped, escapes and all.
 struct TextPosition {
