@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -83,6 +84,9 @@ struct EditorState {
     std::unique_ptr<PlayMode> play;
     glm::vec2 viewOrigin{0.0f}, viewSize{0.0f};
     EulerAngles euler;  // the inspector's rotation field
+    // The inspector's names of material files (pathInProject walks the folders up to the
+    // project root: once per file, not every frame).
+    std::map<std::string, std::string> projectNames;
     GLFWwindow* window = nullptr;
     // Scene undo: a change becomes a step once nothing is being dragged (scene_edit.h).
     std::unique_ptr<SceneHistory> history;

@@ -165,6 +165,13 @@ void drawMaterialPicker(EditorState& s, NodeId id, size_t primitive) {
     ImGui::EndPopup();
 }
 
+// `file` as the project names it ("materials/silver.mat"), worked out once per file.
+static const std::string& projectName(EditorState& s, const std::string& file) {
+    auto it = s.projectNames.find(file);
+    if (it == s.projectNames.end()) it = s.projectNames.emplace(file, pathInProject(file)).first;
+    return it->second;
+}
+
 void drawInspector(EditorState& s) {
     NodeId id = s.context->selection;
     if (id == kNoNode || id >= s.scene->nodes.size()) {
@@ -192,7 +199,7 @@ void drawInspector(EditorState& s) {
             std::string material =  // as the project names it, not where it is on the machine
                 !r.material                ? "(none)"
                 : r.material->path.empty() ? r.material->name
-                                           : pathInProject(r.material->path);
+                                           : projectName(s, r.material->path);
             ImGui::TextWrapped("Material: %s", material.c_str());
             drawMaterialPicker(s, id, i);
             if (r.material && r.material->effect && r.material->effect->effect)
