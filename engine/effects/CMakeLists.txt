@@ -9,6 +9,7 @@ loom_library(loom_effects EXPORT_NAME effects
         src/keywords.cpp
         src/variant_compiler.cpp
         src/material_asset.cpp
+        src/material_instance.cpp
         src/assets.cpp
     PUBLIC_DEPS
         loom_core

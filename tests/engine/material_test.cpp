@@ -22,6 +22,8 @@
 #include <thread>
 
 #include "engine/assets.h"
+#include "engine/content_file.h"
+#include "engine/material_instance.h"
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
@@ -770,4 +772,110 @@ TEST(MaterialInstance, AChangeOfTheParentOnDiskReloadsTheInstance) {
     EXPECT_EQ(value<float>(*instance, "_Scale"), 7.0f);
     EXPECT_EQ(value<float>(*last, "_Scale"), 7.0f);
     EXPECT_TRUE(assets.problems().empty()) << describe(assets.problems());
+}
+
+// [SECTION] Instance files as the editor writes them (engine/material_instance.h)
+namespace {
+
+const Property& propertyOf(const Material& m, const std::string& name) {
+    const Property* p = m.effect->effect->findProperty(name);
+    EXPECT_TRUE(p) << name;
+    return *p;
+}
+
+std::string readText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace
+
+TEST(InstanceFile, AnInstanceSavedUnchangedIsByteIdentical) {
+    // What the editor's Create Material Instance writes, a file with overrides and keywords,
+    // and the corpus's valid instance: each parsed and written again gives the same bytes.
+    InstanceFile made = InstanceFile::of("silver.mat");
+    EXPECT_EQ(made.text(), "{\n  \"parent\": \"silver.mat\",\n  \"properties\": {}\n}\n");
+    std::vector<std::string> texts = {made.text(), readText(kMaterialCorpus / "valid/instance.mat")};
+    texts.push_back(
+        "{\n  \"parent\": \"a.mat\",\n  \"properties\": {\n    \"Main Color\": [0.8, 0.1, 0.1],\n"
+        "    \"_MainTex\": {\"path\": \"../t.png\", \"linear\": true}\n  },\n  \"keywords\": {\n"
+        "    \"SHADOW\": false\n  }\n}\n");
+    for (const std::string& text : texts) {
+        std::optional<InstanceFile> file = InstanceFile::parse(text);
+        ASSERT_TRUE(file) << text;
+        EXPECT_EQ(file->text(), text);
+    }
+    EXPECT_FALSE(InstanceFile::parse(R"({"shader": "x.shader"})"));  // no instance
+    EXPECT_FALSE(InstanceFile::parse(R"({"parent": 3})"));
+    EXPECT_FALSE(InstanceFile::parse("{\"parent\": \"a.mat\", \"properties\": ["));
+    EXPECT_FALSE(InstanceFile::parse(std::string(100000, '[')));  // too deep: no recursion
+}
+
+TEST(InstanceFile, ChangingOneValueChangesOneLine) {
+    AssetCache assets;
+    writeMaterial("base.mat", {{"shader", validShader()}});
+    auto parent = assets.material((testDir() / "base.mat").string());
+    ASSERT_TRUE(parent->effect && parent->effect->effect);
+    InstanceFile file = InstanceFile::of("base.mat");
+    file.setOverride(propertyOf(*parent, "_Color"), numberArray({0.8f, 0.1f, 0.1f}), false);
+    file.setOverride(propertyOf(*parent, "_Scale"), jsonNumber(2.5f), false);
+    std::string before = file.text();
+    EXPECT_NE(before.find("\"_Color\": [0.8, 0.1, 0.1]"), std::string::npos) << before;
+    file.setOverride(propertyOf(*parent, "_Color"), numberArray({0.2f, 0.1f, 0.1f}), false);
+    std::string after = file.text();
+    std::istringstream a(before), b(after);
+    int changed = 0, lines = 0;
+    for (std::string x, y; std::getline(a, x) && std::getline(b, y); ++lines) changed += x != y;
+    EXPECT_EQ(changed, 1);
+    EXPECT_EQ(lines, 7);
+    EXPECT_EQ(std::count(before.begin(), before.end(), '\n'),
+              std::count(after.begin(), after.end(), '\n'));
+    // The override kept its place and name: "Color" (the display name) is the same property.
+    file.setOverride(propertyOf(*parent, "_Color"), numberArray({1, 1, 1}), true);
+    EXPECT_LT(file.text().find("_Color"), file.text().find("_Scale"));
+    EXPECT_EQ(file.text().find("\"Color\""), std::string::npos);
+}
+
+TEST(InstanceFile, RevertToParentGivesTheParentsValue) {
+    AssetCache assets;
+    writeMaterial("base.mat",
+                  {{"shader", validShader()}, {"properties", {{"_Color", {0, 1, 0}}, {"_Scale", 3}}}});
+    std::string path = (testDir() / "child.mat").string();
+    auto parent = assets.material((testDir() / "base.mat").string());
+    InstanceFile file = InstanceFile::of("base.mat");
+    file.setOverride(propertyOf(*parent, "_Color"), numberArray({1, 0, 0}), true);
+    file.setOverride(propertyOf(*parent, "_Scale"), jsonNumber(9), false);
+    ASSERT_TRUE(writeFileAtomically(path, file.text()));
+    auto instance = assets.material(path);
+    EXPECT_TRUE(assets.problems().empty()) << describe(assets.problems());
+    EXPECT_EQ(value<glm::vec4>(*instance, "_Color"), glm::vec4(1, 0, 0, 1));
+    EXPECT_EQ(value<float>(*instance, "_Scale"), 9.0f);
+    EXPECT_TRUE(file.overrideOf(propertyOf(*parent, "_Color")));
+    EXPECT_TRUE(file.revert(propertyOf(*parent, "_Color")));
+    EXPECT_FALSE(file.revert(propertyOf(*parent, "_Color")));  // nothing left to revert
+    EXPECT_FALSE(file.overrideOf(propertyOf(*parent, "_Color")));
+    ASSERT_TRUE(writeFileAtomically(path, file.text()));
+    std::vector<std::string> reloaded = assets.reloadNow(path);
+    EXPECT_EQ(reloaded, std::vector<std::string>{instance->path});
+    EXPECT_EQ(value<glm::vec4>(*instance, "_Color"), glm::vec4(0, 1, 0, 1));  // the parent's
+    EXPECT_EQ(value<float>(*instance, "_Scale"), 9.0f);                       // still its own
+    EXPECT_TRUE(assets.reloadNow((testDir() / "unknown.mat").string()).empty());
+}
+
+TEST(MaterialInstance, AParentChangedInMemoryShowsOnItsInstancesAtTheNextPoll) {
+    // The graph editor sets its material's values in memory and writes the file itself
+    // (AssetCache::wrote): the instances read the parent's values again all the same.
+    AssetCache assets;
+    writeMaterial("base.mat", {{"shader", validShader()}, {"properties", {{"_Scale", 3}}}});
+    std::string path = writeMaterial("child.mat", {{"parent", "base.mat"}});
+    std::string last = writeMaterial("grandchild.mat", {{"parent", "child.mat"}});
+    auto child = assets.material(path), grandchild = assets.material(last);
+    auto parent = assets.loadedMaterial((testDir() / "base.mat").string());
+    ASSERT_TRUE(parent);
+    parent->setFloat("_Scale", 7.0f);
+    std::vector<std::string> reloaded = assets.poll(std::chrono::hours(1));
+    EXPECT_EQ(reloaded.size(), 2u);
+    EXPECT_EQ(value<float>(*child, "_Scale"), 7.0f);
+    EXPECT_EQ(value<float>(*grandchild, "_Scale"), 7.0f);
+    EXPECT_TRUE(assets.poll(std::chrono::hours(1)).empty());  // read once, not every frame
 }

@@ -213,6 +213,36 @@ TEST(SceneHistory, AnEditAfterAnUndoDropsTheRedoAndAnUnrecordedEditIsUndoneFirst
     EXPECT_TRUE(history.unsaved());
 }
 
+TEST(SceneHistory, AStepOutsideTheNodesIsUndoneInTurnAndLeavesTheSceneSaved) {
+    // The inspector editing a material instance: the file is the step, the scene stays saved.
+    Entrance e;
+    ASSERT_TRUE(e.scene);
+    SceneHistory history(*e.scene);
+    NodeId sun = e.scene->find("Sun");
+    ASSERT_NE(sun, kNoNode);
+    float intensity = e.scene->node(sun).light->intensity;
+    e.scene->node(sun).light->intensity = intensity * 2.0f;  // not recorded yet
+    std::string file = "red";
+    history.recordOutside(*e.scene, "Main Color", [&] { file = "red"; }, [&] { file = "blue"; });
+    file = "blue";
+    EXPECT_EQ(history.undoName(), "Main Color");
+    EXPECT_TRUE(history.unsaved());  // the intensity, made a step of its own first
+    history.markSaved();
+    EXPECT_FALSE(history.unsaved());
+    EXPECT_TRUE(history.undo(*e.scene));
+    EXPECT_EQ(file, "red");
+    EXPECT_EQ(e.scene->node(sun).light->intensity, intensity * 2.0f);  // the nodes untouched
+    EXPECT_FALSE(history.unsaved());
+    EXPECT_TRUE(history.undo(*e.scene));  // then the intensity
+    EXPECT_EQ(e.scene->node(sun).light->intensity, intensity);
+    EXPECT_TRUE(history.unsaved());
+    EXPECT_TRUE(history.redo(*e.scene));
+    EXPECT_TRUE(history.redo(*e.scene));
+    EXPECT_EQ(file, "blue");
+    EXPECT_FALSE(history.unsaved());
+    EXPECT_EQ(e.scene->node(sun).light->intensity, intensity * 2.0f);
+}
+
 TEST(SceneHistory, ResyncForgetsPlayChangesWithoutAStep) {
     Entrance e;
     ASSERT_TRUE(e.scene);

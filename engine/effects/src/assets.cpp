@@ -204,6 +204,8 @@ bool AssetCache::renamed(const std::string& from, const std::string& to) {
     mWatched.erase(k);
     mDependencies.erase(k);
     readMaterial(to, material);
+    for (auto& [path, instance] : mMaterials)
+        if (instance->parent == k) instance->parent = material->path;
     return true;
 }
 
@@ -296,6 +298,7 @@ void AssetCache::dependsOn(const std::string& material, const std::vector<std::s
 std::vector<std::string> AssetCache::poll(std::chrono::milliseconds interval) {
     auto now = std::chrono::steady_clock::now();
     std::vector<std::string> reloaded;
+    followParents(reloaded);
     if (now - mLastPoll < interval) return reloaded;
     mLastPoll = now;
     for (auto& [path, entry] : mWatched) {
@@ -326,6 +329,43 @@ void AssetCache::reloadInstances(std::vector<std::string>& reloaded) {
             if (onReload) onReload(path, ok);
         }
     }
+}
+
+// An instance whose parent's revision grew since it copied the parent's values is read again
+// (its own instances then follow it in the next pass). Instances that failed to read are left
+// to the file checks: in a cycle none has an effect, so this ends.
+void AssetCache::followParents(std::vector<std::string>& reloaded) {
+    for (size_t pass = 0; pass < mMaterials.size(); ++pass) {
+        std::vector<std::string> stale;
+        for (const auto& [path, material] : mMaterials) {
+            if (material->parent.empty() || !material->effect) continue;
+            auto parent = mMaterials.find(material->parent);
+            if (parent == mMaterials.end() || parent->second->revision == material->parentRevision)
+                continue;
+            if (mWatched.count(path))
+                stale.push_back(path);
+            else  // never read from a file (outside the project): nothing to read again
+                material->parentRevision = parent->second->revision;
+        }
+        if (stale.empty()) return;
+        for (const std::string& path : stale) {
+            bool ok = mWatched[path].reload();
+            reloaded.push_back(path);
+            if (onReload) onReload(path, ok);
+        }
+    }
+}
+
+std::vector<std::string> AssetCache::reloadNow(const std::string& path) {
+    std::vector<std::string> reloaded;
+    auto entry = mWatched.find(key(path));
+    if (entry == mWatched.end() || !mMaterials.count(entry->first)) return reloaded;
+    entry->second.stamp = stampOf(entry->first);
+    bool ok = entry->second.reload();
+    reloaded.push_back(entry->first);
+    if (onReload) onReload(entry->first, ok);
+    reloadInstances(reloaded);
+    return reloaded;
 }
 
 void AssetCache::wrote(const std::string& path) {

@@ -293,6 +293,7 @@ bool MaterialReader::readInstance(const Json& root) {
     if (parent) {
         mInto.values = parent->values;
         mInto.keywords = parent->keywords;
+        mInto.parentRevision = parent->revision;
     }
     const Effect* effect = mInto.effect && mInto.effect->effect ? &*mInto.effect->effect : nullptr;
     if (root.contains("properties")) {

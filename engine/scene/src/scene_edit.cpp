@@ -255,10 +255,28 @@ bool SceneHistory::record(const Scene& scene, const std::string& what) {
     return true;
 }
 
+void SceneHistory::recordOutside(const Scene& scene, const std::string& what,
+                                 std::function<void()> undo, std::function<void()> redo) {
+    record(scene);
+    Step step{what, mCurrent, mCurrent, mNextSerial++, std::move(undo), std::move(redo)};
+    mUndo.push_back(std::move(step));
+    if (mUndo.size() > kMaxSteps) mUndo.erase(mUndo.begin());
+    mRedo.clear();
+}
+
+unsigned SceneHistory::topStep() const {
+    for (auto it = mUndo.rbegin(); it != mUndo.rend(); ++it)
+        if (!it->undoOutside) return it->serial;
+    return 0;
+}
+
 bool SceneHistory::undo(Scene& scene) {
     record(scene);  // an edit not recorded yet is a step of its own, undone first
     if (mUndo.empty()) return false;
-    mUndo.back().before.applyTo(scene);
+    if (mUndo.back().undoOutside)
+        mUndo.back().undoOutside();
+    else
+        mUndo.back().before.applyTo(scene);
     mCurrent = mUndo.back().before;
     mRedo.push_back(std::move(mUndo.back()));
     mUndo.pop_back();
@@ -268,7 +286,10 @@ bool SceneHistory::undo(Scene& scene) {
 bool SceneHistory::redo(Scene& scene) {
     if (record(scene)) return false;  // an edit since the undo: it dropped what was undone
     if (mRedo.empty()) return false;
-    mRedo.back().after.applyTo(scene);
+    if (mRedo.back().redoOutside)
+        mRedo.back().redoOutside();
+    else
+        mRedo.back().after.applyTo(scene);
     mCurrent = mRedo.back().after;
     mUndo.push_back(std::move(mRedo.back()));
     mRedo.pop_back();

@@ -82,19 +82,25 @@ public:
         std::shared_ptr<const Effect> parsed = nullptr);
 
     // Reloads changed files when at least `interval` has passed since the last check, then
-    // the instances of every material reloaded (and theirs). Returns the paths reloaded
-    // (successfully or not).
+    // the instances of every material reloaded (and theirs). At every call, an instance whose
+    // parent changed in memory since it was read (an editor setting the parent's values) is
+    // read again. Returns the paths reloaded (successfully or not).
     std::vector<std::string> poll(
         std::chrono::milliseconds interval = std::chrono::milliseconds(250));
 
     // A material file was renamed (the editor's asset browser): its object, which the scene
-    // holds, takes the new path and is read again from there. False when `from` was not
-    // loaded.
+    // holds, takes the new path and is read again from there, and its loaded instances name
+    // the new path as their parent. False when `from` was not loaded.
     bool renamed(const std::string& from, const std::string& to);
 
     // The caller wrote `path` itself and already holds what it wrote (the editor saving a
     // graph material): the next poll does not reload it.
     void wrote(const std::string& path);
+
+    // The caller changed the material file `path` (the inspector editing an instance): it is
+    // read again now, then the instances made from it, rather than at a later poll. Returns
+    // the paths read, empty when `path` is not loaded.
+    std::vector<std::string> reloadNow(const std::string& path);
 
     // An importer's dependencies of `material` (ImportedEffect::dependencies).
     void dependsOn(const std::string& material, const std::vector<std::string>& files);
@@ -123,6 +129,7 @@ private:
                std::vector<Diagnostic>* problems);
     void readMaterial(const std::string& path, const std::shared_ptr<Material>& material);
     void reloadInstances(std::vector<std::string>& reloaded);
+    void followParents(std::vector<std::string>& reloaded);
 
     std::map<std::string, std::shared_ptr<EffectAsset>> mEffects;
     std::map<std::string, std::shared_ptr<Material>> mMaterials;

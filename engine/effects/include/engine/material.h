@@ -56,6 +56,9 @@ public:
     // the asset cache's key; empty for any other material. `effect`, `values` and `keywords`
     // then hold the parent's, with the instance's own values and keywords over them.
     std::string parent;
+    // The parent's revision when the instance copied its values: the asset cache reads the
+    // instance again when the parent's has grown since (AssetCache::poll).
+    uint64_t parentRevision = 0;
     // An instance's overrides of properties its parent lacks, as the JSON text written (kept
     // for a save; they draw nothing).
     std::map<std::string, std::string> unknownOverrides;

@@ -10,6 +10,7 @@
 // The history keeps whole states of the scene's nodes (a copy shares meshes and materials),
 // as Godot's and Unity's editors keep snapshots of what an edit touched: whatever changed the
 // scene — the inspector, a gizmo, a plugin assigning a material — is undone the same way.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,11 @@ public:
     // from the state last recorded, the difference becomes one undo step called `what`, and
     // what could be redone is dropped. False when nothing changed.
     bool record(const Scene& scene, const std::string& what = "Edit");
+    // An edit outside the scene's nodes, already done (a material instance's file written):
+    // one undo step called `what` that calls `undo` and `redo`. It leaves the scene as saved
+    // or unsaved as it was. A scene change not recorded yet becomes a step of its own first.
+    void recordOutside(const Scene& scene, const std::string& what, std::function<void()> undo,
+                       std::function<void()> redo);
     // Forgets changes made since the last record() without a step (after Play / Stop).
     void resync(const Scene& scene) { mCurrent = SceneState::of(scene); }
 
@@ -103,8 +109,11 @@ private:
         std::string what;
         SceneState before, after;
         unsigned serial = 0;
+        std::function<void()> undoOutside, redoOutside;  // a step outside the nodes
     };
-    unsigned topStep() const { return mUndo.empty() ? 0 : mUndo.back().serial; }
+    // The serial of the newest scene step that could be undone (0: none): steps outside the
+    // nodes do not count towards unsaved().
+    unsigned topStep() const;
 
     SceneState mCurrent;
     std::vector<Step> mUndo, mRedo;
