@@ -11,6 +11,7 @@ loom_library(loom_editor EXPORT_NAME editor
         src/editor_panels.cpp
         src/editor_gizmos.cpp
         src/editor_materials.cpp
+        src/editor_instances.cpp
     PUBLIC_DEPS
         loom_renderer
     PRIVATE_DEPS

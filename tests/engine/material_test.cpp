@@ -795,7 +795,8 @@ TEST(InstanceFile, AnInstanceSavedUnchangedIsByteIdentical) {
     // and the corpus's valid instance: each parsed and written again gives the same bytes.
     InstanceFile made = InstanceFile::of("silver.mat");
     EXPECT_EQ(made.text(), "{\n  \"parent\": \"silver.mat\",\n  \"properties\": {}\n}\n");
-    std::vector<std::string> texts = {made.text(), readText(kMaterialCorpus / "valid/instance.mat")};
+    std::vector<std::string> texts = {made.text(),
+                                      readText(kMaterialCorpus / "valid/instance.mat")};
     texts.push_back(
         "{\n  \"parent\": \"a.mat\",\n  \"properties\": {\n    \"Main Color\": [0.8, 0.1, 0.1],\n"
         "    \"_MainTex\": {\"path\": \"../t.png\", \"linear\": true}\n  },\n  \"keywords\": {\n"
@@ -838,8 +839,8 @@ TEST(InstanceFile, ChangingOneValueChangesOneLine) {
 
 TEST(InstanceFile, RevertToParentGivesTheParentsValue) {
     AssetCache assets;
-    writeMaterial("base.mat",
-                  {{"shader", validShader()}, {"properties", {{"_Color", {0, 1, 0}}, {"_Scale", 3}}}});
+    writeMaterial("base.mat", {{"shader", validShader()},
+                               {"properties", {{"_Color", {0, 1, 0}}, {"_Scale", 3}}}});
     std::string path = (testDir() / "child.mat").string();
     auto parent = assets.material((testDir() / "base.mat").string());
     InstanceFile file = InstanceFile::of("base.mat");

@@ -223,7 +223,8 @@ TEST(SceneHistory, AStepOutsideTheNodesIsUndoneInTurnAndLeavesTheSceneSaved) {
     float intensity = e.scene->node(sun).light->intensity;
     e.scene->node(sun).light->intensity = intensity * 2.0f;  // not recorded yet
     std::string file = "red";
-    history.recordOutside(*e.scene, "Main Color", [&] { file = "red"; }, [&] { file = "blue"; });
+    history.recordOutside(
+        *e.scene, "Main Color", [&] { file = "red"; }, [&] { file = "blue"; });
     file = "blue";
     EXPECT_EQ(history.undoName(), "Main Color");
     EXPECT_TRUE(history.unsaved());  // the intensity, made a step of its own first

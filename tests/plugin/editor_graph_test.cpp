@@ -561,6 +561,13 @@ TEST(EditorGraph, AHostileSceneOpensAndNothingThatDidNotLoadIsWritten) {
 }
 
 // [SECTION] The asset browser
+// Where the scene view shows the world point `at` (window pixels).
+glm::vec2 project(EditorContext& e, glm::vec3 at) {
+    glm::vec4 clip = e.view.projection * e.view.view * glm::vec4(at, 1.0f);
+    glm::vec2 ndc = glm::vec2(clip) / clip.w;
+    return e.viewOrigin + glm::vec2(ndc.x * 0.5f + 0.5f, 0.5f - ndc.y * 0.5f) * e.viewSize;
+}
+
 // Where the scene view shows a point of `node`'s meshes: at a fraction `up` of their height,
 // in the middle otherwise (window pixels).
 glm::vec2 onScreen(EditorContext& e, NodeId node, float up) {
@@ -568,9 +575,24 @@ glm::vec2 onScreen(EditorContext& e, NodeId node, float up) {
     Bounds b = r.mesh->bounds.transformed(e.scene.worldMatrix(node));
     glm::vec3 at = b.center();
     at.y = b.min.y + (b.max.y - b.min.y) * up;
-    glm::vec4 clip = e.view.projection * e.view.view * glm::vec4(at, 1.0f);
-    glm::vec2 ndc = glm::vec2(clip) / clip.w;
-    return e.viewOrigin + glm::vec2(ndc.x * 0.5f + 0.5f, 0.5f - ndc.y * 0.5f) * e.viewSize;
+    return project(e, at);
+}
+
+// A point of the scene view (window pixels) where `node` is what a click picks, looked for
+// from the bottom row up, 12 pixels in from the view's edges.
+glm::vec2 firstShowing(EditorContext& e, NodeId node) {
+    glm::mat4 inverse = glm::inverse(e.view.projection * e.view.view);
+    for (float y = e.viewSize.y - 12.0f; y > 12.0f; y -= 8.0f)
+        for (float x = 12.0f; x < e.viewSize.x - 12.0f; x += 8.0f) {
+            glm::vec2 ndc(x / e.viewSize.x * 2.0f - 1.0f, 1.0f - y / e.viewSize.y * 2.0f);
+            glm::vec4 a = inverse * glm::vec4(ndc, -1.0f, 1.0f),
+                      b = inverse * glm::vec4(ndc, 1.0f, 1.0f);
+            glm::vec3 from = glm::vec3(a) / a.w, to = glm::vec3(b) / b.w;
+            if (pickPrimitive(e.scene, from, glm::normalize(to - from)).node == node)
+                return e.viewOrigin + glm::vec2(x, y);
+        }
+    ADD_FAILURE() << e.scene.node(node).name << " is not in view";
+    return e.viewOrigin;
 }
 
 TEST(EditorBrowser, SilverDraggedFromTheBrowserOntoThePedestalDrawsSavesAndUndoes) {
@@ -768,6 +790,107 @@ TEST(EditorBrowser, RenamingATextureRewritesTheMaterialsThatNameIt) {
                 sky |= *texture && fs::path((*texture)->path).filename() == "sky.png";
         EXPECT_TRUE(sky) << name << " draws the renamed sky";
     }
+}
+
+// A level designer's material instance (docs/editor.md, "Material instances"): Create
+// Material Instance on silver.mat, the new file dragged onto the floor, its Main Color dragged
+// in the inspector: the floor changes, the silver sphere does not, and silver.mat is never
+// written; Ctrl+Z gives the floor its colour back.
+TEST(EditorBrowser, AnInstanceOfSilverOnTheFloorTakesItsOwnColorAndUndoes) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path content = contentCopy("editor-browser-instance");
+    fs::path silver = content / "materials" / "silver.mat";
+    fs::path instance = content / "materials" / "silver-instance.mat";
+    const std::string silverText = readText(silver);
+    NodeId floor = kNoNode, sphere = kNoNode;
+    glm::vec2 from{0.0f}, onFloor{0.0f}, onSphere{0.0f}, colorAt{0.0f};
+    std::string assigned, created, edited, undone, refusal;
+    Image dropped, changed, afterUndo, afterRename;
+    glm::vec3 sphereBefore(0.0f), sphereChanged(0.0f), floorBefore(0.0f), floorChanged(0.0f);
+    Script s;
+    s.limit = 1200;
+    s.wait(4);
+    s.move([] { return glm::vec2(420, 250); });  // over the scene view: F frames the sphere
+    s.keys({'F'}, false);
+    s.wait(2);
+    s.then([](EditorContext&, EditorInput& in) { return in.wheel = -6.0f, true; });  // back off
+    s.wait(4);
+    s.press("asset:materials/silver.mat", 1);
+    s.press("Create Material Instance", 0);
+    s.keys({GLFW_KEY_ENTER}, false);  // the name offered, as it is
+    s.wait(3);
+    s.then([&](EditorContext& e, EditorInput&) {
+        auto it = e.widgets.find("asset:materials/silver-instance.mat");
+        if (it == e.widgets.end()) return false;
+        created = readText(instance);
+        from = it->second;
+        floor = e.scene.find("Floor");
+        sphere = e.scene.find("Silver Sphere");
+        onFloor = firstShowing(e, floor);
+        onSphere = onScreen(e, sphere, 0.5f);
+        return true;
+    });
+    s.drag([&] { return from; }, [&] { return onFloor; });
+    s.then([](EditorContext& e, EditorInput&) { return e.sceneStats.pending == 0; });
+    s.wait(6);
+    s.then([&](EditorContext& e, EditorInput&) {
+        assigned = e.scene.node(floor).renderers.at(0).material->path;
+        dropped = e.sceneView->readPixels();
+        floorBefore = meanColor(e, onFloor, 6);
+        sphereBefore = meanColor(e, onSphere, 6);
+        auto it = e.widgets.find("instance:Main Color");  // the floor is selected
+        if (it == e.widgets.end()) return false;
+        colorAt = it->second;
+        return true;
+    });
+    // Main Color's fields dragged to the left: less of each channel.
+    s.drag([&] { return colorAt; }, [&] { return colorAt - glm::vec2(150.0f, 0.0f); });
+    s.wait(6);
+    s.then([&](EditorContext& e, EditorInput&) {
+        edited = readText(instance);
+        changed = e.sceneView->readPixels();
+        floorChanged = meanColor(e, onFloor, 6);
+        sphereChanged = meanColor(e, onSphere, 6);
+        return true;
+    });
+    s.move([&] { return onFloor; });  // over the scene view, where Ctrl+Z is the scene's
+    s.keys({'Z'}, true);
+    s.wait(6);
+    s.then([&](EditorContext& e, EditorInput&) {
+        undone = readText(instance);
+        afterUndo = e.sceneView->readPixels();
+        return true;
+    });
+    // silver.mat cannot go while its instance names it; renamed, the instance follows it.
+    s.press("asset:materials/silver.mat", 1);
+    s.press("Delete asset", 0);
+    s.press("Delete asset now", 0);
+    s.renameAsset("materials/silver.mat", "chrome");
+    s.wait(30);  // the asset cache reads the rewritten instance (every 250 ms)
+    s.then([&](EditorContext& e, EditorInput&) {
+        for (const Diagnostic& d : e.log)
+            if (d.message.find("not deleted") != std::string::npos) refusal = d.message;
+        afterRename = e.sceneView->readPixels();
+        return true;
+    });
+    ASSERT_EQ(runScript(content, s, 1280, 720, "Silver Sphere", "materials"), 0);
+    ASSERT_TRUE(s.steps.empty());
+    EXPECT_EQ(created, "{\n  \"parent\": \"silver.mat\",\n  \"properties\": {}\n}\n");
+    EXPECT_EQ(fs::path(assigned).filename(), "silver-instance.mat") << "dropped onto the floor";
+    EXPECT_NE(edited.find("\"Main Color\": ["), std::string::npos) << edited;
+    // Main Color multiplies the base texture under silver's reflection: blue, dragged to 0,
+    // falls by about 8 of 255 where the floor is sampled.
+    EXPECT_GT(floorBefore.z - floorChanged.z, 4.0f) << edited;
+    EXPECT_EQ(sphereBefore, sphereChanged) << "silver.mat's own sphere does not";
+    EXPECT_GT(differingPixels(dropped, changed), 2000);
+    EXPECT_EQ(undone, created) << "Ctrl+Z writes the instance back";
+    EXPECT_EQ(differingPixels(dropped, afterUndo), 0);
+    EXPECT_EQ(readText(content / "materials" / "chrome.mat"), silverText)
+        << "editing an instance never writes its parent";
+    EXPECT_NE(refusal.find("materials/silver-instance.mat"), std::string::npos) << refusal;
+    EXPECT_NE(readText(instance).find("\"parent\": \"chrome.mat\""), std::string::npos);
+    EXPECT_EQ(differingPixels(dropped, afterRename), 0) << "the floor still draws the same";
 }
 
 // Another scene opens from the browser, as in Unity: with unsaved changes the editor asks

@@ -316,6 +316,22 @@ void remove(EditorState& s, const std::string& item) {
     s.context->message("deleted " + item);
 }
 
+// A new file's name is edited at once, as Unity's are.
+void startRenaming(BrowserState& b, const fs::path& made) {
+    refresh(b);
+    b.selected = itemPath(made.lexically_normal(), b.root);
+    b.renaming = b.selected;
+    b.startRename = true;
+    std::snprintf(b.renameText, sizeof b.renameText, "%s", nameOf(b.selected).c_str());
+}
+
+void createInstance(EditorState& s, const std::string& item) {
+    fs::path made = createInstanceOf(s, absoluteOf(s, item));
+    if (made.empty()) return;
+    startRenaming(s.browser, made);
+    s.context->message("created " + s.browser.selected + ", an instance of " + item);
+}
+
 void create(EditorState& s, EditorPlugin* plugin, const std::string& kind) {
     BrowserState& b = s.browser;
     fs::path folder = b.root / b.folder;
@@ -329,12 +345,7 @@ void create(EditorState& s, EditorPlugin* plugin, const std::string& kind) {
             dir = folder / ("New Folder " + std::to_string(n));
         if (fs::create_directory(dir, ec)) made = dir.string();
     }
-    if (made.empty()) return;
-    refresh(b);
-    b.selected = itemPath(fs::path(made).lexically_normal(), b.root);
-    b.renaming = b.selected;  // as Unity: a new asset's name is edited at once
-    b.startRename = true;
-    std::snprintf(b.renameText, sizeof b.renameText, "%s", nameOf(b.selected).c_str());
+    if (!made.empty()) startRenaming(b, made);
 }
 
 }  // namespace
@@ -411,6 +422,9 @@ void drawItemMenu(EditorState& s, const std::string& item) {
     b.selected = item;
     if (isScene(item) && remembered(s, "Open scene", ImGui::MenuItem("Open")))
         requestScene(s, absoluteOf(s, item).string());
+    if (fs::path(item).extension() == ".mat" &&
+        remembered(s, "Create Material Instance", ImGui::MenuItem("Create Material Instance")))
+        s.afterUi.push_back([&s, item] { createInstance(s, item); });
     if (remembered(s, "Duplicate asset", ImGui::MenuItem("Duplicate")))
         s.afterUi.push_back([&s, item] { duplicate(s, item); });
     if (remembered(s, "Rename asset", ImGui::MenuItem("Rename"))) {
@@ -422,10 +436,11 @@ void drawItemMenu(EditorState& s, const std::string& item) {
     ImGui::EndPopup();
 }
 
-// A material drags as its path (MaterialPayload) with its thumbnail under the mouse.
-void dragMaterial(const std::string& file, unsigned texture) {
+// A material or a texture drags as its path (kMaterialPayload, kTexturePayload) with its
+// thumbnail under the mouse.
+void dragAsset(const char* payload, const std::string& file, unsigned texture) {
     if (!ImGui::BeginDragDropSource()) return;
-    ImGui::SetDragDropPayload(kMaterialPayload, file.c_str(), file.size() + 1);
+    ImGui::SetDragDropPayload(payload, file.c_str(), file.size() + 1);
     if (texture) ImGui::Image(reinterpret_cast<ImTextureID>(uintptr_t(texture)), ImVec2(48, 48));
     ImGui::TextUnformatted(nameOf(file).c_str());
     ImGui::EndDragDropSource();
@@ -499,7 +514,9 @@ void drawItem(EditorState& s, const std::string& item, bool folder, EditorContex
     remembered(s, ("asset:" + item).c_str(), false);
     if (ImGui::IsItemHovered() && !ImGui::IsMouseDragging(ImGuiMouseButton_Left))
         ImGui::SetTooltip("%s", item.c_str());
-    if (!folder && fs::path(item).extension() == ".mat") dragMaterial(file, texture);
+    if (!folder && hasThumbnail(item, &kind))
+        dragAsset(kind == ThumbnailKind::Material ? kMaterialPayload : kTexturePayload, file,
+                  texture);
     drawItemMenu(s, item);
     ImDrawList* draw = ImGui::GetWindowDrawList();
     if (texture)

@@ -15,6 +15,7 @@
 
 #include "editor_browser.h"
 #include "editor_gizmos.h"
+#include "editor_instances.h"
 #include "editor_materials.h"
 #include "engine/behaviour.h"
 #include "engine/editor.h"
@@ -93,6 +94,7 @@ struct EditorState {
     std::string stepName = "Edit";  // what the next recorded step is called
     gizmo::TransformGizmo gizmo;
     editor::MaterialPicker materialPicker;
+    InstanceEdit instance;  // the material instance the inspector shows
     bool gizmoHot = false;  // the mouse is over a gizmo handle or drags one
     // The first plugin panel's window, as this frame saw it: scene shortcuts leave the keys
     // to it while the mouse is over it (the graph keeps its own undo).
@@ -146,6 +148,7 @@ void assignMaterial(EditorState& s, NodeId node, int primitive, const std::strin
 // [SECTION] The asset browser (editor_browser.cpp)
 // What a material dragged from the browser carries: its file's path (a C string).
 inline constexpr const char* kMaterialPayload = "LOOM_MATERIAL";
+inline constexpr const char* kTexturePayload = "LOOM_TEXTURE";  // a texture file's path
 inline constexpr const char* kNodePayload = "LOOM_NODE";  // a hierarchy row dragged: its NodeId
 void drawBrowser(EditorState& s);
 
@@ -156,6 +159,8 @@ void drawHierarchyNode(EditorState& s, NodeId id);
 // The hierarchy's space below its rows: a node dropped there becomes a root.
 void drawHierarchyRootDrop(EditorState& s);
 void drawInspector(EditorState& s);
+// `file` as the project names it ("materials/silver.mat"), worked out once per file.
+const std::string& projectName(EditorState& s, const std::string& file);
 void drawProblems(EditorState& s);
 void drawSceneView(EditorState& s);
 // Asks before closing, or before opening another scene, when the scene has unsaved changes.

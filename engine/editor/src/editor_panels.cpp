@@ -165,8 +165,7 @@ void drawMaterialPicker(EditorState& s, NodeId id, size_t primitive) {
     ImGui::EndPopup();
 }
 
-// `file` as the project names it ("materials/silver.mat"), worked out once per file.
-static const std::string& projectName(EditorState& s, const std::string& file) {
+const std::string& projectName(EditorState& s, const std::string& file) {
     auto it = s.projectNames.find(file);
     if (it == s.projectNames.end()) it = s.projectNames.emplace(file, pathInProject(file)).first;
     return it->second;
@@ -202,6 +201,7 @@ void drawInspector(EditorState& s) {
                                            : projectName(s, r.material->path);
             ImGui::TextWrapped("Material: %s", material.c_str());
             drawMaterialPicker(s, id, i);
+            drawInstanceInspector(s, r.material);
             if (r.material && r.material->effect && r.material->effect->effect)
                 ImGui::TextDisabled("Effect: %s", r.material->effect->effect->name.c_str());
             ImGui::Checkbox("Cast shadows", &r.castShadows);

@@ -17,8 +17,10 @@ namespace {
 
 GraphEditorPlugin* gInstance = nullptr;
 
+// An instance of a graph draws with the graph's effect, but its file holds no graph: it is
+// edited in the inspector (docs/materials.md, "Material instances").
 bool isGraphMaterial(const std::shared_ptr<Material>& material) {
-    return material && !material->path.empty() && material->effect &&
+    return material && !material->path.empty() && material->parent.empty() && material->effect &&
            material->effect->path.find("#graph") != std::string::npos;
 }
 

@@ -21,6 +21,14 @@ void drawUnopened(const GraphPluginState& s) {
         "Nothing is written to it meanwhile.");
 }
 
+// The instance the selected object draws with, if it draws with one.
+std::shared_ptr<Material> instanceOn(const EditorContext& e, NodeId node) {
+    if (node == kNoNode || node >= static_cast<NodeId>(e.scene.nodes.size())) return nullptr;
+    for (const MeshRenderer& r : e.scene.node(node).renderers)
+        if (r.material && !r.material->parent.empty()) return r.material;
+    return nullptr;
+}
+
 bool canHoldMaterial(const EditorContext& e, NodeId node) {
     return node != kNoNode && node < static_cast<NodeId>(e.scene.nodes.size()) &&
            !e.scene.node(node).renderers.empty();
@@ -49,7 +57,12 @@ void GraphEditorPlugin::drawPanel(EditorContext& e) {
     bool unopened = s.material && !s.session;
     if (unopened) drawUnopened(s);
     if (!s.session) {
-        if (!unopened)
+        if (std::shared_ptr<Material> instance = instanceOn(e, e.selection); instance && !unopened)
+            ImGui::TextWrapped(
+                "%s is a material instance: its values are in the inspector, and "
+                "Open Parent there opens the graph it draws with.",
+                std::filesystem::path(instance->path).filename().string().c_str());
+        else if (!unopened)
             ImGui::TextWrapped("Select an object with a graph material to edit its shader graph.");
         if (canHoldMaterial(e, e.selection) && ImGui::Button("New graph material"))
             s.createFor(e, e.selection);
