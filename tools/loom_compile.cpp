@@ -30,13 +30,21 @@ Run addCompile(CLI::App& app) {
     cmd->add_option("--preview", o->preview, "compile this node's subgraph instead (its preview)");
     cmd->add_flag("--source-map", o->sourceMap,
                   "print 'line node' pairs of the source map to standard error");
-    return [o] {
+    // The parent as the user would type it: from the current folder when it lies below it.
+    auto asTyped = [](const std::string& file) {
+        std::error_code ec;
+        std::filesystem::path here = std::filesystem::current_path(ec);
+        std::filesystem::path relative = std::filesystem::path(file).lexically_relative(here);
+        bool below = !ec && !relative.empty() && *relative.begin() != "..";
+        return below ? relative.generic_string() : file;
+    };
+    return [o, asTyped] {
         // An instance has no graph: its effect, and so its compile, is the parent's.
         if (std::optional<InstanceChain> instance = instanceChain(o->file)) {
             std::cerr << o->file << ": error: an " << instance->text
                       << " compiles nothing of its own; "
                       << (instance->rootIsGraph
-                              ? "compile its parent: loom compile " + instance->root
+                              ? "compile its parent: loom compile " + asTyped(instance->root)
                               : std::string("its parent has no graph to compile"))
                       << '\n';
             return 1;
