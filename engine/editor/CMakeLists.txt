@@ -6,6 +6,7 @@ loom_library(loom_editor EXPORT_NAME editor
         src/editor.cpp
         src/editor_actions.cpp
         src/editor_browser.cpp
+        src/editor_asset_files.cpp
         src/thumbnails.cpp
         src/editor_layout.cpp
         src/editor_panels.cpp

@@ -71,8 +71,10 @@ glm::vec2 toGlm(ImVec2 v) {
 struct Script {
     using Step = std::function<bool(EditorContext&, EditorInput&)>;
     std::deque<Step> steps;
-    int frames = 0, limit = 600;  // llvmpipe draws this scene at a few frames per second
+    int frames = 0, limit = 600;       // llvmpipe draws this scene at a few frames per second
+    EditorContext* context = nullptr;  // while it runs
     bool run(EditorContext& e, EditorInput& in) {
+        context = &e;
         ++frames;
         if (frames > limit) {
             auto* plugin = plugin::GraphEditorPlugin::instance();
@@ -138,6 +140,13 @@ struct Script {
         });
         wait(1);
     }
+    // Where the widget `label` was last drawn (EditorContext::widgets); the editor's context
+    // is the one the script runs in.
+    glm::vec2 widget(const std::string& label) const {
+        auto it = context->widgets.find(label);
+        if (it == context->widgets.end()) ADD_FAILURE() << "no widget " << label;
+        return it == context->widgets.end() ? glm::vec2(0.0f) : it->second;
+    }
     // A click (button 0) or right-click (1) on an editor widget by its label
     // (EditorContext::widgets), once it is drawn.
     void press(const std::string& label, int button) {
@@ -187,6 +196,13 @@ struct Script {
         });
         wait(1);
         keys({GLFW_KEY_ENTER}, false);
+        wait(3);
+    }
+    // The asset browser's search field, its text typed over with `text`.
+    void search(const std::string& text) {
+        press("asset search", 0);
+        keys({GLFW_KEY_A}, true);
+        then([text](EditorContext&, EditorInput& in) { return in.text = text, true; });
         wait(3);
     }
     // Until the scene view draws the graph the session holds now (and one more frame).
@@ -891,6 +907,98 @@ TEST(EditorBrowser, AnInstanceOfSilverOnTheFloorTakesItsOwnColorAndUndoes) {
     EXPECT_NE(refusal.find("materials/silver-instance.mat"), std::string::npos) << refusal;
     EXPECT_NE(readText(instance).find("\"parent\": \"chrome.mat\""), std::string::npos);
     EXPECT_EQ(differingPixels(dropped, afterRename), 0) << "the floor still draws the same";
+}
+
+// Files dragged onto a folder move there, and what named them follows, as in Unity and Godot;
+// each move and rename is one undo step (docs/editor.md, "The asset browser").
+TEST(EditorBrowser, AFileDraggedOntoAFolderMovesThereAndEveryMoveUndoes) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path content = contentCopy("editor-browser-move");
+    const char* users[] = {"glass-door.mat", "silver.mat", "stone-floor.mat"};
+    std::map<std::string, std::string> before, moved, undone, redone;
+    auto texts = [&](std::map<std::string, std::string>& into) {
+        for (const char* name : users) into[name] = readText(content / "materials" / name);
+    };
+    texts(before);
+    bool skyMoved = false, skyBack = false, skyAgain = false, unsavedAfterFloor = false;
+    std::string floorMaterial, renamedBack;
+    auto over = [] { return glm::vec2(420, 250); };  // the scene view: Ctrl+Z is the scene's
+    Script s;
+    s.limit = 900;
+    s.wait(3);
+    s.drag([&] { return s.widget("asset:textures/sky-cross.png"); },
+           [&] { return s.widget("folder:materials"); });
+    s.wait(3);
+    s.then([&](EditorContext&, EditorInput&) {
+        skyMoved = fs::exists(content / "materials/sky-cross.png") &&
+                   !fs::exists(content / "textures/sky-cross.png");
+        texts(moved);
+        return true;
+    });
+    s.move(over);
+    s.keys({'Z'}, true);
+    s.wait(3);
+    s.then([&](EditorContext&, EditorInput&) {
+        skyBack = fs::exists(content / "textures/sky-cross.png");
+        texts(undone);
+        return true;
+    });
+    s.keys({'Z'}, true, true);  // Ctrl+Shift+Z: again
+    s.wait(3);
+    s.then([&](EditorContext&, EditorInput&) {
+        skyAgain = fs::exists(content / "materials/sky-cross.png");
+        texts(redone);
+        return true;
+    });
+    // A material leaves its folder: its own textures are named from where it is now.
+    s.search("stone-floor");  // found by name: the folder has more than the panel shows
+    s.drag([&] { return s.widget("asset:materials/stone-floor.mat"); },
+           [&] { return s.widget("folder:textures"); });
+    s.wait(3);
+    s.then([&](EditorContext& e, EditorInput&) {
+        floorMaterial = e.scene.node(e.scene.find("Floor")).renderers.at(0).material->path;
+        unsavedAfterFloor = e.sceneUnsaved;
+        return true;
+    });
+    // A rename undone: the file has its old name, and the doors draw with it.
+    s.search("glass-door");
+    s.renameAsset("materials/glass-door.mat", "frosted");
+    s.move(over);
+    s.keys({'Z'}, true);
+    s.wait(3);
+    s.then([&](EditorContext& e, EditorInput&) {
+        renamedBack = e.scene.node(e.scene.find("Glass Door Left")).renderers.at(0).material->path;
+        return true;
+    });
+    ASSERT_EQ(runScript(content, s, 1280, 720, "", "textures"), 0);
+    ASSERT_TRUE(s.steps.empty());
+    EXPECT_TRUE(skyMoved);
+    for (const char* name : users) {
+        EXPECT_NE(moved[name].find("\"sky-cross.png\""), std::string::npos) << name;
+        EXPECT_EQ(undone[name], before[name]) << name << ": Ctrl+Z writes it back";
+        EXPECT_EQ(redone[name], moved[name]) << name;
+    }
+    EXPECT_TRUE(skyBack);
+    EXPECT_TRUE(skyAgain);
+    // stone-floor.mat in textures/: its textures beside it, the sky in materials/.
+    fs::path floor = content / "textures" / "stone-floor.mat";
+    ASSERT_TRUE(fs::exists(floor));
+    std::string floorText = readText(floor);
+    EXPECT_NE(floorText.find("\"stone-color.png\""), std::string::npos) << floorText;
+    EXPECT_NE(floorText.find("\"../materials/sky-cross.png\""), std::string::npos);
+    EXPECT_EQ(floorText.find("../textures/"), std::string::npos);
+    EXPECT_NE(readText(content / "scenes/shadows.gltf").find("\"../textures/stone-floor.mat\""),
+              std::string::npos);
+    EXPECT_EQ(fs::path(floorMaterial), floor.lexically_normal()) << "the floor follows it";
+    EXPECT_TRUE(unsavedAfterFloor);
+    AssetCache fresh;  // read from disk again: every texture found
+    std::shared_ptr<Material> material = fresh.material(floor.string());
+    EXPECT_TRUE(fresh.problems().empty()) << describe(fresh.problems());
+    EXPECT_TRUE(material->effect && material->effect->effect);
+    EXPECT_EQ(fs::path(renamedBack).filename(), "glass-door.mat");
+    EXPECT_TRUE(fs::exists(content / "materials/glass-door.mat"));
+    EXPECT_FALSE(fs::exists(content / "materials/frosted.mat"));
 }
 
 // Another scene opens from the browser, as in Unity: with unsaved changes the editor asks

@@ -34,6 +34,8 @@ bool listed(const fs::path& path) {
     return !name.empty() && name[0] != '.' && path.extension() != ".bin" && name != kProjectMarker;
 }
 
+}  // namespace
+
 bool isScene(const std::string& item) {
     std::string ext = lowered(fs::path(item).extension().string());
     return ext == ".gltf" || ext == ".glb";
@@ -60,6 +62,8 @@ std::optional<std::string> readText(const fs::path& file) {
     text << in.rdbuf();
     return text.str();
 }
+
+namespace {
 
 // Where `text` (of a file in `folder`) has quoted strings that resolve to `target`: the
 // offset and length of each string's contents.
@@ -125,6 +129,35 @@ std::string withReferenceMoved(const std::string& text, const fs::path& folder,
     return moved;
 }
 
+// A quoted string that may be a relative reference: one line, no scheme, not absolute.
+static bool mayBeReference(const std::string& written) {
+    return !written.empty() && written.size() < 4096 && written.find('\n') == std::string::npos &&
+           written.find(':') == std::string::npos && written[0] != '/' && written[0] != '#';
+}
+
+std::string withOwnReferencesMoved(const std::string& text, const fs::path& from,
+                                   const fs::path& to, const fs::path& root) {
+    std::string moved;
+    size_t copied = 0;
+    std::error_code ec;
+    for (size_t open = text.find('"'); open != std::string::npos;) {
+        size_t close = text.find('"', open + 1);
+        while (close != std::string::npos && text[close - 1] == '\\')
+            close = text.find('"', close + 1);
+        if (close == std::string::npos) break;
+        std::string written = text.substr(open + 1, close - open - 1);
+        fs::path target = (from / written).lexically_normal();
+        if (mayBeReference(written) && fs::is_regular_file(target, ec) &&
+            insideRoot(target, root)) {
+            moved += text.substr(copied, open + 1 - copied);
+            moved += target.lexically_relative(to.lexically_normal()).generic_string();
+            copied = close;
+        }
+        open = text.find('"', close + 1);
+    }
+    return moved + text.substr(copied);
+}
+
 fs::path copyName(const fs::path& file) {
     std::error_code ec;
     for (int n = 2;; ++n) {
@@ -157,201 +190,21 @@ ProjectListing listProject(const fs::path& root) {
     return listing;
 }
 
-// [SECTION] What refers to a file, and changing files
-namespace {
-
-fs::path absoluteOf(const EditorState& s, const std::string& item) {
-    return (s.browser.root / item).lexically_normal();
-}
-
-bool sameFile(const std::string& a, const fs::path& b) {
-    return fs::path(a).lexically_normal() == b.lexically_normal();
-}
-
-Referrers referrersOf(EditorState& s, const std::string& item) {
-    Referrers r;
-    fs::path file = absoluteOf(s, item);
-    for (const Node& node : s.scene->nodes)
-        for (const MeshRenderer& renderer : node.renderers)
-            if (renderer.material && sameFile(renderer.material->path, file)) {
-                r.nodes.push_back(node.name);
-                break;
-            }
-    r.files = filesReferring(s.browser.root, file, fs::absolute(s.scene->path));
-    return r;
-}
-
-// For a folder, what refers to any file in it (a reference into it breaks as well when it
-// goes); for a file, what refers to it.
-Referrers referrersOfTree(EditorState& s, const std::string& item) {
-    Referrers all = referrersOf(s, item);
-    for (const std::string& f : s.browser.listing.files) {
-        if (f.rfind(item + "/", 0) != 0) continue;
-        Referrers r = referrersOf(s, f);
-        all.nodes.insert(all.nodes.end(), r.nodes.begin(), r.nodes.end());
-        for (const std::string& by : r.files)
-            if (by.rfind(item + "/", 0) != 0) all.files.push_back(by);  // from outside it
-    }
-    std::sort(all.nodes.begin(), all.nodes.end());
-    all.nodes.erase(std::unique(all.nodes.begin(), all.nodes.end()), all.nodes.end());
-    std::sort(all.files.begin(), all.files.end());
-    all.files.erase(std::unique(all.files.begin(), all.files.end()), all.files.end());
-    return all;
-}
-
-// The open scene's own file, or a folder holding it: the editor writes it on Ctrl+S.
-bool holdsOpenScene(const EditorState& s, const std::string& item) {
-    fs::path scene = fs::absolute(s.scene->path).lexically_normal();
-    fs::path path = absoluteOf(s, item);
-    auto [end, _] = std::mismatch(path.begin(), path.end(), scene.begin(), scene.end());
-    return end == path.end();
-}
-
-void refresh(BrowserState& b) {
-    b.listing = listProject(b.root);
-}
-
-void tellPlugins(EditorState& s, const fs::path& from, const fs::path& to) {
-    for (auto& p : s.plugins) p->onAssetMoved(*s.context, from.string(), to.string());
-}
-
-// A rename keeps the extension; the new name may not climb out of the folder.
-void rename(EditorState& s, const std::string& item, std::string name) {
-    BrowserState& b = s.browser;
-    fs::path from = absoluteOf(s, item);
-    if (fs::path(name).extension().empty()) name += from.extension().string();
-    if (name.empty() || name.find('/') != std::string::npos || name[0] == '.') {
-        s.context->message("'" + name + "' is no file name: " + item + " keeps its name");
-        return;
-    }
-    fs::path to = from.parent_path() / name;
-    std::error_code ec;
-    if (to == from) return;
-    if (fs::exists(to, ec)) {
-        s.context->message(itemPath(to, b.root) + " exists already: " + item + " keeps its name");
-        return;
-    }
-    if (holdsOpenScene(s, item)) {
-        s.context->message(item + " is not renamed: it holds the open scene");
-        return;
-    }
-    Referrers r = referrersOfTree(s, item);
-    bool folder = fs::is_directory(from, ec);
-    if (folder && r.any()) {
-        s.context->message(item + " is not renamed: " + r.describe(s.scene->path) +
-                           " refer to files in it (rename them there first)");
-        return;
-    }
-    tellPlugins(s, from, to);  // a plugin holding the file saves it first
-    // The files that name it name the new file, as in Unity and Godot: each rewritten (and
-    // put back if anything after fails), then the file renamed; hot reload reads them again.
-    std::vector<std::pair<fs::path, std::string>> rewritten;  // file, its text before
-    auto putBack = [&] {
-        for (auto& [file, text] : rewritten) writeFileAtomically(file, text);
-    };
-    for (const std::string& by : r.files) {
-        fs::path file = absoluteOf(s, by);
-        std::optional<std::string> text = readText(file);
-        if (!text ||
-            !writeFileAtomically(file, withReferenceMoved(*text, file.parent_path(), from, to))) {
-            putBack();
-            s.context->message(item + " is not renamed: " + by + " could not be rewritten");
-            return;
-        }
-        rewritten.push_back({file, *text});
-    }
-    fs::rename(from, to, ec);
-    if (ec) {
-        putBack();
-        s.context->message(item + " could not be renamed: " + ec.message());
-        return;
-    }
-    // The open scene's objects keep their material, which now lives in the renamed file.
-    if (s.assets.renamed(from.string(), to.string()) && !r.nodes.empty()) {
-        s.history->markUnsaved();
-        s.context->sceneUnsaved = true;
-    }
-    b.selected = itemPath(to, b.root);
-    refresh(b);
-    std::string also;
-    for (const std::string& by : r.files) also += (also.empty() ? "; " : ", ") + by;
-    s.context->message("renamed " + item + " to " + b.selected +
-                       (also.empty() ? "" : also + " name it now"));
-}
-
-void duplicate(EditorState& s, const std::string& item) {
-    fs::path from = absoluteOf(s, item), to = copyName(from);
-    std::error_code ec;
-    fs::copy(from, to, fs::copy_options::recursive, ec);
-    if (ec) {
-        s.context->message(item + " could not be copied: " + ec.message());
-        return;
-    }
-    s.browser.selected = itemPath(to, s.browser.root);
-    refresh(s.browser);
-    s.context->message("copied " + item + " to " + s.browser.selected);
-}
-
-void remove(EditorState& s, const std::string& item) {
-    if (holdsOpenScene(s, item)) {
-        s.context->message(item + " is not deleted: it holds the open scene");
-        return;
-    }
-    Referrers r = referrersOfTree(s, item);
-    if (r.any()) {
-        s.context->message(item + " is not deleted: " + r.describe(s.scene->path) +
-                           (r.nodes.size() + r.files.size() > 1 ? " refer" : " refers") + " to it");
-        return;
-    }
-    fs::path file = absoluteOf(s, item);
-    tellPlugins(s, file, fs::path());
-    std::error_code ec;
-    fs::remove_all(file, ec);
-    if (ec) {
-        s.context->message(item + " could not be deleted: " + ec.message());
-        return;
-    }
-    s.browser.selected.clear();
-    refresh(s.browser);
-    s.context->message("deleted " + item);
-}
-
-// A new file's name is edited at once, as Unity's are.
-void startRenaming(BrowserState& b, const fs::path& made) {
-    refresh(b);
-    b.selected = itemPath(made.lexically_normal(), b.root);
-    b.renaming = b.selected;
-    b.startRename = true;
-    std::snprintf(b.renameText, sizeof b.renameText, "%s", nameOf(b.selected).c_str());
-}
-
-void createInstance(EditorState& s, const std::string& item) {
-    fs::path made = createInstanceOf(s, absoluteOf(s, item));
-    if (made.empty()) return;
-    startRenaming(s.browser, made);
-    s.context->message("created " + s.browser.selected + ", an instance of " + item);
-}
-
-void create(EditorState& s, EditorPlugin* plugin, const std::string& kind) {
-    BrowserState& b = s.browser;
-    fs::path folder = b.root / b.folder;
-    std::string made;
-    if (plugin) {
-        made = plugin->createAsset(*s.context, kind, folder.string());
-    } else {
-        fs::path dir = folder / "New Folder";
-        std::error_code ec;
-        for (int n = 2; fs::exists(dir, ec); ++n)
-            dir = folder / ("New Folder " + std::to_string(n));
-        if (fs::create_directory(dir, ec)) made = dir.string();
-    }
-    if (!made.empty()) startRenaming(b, made);
-}
-
-}  // namespace
-
 // [SECTION] Drawing
 namespace {
+
+// A file dragged from the browser and dropped on the last item drawn (a folder): moved into
+// `folder`. A dragged material or texture is a file like any other here.
+void acceptMove(EditorState& s, const std::string& folder) {
+    if (!ImGui::BeginDragDropTarget()) return;
+    for (const char* kind : {kMaterialPayload, kTexturePayload, kFilePayload})
+        if (const ImGuiPayload* payload = ImGui::AcceptDragDropPayload(kind)) {
+            std::string item =
+                itemPath(fs::path(static_cast<const char*>(payload->Data)), s.browser.root);
+            s.afterUi.push_back([&s, item, folder] { moveInto(s, item, folder); });
+        }
+    ImGui::EndDragDropTarget();
+}
 
 void drawFolders(EditorState& s) {
     BrowserState& b = s.browser;
@@ -362,6 +215,7 @@ void drawFolders(EditorState& s) {
             b.search[0] = '\0';
         }
         remembered(s, ("folder:" + path).c_str(), false);
+        acceptMove(s, path);
     };
     folder("", "(project)");
     for (const std::string& f : b.listing.folders) {
@@ -514,9 +368,13 @@ void drawItem(EditorState& s, const std::string& item, bool folder, EditorContex
     remembered(s, ("asset:" + item).c_str(), false);
     if (ImGui::IsItemHovered() && !ImGui::IsMouseDragging(ImGuiMouseButton_Left))
         ImGui::SetTooltip("%s", item.c_str());
-    if (!folder && hasThumbnail(item, &kind))
+    if (folder)
+        acceptMove(s, item);
+    else if (hasThumbnail(item, &kind))
         dragAsset(kind == ThumbnailKind::Material ? kMaterialPayload : kTexturePayload, file,
                   texture);
+    else
+        dragAsset(kFilePayload, file, 0);
     drawItemMenu(s, item);
     ImDrawList* draw = ImGui::GetWindowDrawList();
     if (texture)

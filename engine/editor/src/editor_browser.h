@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,21 @@ std::vector<std::string> filesReferring(const std::filesystem::path& root,
 // reads them) naming `to` instead, relative to `folder` with '/' (how references are written).
 std::string withReferenceMoved(const std::string& text, const std::filesystem::path& folder,
                                const std::filesystem::path& from, const std::filesystem::path& to);
+
+// `text`, of a file moved from the folder `from` to the folder `to`, with each quoted string
+// that named a file of the project relative to `from` naming it relative to `to`: the moved
+// file's own references (a material's textures, a scene's buffers) still lead where they did.
+std::string withOwnReferencesMoved(const std::string& text, const std::filesystem::path& from,
+                                   const std::filesystem::path& to,
+                                   const std::filesystem::path& root);
+
+// A project file's name as the browser shows it: relative to `root`, '/'-separated.
+std::string itemPath(const std::filesystem::path& path, const std::filesystem::path& root);
+std::string folderOf(const std::string& item);  // "materials" for "materials/silver.mat"
+std::string nameOf(const std::string& item);    // "silver.mat"
+bool isScene(const std::string& item);          // .gltf, .glb
+// A text file's contents (at most 16 MiB), nullopt when it cannot be read.
+std::optional<std::string> readText(const std::filesystem::path& file);
 
 // The first free name for a copy of `file` in its folder: "silver-2.mat", "silver-3.mat".
 std::filesystem::path copyName(const std::filesystem::path& file);

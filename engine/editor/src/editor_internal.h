@@ -149,9 +149,25 @@ void assignMaterial(EditorState& s, NodeId node, int primitive, const std::strin
 // What a material dragged from the browser carries: its file's path (a C string).
 inline constexpr const char* kMaterialPayload = "LOOM_MATERIAL";
 inline constexpr const char* kTexturePayload = "LOOM_TEXTURE";  // a texture file's path
+inline constexpr const char* kFilePayload = "LOOM_FILE";        // any other file's path
 inline constexpr const char* kNodePayload = "LOOM_NODE";  // a hierarchy row dragged: its NodeId
 void drawBrowser(EditorState& s);
 
+// [SECTION] Asset files (editor_asset_files.cpp): the browser's file operations
+// `item` (relative to the project root) as a path on the machine.
+std::filesystem::path absoluteOf(const EditorState& s, const std::string& item);
+void refresh(BrowserState& b);  // lists the project's files again
+// Renames `item` to `name` in its folder (the extension kept when `name` has none); moves it
+// into `folder` (relative to the root). Every file that names it is rewritten to name the new
+// place (a moved file's own references too); one undo step each. Refused, with a message,
+// where the file is in use in a way that cannot follow (docs/editor.md, "The asset browser").
+void rename(EditorState& s, const std::string& item, std::string name);
+void moveInto(EditorState& s, const std::string& item, const std::string& folder);
+void duplicate(EditorState& s, const std::string& item);
+void remove(EditorState& s, const std::string& item);  // refused while anything refers to it
+void createInstance(EditorState& s, const std::string& item);  // of the material `item`
+// A new asset of a plugin's `kind` (a folder when `plugin` is null) in the folder shown.
+void create(EditorState& s, EditorPlugin* plugin, const std::string& kind);
 // [SECTION] Panels (editor_panels.cpp)
 void drawCreateMenu(EditorState& s);
 void drawToolbar(EditorState& s);
