@@ -108,8 +108,8 @@ bool replay(EditorState& s, const Move& m, bool forward) {
     const fs::path& to = forward ? m.to : m.from;
     std::error_code ec;
     if (fs::exists(to, ec) || !fs::exists(from, ec)) {
-        s.context->message("cannot move " + itemPath(from, s.browser.root) + " back: " +
-                           itemPath(to, s.browser.root) + " exists, or it is gone");
+        s.context->message("cannot move " + itemPath(from, s.browser.root) +
+                           " back: " + itemPath(to, s.browser.root) + " exists, or it is gone");
         return false;
     }
     tellPlugins(s, from, to);
@@ -118,7 +118,8 @@ bool replay(EditorState& s, const Move& m, bool forward) {
         s.context->message("cannot move " + itemPath(from, s.browser.root) + ": " + ec.message());
         return false;
     }
-    for (const Move::Rewrite& r : m.rewritten) writeFileAtomically(r.file, forward ? r.after : r.before);
+    for (const Move::Rewrite& r : m.rewritten)
+        writeFileAtomically(r.file, forward ? r.after : r.before);
     if (m.own) writeFileAtomically(to, forward ? m.own->second : m.own->first);
     moved(s, from, to, m.sceneUsesIt);
     return true;
@@ -127,7 +128,8 @@ bool replay(EditorState& s, const Move& m, bool forward) {
 // Moves `item` to `to` (a new name, or another folder): every file that names it is rewritten
 // to name the new place, as in Unity and Godot, and a file that leaves its folder has its own
 // references rewritten; all put back if one write or the move fails. One undo step.
-void carryOut(EditorState& s, const std::string& item, const fs::path& to, const std::string& verb) {
+void carryOut(EditorState& s, const std::string& item, const fs::path& to,
+              const std::string& verb) {
     BrowserState& b = s.browser;
     fs::path from = absoluteOf(s, item);
     std::error_code ec;
