@@ -821,8 +821,8 @@ TEST(EditorBrowser, AnInstanceOfSilverOnTheFloorTakesItsOwnColorAndUndoes) {
     const std::string silverText = readText(silver);
     NodeId floor = kNoNode, sphere = kNoNode;
     glm::vec2 from{0.0f}, onFloor{0.0f}, onSphere{0.0f}, colorAt{0.0f};
-    std::string assigned, created, edited, undone, refusal;
-    Image dropped, changed, afterUndo, afterRename;
+    std::string assigned, created, edited, undone, refusal, keyworded;
+    Image dropped, changed, afterUndo, afterRename, unshadowed;
     glm::vec3 sphereBefore(0.0f), sphereChanged(0.0f), floorBefore(0.0f), floorChanged(0.0f);
     Script s;
     s.limit = 1200;
@@ -878,6 +878,18 @@ TEST(EditorBrowser, AnInstanceOfSilverOnTheFloorTakesItsOwnColorAndUndoes) {
         afterUndo = e.sceneView->readPixels();
         return true;
     });
+    // SHADOW switched off for the instance alone: the floor loses its shadows.
+    s.press("keyword:SHADOW", 0);
+    s.press("keyword:SHADOW:off", 0);
+    s.wait(4);
+    s.then([&](EditorContext& e, EditorInput&) {
+        keyworded = readText(instance);
+        unshadowed = e.sceneView->readPixels();
+        return true;
+    });
+    s.move([&] { return onFloor; });
+    s.keys({'Z'}, true);
+    s.wait(4);
     // silver.mat cannot go while its instance names it; renamed, the instance follows it.
     s.press("asset:materials/silver.mat", 1);
     s.press("Delete asset", 0);
@@ -902,6 +914,9 @@ TEST(EditorBrowser, AnInstanceOfSilverOnTheFloorTakesItsOwnColorAndUndoes) {
     EXPECT_GT(differingPixels(dropped, changed), 2000);
     EXPECT_EQ(undone, created) << "Ctrl+Z writes the instance back";
     EXPECT_EQ(differingPixels(dropped, afterUndo), 0);
+    EXPECT_NE(keyworded.find("\"keywords\": {\n    \"SHADOW\": false\n  }"), std::string::npos)
+        << keyworded;
+    EXPECT_GT(differingPixels(dropped, unshadowed), 500) << "the floor's shadows are gone";
     EXPECT_EQ(readText(content / "materials" / "chrome.mat"), silverText)
         << "editing an instance never writes its parent";
     EXPECT_NE(refusal.find("materials/silver-instance.mat"), std::string::npos) << refusal;

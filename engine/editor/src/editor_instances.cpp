@@ -5,6 +5,8 @@
 
 #include <imgui.h>
 
+#include <algorithm>
+
 #include "editor_internal.h"
 #include "engine/content_file.h"
 #include "engine/limits.h"
@@ -150,6 +152,57 @@ std::optional<Json> drawValue(EditorState& s, const Material& m, const Property&
     return std::nullopt;
 }
 
+// The keywords a material may switch: every `multi_compile` keyword of the effect's passes but
+// the light types, which the engine picks per light (docs/keywords.md), and `_`.
+std::vector<std::string> switchableKeywords(const Effect& effect) {
+    std::vector<std::string> keywords;
+    for (const SubShader& sub : effect.subShaders)
+        for (const Pass& pass : sub.passes)
+            for (const KeywordSet& set : pass.keywordSets)
+                for (const std::string& k : set.keywords) {
+                    bool light = k == "POINT" || k == "SPOT" || k == "DIRECTIONAL";
+                    if (k != "_" && !light &&
+                        std::find(keywords.begin(), keywords.end(), k) == keywords.end())
+                        keywords.push_back(k);
+                }
+    return keywords;
+}
+
+// Each keyword as the instance sets it: inherited (what the parent switches, if anything),
+// on or off; a choice is written at once, one undo step.
+void drawKeywords(EditorState& s, InstanceFile& file, const Material& m, const Effect& effect) {
+    std::vector<std::string> keywords = switchableKeywords(effect);
+    if (keywords.empty()) return;
+    ImGui::TextDisabled("Keywords");
+    for (const std::string& k : keywords) {
+        std::optional<bool> own = file.keyword(k);
+        auto drawn = m.keywords.find(k);
+        std::string inherited = "inherit";
+        if (!own && drawn != m.keywords.end()) inherited += drawn->second ? " (on)" : " (off)";
+        const char* shown = !own ? inherited.c_str() : *own ? "on" : "off";
+        ImGui::PushID(k.c_str());
+        if (ImGui::BeginCombo(k.c_str(), shown)) {
+            const char* choices[] = {"inherit", "on", "off"};
+            for (int i = 0; i < 3; ++i) {
+                bool chosen = ImGui::Selectable(i == 0 ? inherited.c_str() : choices[i]);
+                if (!remembered(s, ("keyword:" + k + ":" + choices[i]).c_str(), chosen)) continue;
+                std::string before = file.text();
+                if (i == 0)
+                    file.clearKeyword(k);
+                else
+                    file.setKeyword(k, i == 1);
+                std::string path = s.instance.path, after = file.text();
+                endPendingStep(s);
+                writeInstance(s, path, after);
+                recordInstanceStep(s, path, "Keyword " + k, before, after);
+            }
+            ImGui::EndCombo();
+        }
+        remembered(s, ("keyword:" + k).c_str(), false);
+        ImGui::PopID();
+    }
+}
+
 // The parent's name, and its own parents', with a button that opens the nearest.
 void drawParents(EditorState& s, const Material& material) {
     std::vector<std::shared_ptr<Material>> chain = s.assets.parentChain(material);
@@ -222,6 +275,7 @@ void drawInstanceInspector(EditorState& s, const std::shared_ptr<Material>& mate
     }
     for (const auto& [name, text] : material->unknownOverrides)
         ImGui::TextDisabled("%s: kept, the parent has no such property", name.c_str());
+    if (file) drawKeywords(s, *file, *material, *effect);
     if (!ImGui::IsAnyItemActive()) endPendingStep(s);
     ImGui::PopID();
 }
