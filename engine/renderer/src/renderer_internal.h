@@ -69,6 +69,7 @@ struct Renderer::Impl {
     std::map<NodeId, std::unique_ptr<ShadowMap>> shadowMaps;
     ShadowFallback shadowFallback;
     std::shared_ptr<EffectAsset> depthEffect, debugEffect;
+    std::unique_ptr<ShadowDebugTargets> debugTargets;  // renderShadowDebug's, of its last size
 
     // Light volumes (renderer.cpp): unit meshes scaled to each point or spot light.
     std::shared_ptr<EffectAsset> volumeEffect;

@@ -246,46 +246,17 @@ void bindShadow(Renderer::Impl& impl, const GpuProgram& p, const LightInfo& ligh
 }
 
 // [SECTION] The shadow debug render
-namespace {
-
-struct FloatTargets {
-    GLuint framebuffer = 0, colors[2] = {0, 0}, depth = 0;
-    FloatTargets(int width, int height) {
-        glCreateTextures(GL_TEXTURE_2D, 2, colors);
-        for (GLuint c : colors) glTextureStorage2D(c, 1, GL_RGBA32F, width, height);
-        glCreateRenderbuffers(1, &depth);
-        glNamedRenderbufferStorage(depth, GL_DEPTH_COMPONENT32F, width, height);
-        glCreateFramebuffers(1, &framebuffer);
-        glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT0, colors[0], 0);
-        glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT1, colors[1], 0);
-        glNamedFramebufferRenderbuffer(framebuffer, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-        const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-        glNamedFramebufferDrawBuffers(framebuffer, 2, buffers);
-    }
-    ~FloatTargets() {
-        glDeleteFramebuffers(1, &framebuffer);
-        glDeleteTextures(2, colors);
-        glDeleteRenderbuffers(1, &depth);
-    }
-    std::vector<glm::vec4> read(int attachment, int width, int height) const {
-        std::vector<glm::vec4> bottomUp(size_t(width) * height), out(bottomUp.size());
-        glNamedFramebufferReadBuffer(framebuffer, GL_COLOR_ATTACHMENT0 + attachment);
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
-        glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, bottomUp.data());
-        for (int y = 0; y < height; ++y)
-            std::memcpy(&out[size_t(y) * width], &bottomUp[size_t(height - 1 - y) * width],
-                        sizeof(glm::vec4) * width);
-        return out;
-    }
-};
-
-}  // namespace
-
 SurfaceBuffer Renderer::renderShadowDebug(const Scene& scene, const View& view, NodeId lightNode,
                                           int width, int height) {
+    SurfaceBuffer out;
+    renderShadowDebug(scene, view, lightNode, width, height, out);
+    return out;
+}
+
+void Renderer::renderShadowDebug(const Scene& scene, const View& view, NodeId lightNode, int width,
+                                 int height, SurfaceBuffer& out) {
     Impl& impl = *mImpl;
     impl.stats = FrameStats{};
-    SurfaceBuffer out;
     out.width = width;
     out.height = height;
     std::vector<DrawItem> items;
@@ -294,41 +265,65 @@ SurfaceBuffer Renderer::renderShadowDebug(const Scene& scene, const View& view, 
     lights.erase(std::remove_if(lights.begin(), lights.end(),
                                 [&](const LightInfo& l) { return l.node != lightNode; }),
                  lights.end());
-    if (lights.empty() || !impl.debugEffect->effect) return out;
+    if (lights.empty() || !impl.debugEffect->effect) {
+        out.positionVisibility.clear();
+        out.normalReached.clear();
+        return;
+    }
     RenderTarget target;  // only its size: the debug render draws into FloatTargets
     target.resize(width, height);
     FrameContext f{impl, scene, view, target, time, false, false, false, shadows};
     renderShadowMaps(f, items, lights);
 
-    FloatTargets targets(width, height);
+    // Kept from the last call of the same size: a truth view renders one a frame.
+    if (!impl.debugTargets || impl.debugTargets->width != width ||
+        impl.debugTargets->height != height)
+        impl.debugTargets = std::make_unique<ShadowDebugTargets>(width, height);
+    ShadowDebugTargets& targets = *impl.debugTargets;
     glBindFramebuffer(GL_FRAMEBUFFER, targets.framebuffer);
     glViewport(0, 0, width, height);
     glDisable(GL_FRAMEBUFFER_SRGB);
+    // Clears obey the masks and the scissor: whatever drew last (the editor's outline writes
+    // no depth; a kept shadow map sets nothing) must not keep the depth from being cleared.
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_STENCIL_TEST);
+    glDepthMask(GL_TRUE);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     const float noSurface[4] = {0, 0, 0, -1}, zero[4] = {0, 0, 0, 0};
     glClearNamedFramebufferfv(targets.framebuffer, GL_COLOR, 0, noSurface);
     glClearNamedFramebufferfv(targets.framebuffer, GL_COLOR, 1, zero);
     glClear(GL_DEPTH_BUFFER_BIT);
     EffectAsset& debug = *impl.debugEffect;
     EffectState& state = impl.stateFor(debug);
+    // Drawn upside down (y flipped in clip space, so the winding turns too): GL's first row,
+    // which glReadPixels gives first, is the image's top row, and nothing is flipped on the CPU.
+    // Every pixel sees the same point as in the frame; the geometric normal is turned towards
+    // the camera in the shader.
+    const glm::mat4 viewProj =
+        glm::scale(glm::mat4(1.0f), glm::vec3(1.0f, -1.0f, 1.0f)) * view.projection * view.view;
+    glFrontFace(GL_CW);
     for (const DrawItem& item : items) {
+        // The keywords the frame draws the object with (a material's or the game's SHADOW /
+        // NOSHADOW switch), so that the truth view shows what the frame shows.
         KeywordSwitches engine = engineKeywords(item, &lights[0]);
-        VariantKey key = state.passes[0].select({nullptr, nullptr, &engine});
+        VariantKey key =
+            state.passes[0].select({&item.renderer->material->keywords, f.globals, &engine});
         const GpuProgram* program = impl.program(debug, 0, key);
         if (!program) continue;
         RenderState s = debug.effect->subShaders.front().passes[0].state;
         s.cull = item.effect->subShaders.front().passes.front().state.cull;
         applyState(s, LightMode::Base);
         glUseProgram(program->id);
-        setObjectUniforms(f, *program, item, view.projection * view.view);
+        setObjectUniforms(f, *program, item, viewProj);
         setLightUniforms(*program, lights[0]);
         bindShadow(impl, *program, lights[0], shadows);
         drawMesh(impl, *item.renderer->mesh);
     }
+    glFrontFace(GL_CCW);
     glBindVertexArray(0);
-    out.positionVisibility = targets.read(0, width, height);
-    out.normalReached = targets.read(1, width, height);
+    targets.read(0, out.positionVisibility);
+    targets.read(1, out.normalReached);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    return out;
 }
 
 }  // namespace loom

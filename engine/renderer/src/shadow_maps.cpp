@@ -173,4 +173,31 @@ void ShadowFallback::create() {
     compareParameters(cube);
 }
 
+// [SECTION] The shadow debug render's targets
+ShadowDebugTargets::ShadowDebugTargets(int w, int h) : width(w), height(h) {
+    glCreateTextures(GL_TEXTURE_2D, 2, colors);
+    for (GLuint c : colors) glTextureStorage2D(c, 1, GL_RGBA32F, width, height);
+    glCreateRenderbuffers(1, &depth);
+    glNamedRenderbufferStorage(depth, GL_DEPTH_COMPONENT32F, width, height);
+    glCreateFramebuffers(1, &framebuffer);
+    glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT0, colors[0], 0);
+    glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT1, colors[1], 0);
+    glNamedFramebufferRenderbuffer(framebuffer, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glNamedFramebufferDrawBuffers(framebuffer, 2, buffers);
+}
+
+ShadowDebugTargets::~ShadowDebugTargets() {
+    glDeleteFramebuffers(1, &framebuffer);
+    glDeleteTextures(2, colors);
+    glDeleteRenderbuffers(1, &depth);
+}
+
+void ShadowDebugTargets::read(int attachment, std::vector<glm::vec4>& out) const {
+    out.resize(size_t(width) * height);  // no new memory when it has the size (no page faults)
+    glNamedFramebufferReadBuffer(framebuffer, GL_COLOR_ATTACHMENT0 + attachment);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, out.data());
+}
+
 }  // namespace loom

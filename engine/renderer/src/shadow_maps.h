@@ -4,6 +4,7 @@
 #include <epoxy/gl.h>
 
 #include <array>
+#include <vector>
 
 #include "engine/renderer.h"
 
@@ -46,6 +47,20 @@ struct ShadowFallback {
     GLuint texture2D = 0, cube = 0;
     ~ShadowFallback();
     void create();
+};
+
+// The shadow debug render's float targets (Renderer::renderShadowDebug): the shaded point and
+// its visibility, the geometric normal and whether the light reaches it, and a depth buffer.
+struct ShadowDebugTargets {
+    int width = 0, height = 0;
+    GLuint framebuffer = 0, colors[2] = {0, 0}, depth = 0;
+    ShadowDebugTargets(int width, int height);
+    ~ShadowDebugTargets();
+    ShadowDebugTargets(const ShadowDebugTargets&) = delete;
+    ShadowDebugTargets& operator=(const ShadowDebugTargets&) = delete;
+    // One attachment's pixels as GL stores them, bottom row first (the debug render draws
+    // upside down, so that this is the image's top row), into `out` (kept when of the size).
+    void read(int attachment, std::vector<glm::vec4>& out) const;
 };
 
 }  // namespace loom

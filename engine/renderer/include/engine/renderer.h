@@ -83,9 +83,15 @@ public:
 
     // What the GPU's shadows give for `light` at every pixel (docs/shadows.md, `loom
     // shadowcheck`): the shaded point, its visibility, its geometric normal, whether the
-    // light reaches it. Drawn with only that light, into float targets of the given size.
+    // light reaches it. Drawn with only that light, into float targets of the given size, with
+    // the SHADOW / NOSHADOW switches each object's frame draw sees (its material's, the global
+    // ones, its receive-shadows switch).
     SurfaceBuffer renderShadowDebug(const Scene& scene, const View& view, NodeId light, int width,
                                     int height);
+    // The same into `out`, whose buffers are reused when they have the size already (the
+    // truth view renders one a frame).
+    void renderShadowDebug(const Scene& scene, const View& view, NodeId light, int width,
+                           int height, SurfaceBuffer& out);
 
     // Draws `node`'s meshes as an outline (wireframe over what is there), for the editor.
     void drawOutline(const Scene& scene, const View& view, RenderTarget& target, NodeId node,
