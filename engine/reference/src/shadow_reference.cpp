@@ -250,6 +250,46 @@ void traceRun(RTCScene scene, const glm::vec3* points, const glm::vec3* normals,
     }
 }
 
+bool isCovered(const SurfaceBuffer& gpu, size_t i) {
+    return gpu.positionVisibility[i].w >= 0.0f && gpu.normalReached[i].w > 0.5f;
+}
+
+// One run of consecutive pixels of a shadow debug render: the covered ones' rays `kWidth` a
+// packet, as traceRun traces points; state -1 for the others.
+template <typename Packet, int kWidth>
+void traceSurfaces(RTCScene scene, const SurfaceBuffer& gpu, size_t begin, size_t end,
+                   const ShadowLight& light, float epsilon, int8_t* state) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    size_t i = begin;
+    while (i < end) {
+        Packet rays{};
+        alignas(64) int valid[kWidth] = {};  // Embree reads the mask as one vector
+        size_t pixel[kWidth] = {};
+        int lanes = 0;
+        for (; i < end && lanes < kWidth; ++i) {
+            if (!isCovered(gpu, i)) {
+                state[i] = -1;
+                continue;
+            }
+            const glm::vec3 n(gpu.normalReached[i]);
+            const float length = glm::length(n);
+            const ShadowRay ray = shadowRay(glm::vec3(gpu.positionVisibility[i]),
+                                            length > 0.0f ? n / length : n, light, epsilon);
+            state[i] = ray.trace ? 1 : int8_t(ray.visibility);  // 1: no caster at all
+            if (!ray.trace || !scene) continue;
+            setLane(rays, lanes, ray);
+            valid[lanes] = -1;
+            pixel[lanes++] = i;
+        }
+        if (lanes == 0) continue;
+        occluded(valid, scene, &context, &rays);
+        for (int lane = 0; lane < lanes; ++lane)
+            state[pixel[lane]] = rays.tfar[lane] >= 0.0f ? 1 : 0;
+    }
+}
+
 // Blocks of consecutive points handed out to every core; the calling thread works too.
 void forEachBlock(size_t count, size_t blockSize,
                   const std::function<void(size_t begin, size_t end)>& work) {
@@ -381,37 +421,42 @@ std::vector<uint8_t> ShadowReference::visibility(const std::vector<glm::vec3>& p
     return out;
 }
 
+void ShadowReference::visibility(const SurfaceBuffer& surfaces, const ShadowLight& light,
+                                 std::vector<int8_t>& state) const {
+    const size_t count =
+        std::min(surfaces.positionVisibility.size(), surfaces.normalReached.size());
+    state.resize(count);
+    ShadowLight unit = light;
+    if (light.type == LightType::Directional && glm::length(light.direction) > 0.0f)
+        unit.direction = glm::normalize(light.direction);
+    const Impl& impl = *mImpl;
+    forEachBlock(count, 4096, [&](size_t begin, size_t end) {
+        if (impl.wideRays)
+            traceSurfaces<RTCRay16, 16>(impl.scene, surfaces, begin, end, unit, impl.epsilon,
+                                        state.data());
+        else
+            traceSurfaces<RTCRay8, 8>(impl.scene, surfaces, begin, end, unit, impl.epsilon,
+                                      state.data());
+    });
+}
+
 size_t ShadowReference::triangleCount() const {
     return mImpl->triangles;
 }
 
 // [SECTION] Comparison
+ShadowLight shadowLightOf(const Scene& scene, NodeId light) {
+    const glm::mat4 world = scene.worldMatrix(light);
+    const LightType type =
+        scene.node(light).light ? scene.node(light).light->type : LightType::Point;
+    return {type, glm::vec3(world[3]), glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)))};
+}
+
 namespace {
 
 constexpr int8_t kNotCovered = -1;
 constexpr int8_t kShadowed = 0;
 constexpr int8_t kLit = 1;
-
-struct Covered {
-    std::vector<size_t> pixels;
-    std::vector<glm::vec3> points;
-    std::vector<glm::vec3> normals;
-};
-
-Covered coveredPoints(const SurfaceBuffer& gpu, size_t pixelCount) {
-    Covered c;
-    for (size_t i = 0; i < pixelCount; ++i) {
-        const glm::vec4& pv = gpu.positionVisibility[i];
-        const glm::vec4& nr = gpu.normalReached[i];
-        if (!(pv.w >= 0.0f && nr.w > 0.5f)) continue;
-        const glm::vec3 n(nr);
-        const float length = glm::length(n);
-        c.pixels.push_back(i);
-        c.points.emplace_back(pv);
-        c.normals.push_back(length > 0.0f ? n / length : n);
-    }
-    return c;
-}
 
 bool isReferenceEdge(const std::vector<int8_t>& state, int width, int height, int x, int y) {
     const int8_t s = state[size_t(y) * width + x];
@@ -428,10 +473,10 @@ bool isReferenceEdge(const std::vector<int8_t>& state, int width, int height, in
 }
 
 // Chebyshev distance to the nearest reference edge pixel: a two-pass chamfer with unit
-// weights on all eight neighbours, which is exact for that metric.
-std::vector<int> edgeDistance(const std::vector<int8_t>& state, int width, int height) {
+// weights on all eight neighbours, which is exact for that metric. Into `d`.
+void edgeDistance(const std::vector<int8_t>& state, int width, int height, std::vector<int>& d) {
     const int far = std::numeric_limits<int>::max() / 2;
-    std::vector<int> d(state.size(), far);
+    d.assign(state.size(), far);
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x)
             if (isReferenceEdge(state, width, height, x, y)) d[size_t(y) * width + x] = 0;
@@ -454,7 +499,6 @@ std::vector<int> edgeDistance(const std::vector<int8_t>& state, int width, int h
             relax(x, y, x, y + 1);
             relax(x, y, x - 1, y + 1);
         }
-    return d;
 }
 
 struct Rgb {
@@ -475,62 +519,186 @@ void setPixel(Image& image, size_t i, Rgb color) {
     p[3] = 255;
 }
 
-// Counts one covered pixel and paints it.
-void comparePixel(ShadowComparison& c, size_t i, bool gpuShadowed, bool referenceShadowed,
-                  bool outsideBand, long& bothShadowed, long& eitherShadowed) {
+// The difference image's colour of a verdict.
+Rgb differenceColor(ShadowVerdict v) {
+    switch (v) {
+        case ShadowVerdict::NotCompared: return kNotCoveredColor;
+        case ShadowVerdict::Lit: return kAgreeLit;
+        case ShadowVerdict::Shadowed: return kAgreeShadowed;
+        case ShadowVerdict::FalseShadow: return kFalseShadow[0];
+        case ShadowVerdict::FalseLit: return kFalseLit[0];
+        case ShadowVerdict::FalseShadowOut: return kFalseShadow[1];
+        case ShadowVerdict::FalseLitOut: return kFalseLit[1];
+    }
+    return kNotCoveredColor;
+}
+
+// Counts one covered pixel and gives its verdict.
+ShadowVerdict comparePixel(ShadowComparison& c, bool gpuShadowed, bool referenceShadowed,
+                           bool outsideBand, long& bothShadowed, long& eitherShadowed) {
     bothShadowed += gpuShadowed && referenceShadowed;
     eitherShadowed += gpuShadowed || referenceShadowed;
-    if (gpuShadowed == referenceShadowed) {
-        setPixel(c.difference, i, gpuShadowed ? kAgreeShadowed : kAgreeLit);
-        return;
-    }
+    if (gpuShadowed == referenceShadowed)
+        return gpuShadowed ? ShadowVerdict::Shadowed : ShadowVerdict::Lit;
     ++c.wrongPixels;
     c.outsideBandPixels += outsideBand;
     c.falseShadow += gpuShadowed;
     c.falseLit += !gpuShadowed;
-    setPixel(c.difference, i, gpuShadowed ? kFalseShadow[outsideBand] : kFalseLit[outsideBand]);
+    if (gpuShadowed)
+        return outsideBand ? ShadowVerdict::FalseShadowOut : ShadowVerdict::FalseShadow;
+    return outsideBand ? ShadowVerdict::FalseLitOut : ShadowVerdict::FalseLit;
 }
 
-void tally(ShadowComparison& c, const SurfaceBuffer& gpu, const std::vector<int8_t>& state) {
-    const std::vector<int> distance = edgeDistance(state, gpu.width, gpu.height);
+void tally(ShadowComparison& c, const SurfaceBuffer& gpu, const ReferenceShadows& truth) {
     long bothShadowed = 0, eitherShadowed = 0;
-    for (size_t i = 0; i < state.size(); ++i) {
-        if (state[i] == kNotCovered) {
-            setPixel(c.difference, i, kNotCoveredColor);
-            continue;
+    for (size_t i = 0; i < truth.state.size(); ++i) {
+        ShadowVerdict v = ShadowVerdict::NotCompared;
+        if (truth.state[i] != kNotCovered) {
+            ++c.coveredPixels;
+            const bool gpuShadowed = gpu.positionVisibility[i].w < 0.5f;
+            v = comparePixel(c, gpuShadowed, truth.state[i] == kShadowed,
+                             truth.edgeDistance[i] > c.bandPixels, bothShadowed, eitherShadowed);
         }
-        ++c.coveredPixels;
-        const bool gpuShadowed = gpu.positionVisibility[i].w < 0.5f;
-        comparePixel(c, i, gpuShadowed, state[i] == kShadowed, distance[i] > c.bandPixels,
-                     bothShadowed, eitherShadowed);
+        c.verdicts[i] = v;
+        setPixel(c.difference, i, differenceColor(v));
     }
     c.iou = eitherShadowed ? double(bothShadowed) / double(eitherShadowed) : 1.0;
     c.mismatchPercent = c.coveredPixels ? 100.0 * double(c.wrongPixels) / c.coveredPixels : 0.0;
 }
 
+size_t pixelsOf(const SurfaceBuffer& gpu) {
+    return size_t(std::max(gpu.width, 0)) * size_t(std::max(gpu.height, 0));
+}
+
+bool wellFormed(const SurfaceBuffer& gpu) {
+    const size_t pixelCount = pixelsOf(gpu);
+    return gpu.positionVisibility.size() == pixelCount && gpu.normalReached.size() == pixelCount;
+}
+
 }  // namespace
+
+void traceReference(const SurfaceBuffer& gpu, const ShadowLight& light,
+                    const ShadowReference& reference, ReferenceShadows& truth) {
+    truth.width = truth.height = 0;
+    truth.ms = 0.0;
+    if (!wellFormed(gpu)) {
+        truth.state.clear();
+        truth.edgeDistance.clear();
+        return;
+    }
+    truth.width = gpu.width;
+    truth.height = gpu.height;
+    const auto start = std::chrono::steady_clock::now();
+    reference.visibility(gpu, light, truth.state);
+    truth.ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    edgeDistance(truth.state, truth.width, truth.height, truth.edgeDistance);
+}
+
+ReferenceShadows traceReference(const SurfaceBuffer& gpu, const ShadowLight& light,
+                                const ShadowReference& reference) {
+    ReferenceShadows truth;
+    traceReference(gpu, light, reference, truth);
+    return truth;
+}
+
+void compareShadows(const SurfaceBuffer& gpu, const ReferenceShadows& truth, int bandPixels,
+                    ShadowComparison& c) {
+    Image difference = std::move(c.difference);
+    std::vector<ShadowVerdict> verdicts = std::move(c.verdicts);
+    c = ShadowComparison{};
+    c.bandPixels = std::max(bandPixels, 0);
+    c.referenceMs = truth.ms;
+    const size_t pixelCount = pixelsOf(gpu);
+    const bool sameView = gpu.width == truth.width && gpu.height == truth.height &&
+                          truth.state.size() == pixelCount &&
+                          truth.edgeDistance.size() == pixelCount;
+    if (!wellFormed(gpu) || !sameView) return;
+    c.difference = std::move(difference);
+    c.difference.width = gpu.width;
+    c.difference.height = gpu.height;
+    c.difference.rgba.resize(pixelCount * 4);  // every pixel is written
+    c.verdicts = std::move(verdicts);
+    c.verdicts.resize(pixelCount);
+    tally(c, gpu, truth);
+}
+
+ShadowComparison compareShadows(const SurfaceBuffer& gpu, const ReferenceShadows& truth,
+                                int bandPixels) {
+    ShadowComparison c;
+    compareShadows(gpu, truth, bandPixels, c);
+    return c;
+}
 
 ShadowComparison compareShadows(const SurfaceBuffer& gpu, const ShadowLight& light,
                                 const ShadowReference& reference, int bandPixels) {
-    ShadowComparison c;
-    c.bandPixels = std::max(bandPixels, 0);
-    const size_t pixelCount = size_t(std::max(gpu.width, 0)) * size_t(std::max(gpu.height, 0));
-    assert(gpu.positionVisibility.size() == pixelCount && gpu.normalReached.size() == pixelCount);
-    if (gpu.positionVisibility.size() != pixelCount || gpu.normalReached.size() != pixelCount)
-        return c;
-    c.difference = Image{gpu.width, gpu.height, std::vector<uint8_t>(pixelCount * 4, 0)};
+    return compareShadows(gpu, traceReference(gpu, light, reference), bandPixels);
+}
 
-    const Covered covered = coveredPoints(gpu, pixelCount);
-    const auto start = std::chrono::steady_clock::now();
-    const std::vector<uint8_t> lit = reference.visibility(covered.points, covered.normals, light);
-    c.referenceMs =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+// [SECTION] The truth view
+namespace {
 
-    std::vector<int8_t> state(pixelCount, kNotCovered);
-    for (size_t k = 0; k < covered.pixels.size(); ++k)
-        state[covered.pixels[k]] = lit[k] ? kLit : kShadowed;
-    tally(c, gpu, state);
-    return c;
+// Which verdict a pixel wrong for several lights shows: outside the band before inside it,
+// false shadow before false lit.
+int overlayRank(ShadowVerdict v) {
+    switch (v) {
+        case ShadowVerdict::FalseShadowOut: return 4;
+        case ShadowVerdict::FalseLitOut: return 3;
+        case ShadowVerdict::FalseShadow: return 2;
+        case ShadowVerdict::FalseLit: return 1;
+        default: return 0;
+    }
+}
+
+}  // namespace
+
+Image truthOverlay(const std::vector<const ShadowComparison*>& lights) {
+    Image overlay;
+    truthOverlay(lights, overlay);
+    return overlay;
+}
+
+void truthOverlay(const std::vector<const ShadowComparison*>& lights, Image& overlay) {
+    overlay.width = overlay.height = 0;
+    for (const ShadowComparison* c : lights)
+        if (c && c->difference.width > 0) {
+            overlay.width = c->difference.width;
+            overlay.height = c->difference.height;
+            break;
+        }
+    const size_t pixelCount = size_t(overlay.width) * size_t(overlay.height);
+    overlay.rgba.assign(pixelCount * 4, 0);
+    for (size_t i = 0; i < pixelCount; ++i) {
+        ShadowVerdict shown = ShadowVerdict::NotCompared;
+        for (const ShadowComparison* c : lights)
+            if (c && c->verdicts.size() == pixelCount &&
+                overlayRank(c->verdicts[i]) > overlayRank(shown))
+                shown = c->verdicts[i];
+        if (overlayRank(shown) == 0) continue;
+        const bool falseShadow =
+            shown == ShadowVerdict::FalseShadow || shown == ShadowVerdict::FalseShadowOut;
+        const bool outside =
+            shown == ShadowVerdict::FalseShadowOut || shown == ShadowVerdict::FalseLitOut;
+        const uint8_t* color = falseShadow ? kTruthFalseShadow : kTruthFalseLit;
+        uint8_t* p = &overlay.rgba[i * 4];
+        p[0] = color[0];
+        p[1] = color[1];
+        p[2] = color[2];
+        p[3] = outside ? 255 : kTruthInBandAlpha;
+    }
+}
+
+void blendOver(Image& picture, const Image& overlay) {
+    assert(picture.width == overlay.width && picture.height == overlay.height);
+    if (picture.width != overlay.width || picture.height != overlay.height) return;
+    const size_t bytes = std::min(picture.rgba.size(), overlay.rgba.size());
+    for (size_t i = 0; i + 3 < bytes; i += 4) {
+        const unsigned alpha = overlay.rgba[i + 3];
+        if (alpha == 0) continue;
+        for (size_t k = 0; k < 3; ++k)
+            picture.rgba[i + k] = uint8_t(
+                (overlay.rgba[i + k] * alpha + picture.rgba[i + k] * (255u - alpha) + 127u) / 255u);
+    }
 }
 
 }  // namespace loom
