@@ -1,5 +1,5 @@
 # The engine, one target per subsystem (docs/architecture.md). The arrows point one way:
-#   core <- effects <- scene <- renderer <- editor;  scene <- reference
+#   core <- effects <- scene <- renderer <- editor;  scene <- reference <- editor
 # Each subsystem finds the packages it uses itself: a build of the runtime alone
 # (-DLOOM_RUNTIME_ONLY=ON) needs neither ImGui nor Embree.
 add_subdirectory(core)

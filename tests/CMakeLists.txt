@@ -19,6 +19,7 @@ loom_test(golden_test SOURCES engine/golden_test.cpp DEPS Loom::renderer Loom::g
 loom_test(behaviour_test SOURCES engine/behaviour_test.cpp DEPS Loom::renderer)
 loom_test(shadow_reference_test SOURCES engine/shadow_reference_test.cpp DEPS Loom::renderer Loom::reference)
 loom_test(shadow_test SOURCES engine/shadow_test.cpp DEPS Loom::renderer Loom::reference)
+loom_test(truth_view_test SOURCES engine/truth_view_test.cpp DEPS Loom::editor)
 loom_test(editor_test SOURCES engine/editor_test.cpp DEPS Loom::editor Loom::graph glfw)
 loom_test(editor_scene_test SOURCES engine/editor_scene_test.cpp DEPS Loom::editor Loom::graph glfw)
 

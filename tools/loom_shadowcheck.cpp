@@ -1,5 +1,5 @@
 #include <engine/renderer.h>
-#include <engine/shadow_reference.h>
+#include <engine/truth_view.h>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -7,9 +7,33 @@
 #include <iostream>
 
 #include "commands.h"
+#include "light_truth.h"
 #include "open_scene.h"
 
 namespace loom::tools {
+
+const char* lightTypeName(LightType t) {
+    switch (t) {
+        case LightType::Directional: return "directional";
+        case LightType::Point: return "point";
+        case LightType::Spot: return "spot";
+    }
+    return "?";
+}
+
+nlohmann::json lightTruthJson(const LightTruth& light) {
+    const ShadowComparison& c = light.comparison;
+    return {{"light", light.name},
+            {"type", lightTypeName(light.type)},
+            {"covered_px", c.coveredPixels},
+            {"mismatch_pct", c.mismatchPercent},
+            {"false_shadow_px", c.falseShadow},
+            {"false_lit_px", c.falseLit},
+            {"iou", c.iou},
+            {"outside_band_px", c.outsideBandPixels},
+            {"band_px", c.bandPixels},
+            {"reference_ms", c.referenceMs}};
+}
 
 namespace {
 
@@ -26,15 +50,6 @@ struct ShadowCheckOptions {
     std::vector<float> shift;
 };
 
-const char* typeName(LightType t) {
-    switch (t) {
-        case LightType::Directional: return "directional";
-        case LightType::Point: return "point";
-        case LightType::Spot: return "spot";
-    }
-    return "?";
-}
-
 // DIFF.png -> DIFF-Sun.png when several lights are checked.
 std::string diffPath(const std::string& out, const std::string& light, bool several) {
     if (!several) return out;
@@ -42,66 +57,30 @@ std::string diffPath(const std::string& out, const std::string& light, bool seve
     return (p.parent_path() / (p.stem().string() + "-" + light + p.extension().string())).string();
 }
 
-// The lights to check: every shadow-casting one, or the one named `name`.
-std::vector<NodeId> shadowLights(const Scene& scene, const std::string& name) {
-    std::vector<NodeId> lights;
-    for (NodeId id = 0; id < scene.nodes.size(); ++id)
-        if (scene.node(id).light && scene.node(id).light->castShadows &&
-            (name.empty() || scene.node(id).name == name))
-            lights.push_back(id);
-    return lights;
-}
-
-// What the check of every light shares.
-struct SceneCheck {
-    const ShadowCheckOptions& options;
-    const Scene& scene;
-    Renderer& renderer;
-    View view;
-    const ShadowReference& reference;
-    bool severalLights;
-};
-
-// Compares the GPU's shadows of one light with the reference's; prints the line for it
-// (unless --json) and gives its JSON result, whose "pass" says whether it held.
-nlohmann::json checkLight(const SceneCheck& check, NodeId id) {
-    const ShadowCheckOptions& o = check.options;
-    const Scene& scene = check.scene;
-    const Node& node = scene.node(id);
-    glm::mat4 world = scene.worldMatrix(id);
-    ShadowLight light{node.light->type, glm::vec3(world[3]),
-                      glm::normalize(glm::vec3(world * glm::vec4(0, 0, -1, 0)))};
-    SurfaceBuffer surfaces =
-        check.renderer.renderShadowDebug(scene, check.view, id, o.width, o.height);
-    ShadowComparison c = compareShadows(surfaces, light, check.reference, o.band);
+// Whether one light's comparison holds; prints its line (unless --json) and gives its JSON
+// result, whose "pass" says so.
+nlohmann::json reportLight(const ShadowCheckOptions& o, const LightTruth& light, bool several) {
+    const ShadowComparison& c = light.comparison;
     bool pass =
         c.outsideBandPixels == 0 && c.mismatchPercent <= o.maxMismatchPercent && c.iou >= o.minIou;
-    if (!o.out.empty()) writePng(diffPath(o.out, node.name, check.severalLights), c.difference);
+    if (!o.out.empty()) writePng(diffPath(o.out, light.name, several), c.difference);
     if (!o.json)
         std::printf(
             "%-12s %-11s covered %7ld px  wrong %5.3f %% (%ld false shadow, %ld false "
             "lit)  IoU %.4f  outside %d-px band %ld  reference %.1f ms  %s\n",
-            node.name.c_str(), typeName(light.type), c.coveredPixels, c.mismatchPercent,
+            light.name.c_str(), lightTypeName(light.type), c.coveredPixels, c.mismatchPercent,
             c.falseShadow, c.falseLit, c.iou, c.bandPixels, c.outsideBandPixels, c.referenceMs,
             pass ? "ok" : "FAILED");
-    return {{"light", node.name},
-            {"type", typeName(light.type)},
-            {"covered_px", c.coveredPixels},
-            {"mismatch_pct", c.mismatchPercent},
-            {"false_shadow_px", c.falseShadow},
-            {"false_lit_px", c.falseLit},
-            {"iou", c.iou},
-            {"outside_band_px", c.outsideBandPixels},
-            {"band_px", c.bandPixels},
-            {"reference_ms", c.referenceMs},
-            {"pass", pass}};
+    nlohmann::json result = lightTruthJson(light);
+    result["pass"] = pass;
+    return result;
 }
 
 int shadowcheck(const ShadowCheckOptions& o) {
     auto opened = openScene({"loom shadowcheck", o.scene});
     if (!opened) return 1;
     const Scene& scene = *opened->scene;
-    std::vector<NodeId> lights = shadowLights(scene, o.light);
+    std::vector<NodeId> lights = shadowCastingLights(scene, o.light);
     if (lights.empty()) {
         std::cerr << o.scene << ": no shadow-casting light"
                   << (o.light.empty() ? "" : " named '" + o.light + "'") << '\n';
@@ -111,12 +90,14 @@ int shadowcheck(const ShadowCheckOptions& o) {
     renderer.shadows = o.tuning;
     if (o.shift.size() == 2) renderer.shadows.shiftTexels = {o.shift[0], o.shift[1]};
     View view = sceneCameraView(scene, scene.firstCamera(), float(o.width) / float(o.height));
-    ShadowReference reference(scene);
-    SceneCheck check{o, scene, renderer, view, reference, lights.size() > 1};
+    // The truth view's comparison (engine/truth_view.h): `loom render --truth-view` and the
+    // editor count with the same.
+    TruthView truth;
+    truth.compute(scene, view, renderer, o.width, o.height, lights, o.band);
     nlohmann::json results = nlohmann::json::array();
     bool failed = false;
-    for (NodeId id : lights) {
-        results.push_back(checkLight(check, id));
+    for (const LightTruth& light : truth.lights()) {
+        results.push_back(reportLight(o, light, lights.size() > 1));
         failed |= !results.back()["pass"].get<bool>();
     }
     printProblems(renderer.problems());

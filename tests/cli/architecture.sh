@@ -17,7 +17,7 @@ done
 declare -A allowed=(
     [core]="core" [effects]="core effects" [scene]="core effects scene"
     [renderer]="core effects scene renderer" [reference]="core effects scene reference"
-    [editor]="core effects scene renderer editor")
+    [editor]="core effects scene renderer reference editor")
 
 case "${1:-}" in
 engine-arrows)  # each subsystem includes only the public headers of those below it
