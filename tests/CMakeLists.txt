@@ -72,6 +72,26 @@ loom_cli_test(shadowcheck_zero_bias_exits_1 1 "Sun +directional .*FAILED"
                 --normal-offset 0 --depth-bias 0 --slope-factor 0 --slope-units 0)
 loom_cli_test(shadowcheck_unknown_light_exits_1 1 "no shadow-casting light named 'Moon'"
     shadowcheck content/scenes/shadows.gltf --light Moon)
+# The truth view (docs/shadows.md): `loom render --truth-view` counts as `loom shadowcheck` does.
+add_test(NAME cli.render_truth_view_counts_as_shadowcheck
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/truth_view_counts.sh $<TARGET_FILE:loom>
+                 ${CMAKE_CURRENT_BINARY_DIR}/truth-view
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.render_truth_view_counts_as_shadowcheck PROPERTIES TIMEOUT 300)
+loom_cli_test(render_truth_view_json 0
+    "\"lights\":\\[\\{\"band_px\":1,\"covered_px\":[1-9][0-9]*,\"false_lit_px\":[0-9]+,\"false_shadow_px\":[0-9]+,.*\"light\":\"Sun\""
+    render content/scenes/shadow-resting-directional.gltf --truth-view --json --width 160 --height 90
+           -o ${CMAKE_CURRENT_BINARY_DIR}/truth-cli.png)
+loom_cli_test(render_truth_view_prints_the_counts 0
+    "truth view: Point +point +[0-9]+ false shadow px, [0-9]+ false lit px \\([0-9]+ outside the 1-px band\\) of [1-9][0-9]* px"
+    render content/scenes/shadow-sphere-point.gltf --truth-view --width 160 --height 90
+           -o ${CMAKE_CURRENT_BINARY_DIR}/truth-cli-point.png)
+loom_cli_test(render_truth_view_unknown_light_exits_1 1
+    "shadow-wall-spot\\.gltf: no shadow-casting light named 'Moon' for --truth-view"
+    render content/scenes/shadow-wall-spot.gltf --truth-view --light Moon
+           -o ${CMAKE_CURRENT_BINARY_DIR}/x.png)
+loom_cli_test(render_light_needs_the_truth_view_exits_2 2 "--light requires --truth-view"
+    render content/scenes/shadow-wall-spot.gltf --light Spot -o ${CMAKE_CURRENT_BINARY_DIR}/x.png)
 loom_cli_test(compile_graph_prints_effect 0 "Shader \"Graph/custom_ok\" \\{"
     compile ${CORPUS}/compile/custom_ok.mat)
 loom_cli_test(compile_broken_graph_exits_1 1 "error: node [0-9]+.*\\[graph\\.cycle\\]"
