@@ -13,7 +13,7 @@ Run addEdit(CLI::App& app) {
         "wheel zooms, click selects; W / E / R move, rotate, scale with the gizmo, F "
         "frames the selection), hierarchy, inspector, the asset browser (drag a material "
         "onto an object or a hierarchy row; double-click one to open its graph), problems, "
-        "Play / Stop, Create; "
+        "Play / Stop, Create, the truth view of the shadows and Fix bias; "
         "Ctrl+D duplicates, Delete deletes, Ctrl+Z / Ctrl+Shift+Z undo and redo scene "
         "edits, Ctrl+S saves (docs/editor.md). It opens at once: shaders are built behind a "
         "grey placeholder (--no-fast-start waits for them). Drag hierarchy rows to reparent; "
@@ -32,6 +32,9 @@ Run addEdit(CLI::App& app) {
                     "write the last frame to this PNG (with --frames, the frames go on until no "
                     "shader is still being built, so that it shows no placeholder)");
     cmd->add_flag("--play", o->startPlaying, "start in play mode");
+    cmd->add_flag("--truth-view", o->truthView,
+                  "start with the truth view on (docs/shadows.md): Embree's verdict on the "
+                  "shadows over the scene view, false shadow magenta, false light green");
     cmd->add_option("--select", o->select,
                     "select the node with this name at start (its graph material opens in the "
                     "Shader Graph panel)");

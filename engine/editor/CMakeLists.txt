@@ -13,6 +13,7 @@ loom_library(loom_editor EXPORT_NAME editor
         src/editor_gizmos.cpp
         src/editor_materials.cpp
         src/editor_instances.cpp
+        src/editor_truth.cpp
         src/truth_view.cpp
     PUBLIC_DEPS
         loom_renderer

@@ -8,7 +8,10 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <sstream>
@@ -465,6 +468,184 @@ TEST(EditorScene, DuplicateThenDeleteTheCopyUndoBothRedoBoth) {
     std::string with = std::to_string(n + 1) + " copy", without = std::to_string(n) + " no copy";
     EXPECT_EQ(seen,
               (std::vector<std::string>{without, with, without, with, without, with, without}));
+}
+
+// [SECTION] The truth view (docs/shadows.md)
+// Pixels of `image` inside the rectangle at `origin` of `size` (window pixels) near `rgb`.
+long pixelsNear(const Image& image, glm::vec2 origin, glm::vec2 size, const uint8_t (&rgb)[3]) {
+    long n = 0;
+    for (int y = int(origin.y); y < int(origin.y + size.y) && y < image.height; ++y)
+        for (int x = int(origin.x); x < int(origin.x + size.x) && x < image.width; ++x) {
+            const uint8_t* p = &image.rgba[(size_t(y) * image.width + x) * 4];
+            n += std::abs(p[0] - rgb[0]) <= 12 && std::abs(p[1] - rgb[1]) <= 24 &&
+                 std::abs(p[2] - rgb[2]) <= 24;
+        }
+    return n;
+}
+
+long outsideBandOf(const ShadowComparison& c, ShadowVerdict v) {
+    return long(std::count(c.verdicts.begin(), c.verdicts.end(), v));
+}
+
+// The light's bias set to 0 as the inspector's field would (the next frame records it).
+void zeroBias(Steps& s, const std::string& light) {
+    s.then([light](EditorContext& e, EditorInput&) {
+        e.scene.node(e.scene.find(light)).light->shadowBias = 0.0f;
+        return true;
+    });
+    s.wait(2);
+}
+
+// Waits until the truth view has computed what the scene view shows now.
+void truthShown(Steps& s) {
+    s.then([](EditorContext& e, EditorInput&) { return e.truth && e.truth->computed() > 0; });
+    s.wait(2);
+}
+
+TEST(EditorScene, TheTruthViewShowsAcneInMagentaWhenTheBiasIsZero) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    EditorOptions o = editorOn("content/scenes/shadow-resting-spot.gltf", "Spot");
+    std::string screenshot = (std::filesystem::temp_directory_path() /
+                              ("loom-editor-truth-view-" + std::to_string(::getpid()) + ".png"))
+                                 .string();
+    if (const char* images = std::getenv("LOOM_TEST_IMAGES"))
+        screenshot = std::string(images) + "/editor-truth-view.png";
+    o.screenshot = screenshot;
+    Steps s;
+    Image before;
+    glm::vec2 origin{0.0f}, size{0.0f};
+    ShadowComparison shown;
+    std::string light;
+    s.wait(4);
+    zeroBias(s, "Spot");
+    s.then(
+        [&](EditorContext& e, EditorInput&) { return before = e.sceneView->readPixels(), true; });
+    s.click("Truth view");
+    truthShown(s);
+    s.then([](EditorContext& e, EditorInput& in) {  // off the toolbar: no tooltip over the view
+        in.mouse = e.viewOrigin + glm::vec2(e.viewSize.x * 0.5f, 8.0f);
+        return true;
+    });
+    s.wait(2);
+    s.then([&](EditorContext& e, EditorInput&) {
+        origin = e.viewOrigin;
+        size = e.viewSize;
+        light = e.truth->lights().at(0).name;
+        shown = e.truth->lights().at(0).comparison;
+        return true;
+    });
+    o.script = s.script();
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.finished()) << "stopped at step " << s.at;
+    EXPECT_EQ(light, "Spot") << "the selected light";
+    EXPECT_GT(shown.outsideBandPixels, 10) << "acne";
+    EXPECT_GT(shown.falseShadow, 2 * shown.falseLit);
+    // On screen, the false shadow outside the band is magenta (the counts' box covers a corner).
+    std::vector<Diagnostic> problems;
+    std::optional<Image> window = loadImage(screenshot, problems);
+    ASSERT_TRUE(window) << describe(problems);
+    long marked = pixelsNear(*window, origin, size, kTruthFalseShadow);
+    long markedBefore = pixelsNear(before, glm::vec2(0.0f), size, kTruthFalseShadow);
+    EXPECT_GT(marked, outsideBandOf(shown, ShadowVerdict::FalseShadowOut) / 2) << marked;
+    EXPECT_LT(markedBefore, marked / 20) << "the scene itself is not magenta";
+}
+
+TEST(EditorScene, FixBiasFromZeroLeavesNoWrongPixelOutsideTheBandInOneUndoStep) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    EditorOptions o = editorOn("content/scenes/shadow-resting-spot.gltf", "");
+    Steps s;
+    float fixed = -1.0f, undone = -1.0f, redone = -1.0f;
+    ShadowComparison atZero, afterFix, afterUndo;
+    NodeId spot = kNoNode;
+    s.wait(4);
+    s.then([&](EditorContext& e, EditorInput&) {
+        spot = shadowCastingLights(e.scene).at(0);
+        return true;
+    });
+    s.then([&](EditorContext& e, EditorInput&) {
+        e.scene.node(spot).light->shadowBias = 0.0f;
+        return true;
+    });
+    s.wait(2);
+    s.click("Truth view");  // nothing selected: every shadow-casting light (the one)
+    truthShown(s);
+    s.then([&](EditorContext& e, EditorInput&) {
+        return atZero = e.truth->lights().at(0).comparison, true;
+    });
+    s.click("Fix bias");
+    s.then([&](EditorContext& e, EditorInput&) {
+        fixed = e.scene.node(spot).light->shadowBias;
+        afterFix = e.truth->lights().at(0).comparison;
+        return true;
+    });
+    s.key('Z', true);
+    s.wait(2);
+    s.then([&](EditorContext& e, EditorInput&) {
+        undone = e.scene.node(spot).light->shadowBias;
+        afterUndo = e.truth->lights().at(0).comparison;
+        return true;
+    });
+    s.key('Z', true, true);
+    s.then([&](EditorContext& e, EditorInput&) {
+        return redone = e.scene.node(spot).light->shadowBias, true;
+    });
+    o.script = s.script();
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.finished()) << "stopped at step " << s.at;
+    EXPECT_GT(atZero.outsideBandPixels, 0);
+    EXPECT_GT(fixed, 0.0f);
+    EXPECT_EQ(afterFix.outsideBandPixels, 0);
+    EXPECT_LE(afterFix.mismatchPercent, 0.1);
+    EXPECT_EQ(undone, 0.0f) << "one Ctrl+Z puts the bias back";
+    EXPECT_EQ(afterUndo.wrongPixels, atZero.wrongPixels) << "and the view shows its acne again";
+    EXPECT_EQ(redone, fixed);
+}
+
+TEST(EditorScene, TheTruthViewFollowsALightDragTheCameraAndPlay) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    EditorOptions o = editorOn("content/scenes/entrance.gltf", "Point");
+    Steps s;
+    int first = 0, afterDrag = 0, afterOrbit = 0;
+    std::vector<std::string> names;
+    long leaks = 0, leaksBefore = 0;
+    bool played = false;
+    s.wait(4);
+    s.click("Truth view");
+    truthShown(s);
+    s.then([&](EditorContext& e, EditorInput&) {
+        first = e.truth->computed();
+        for (const LightTruth& l : e.truth->lights()) names.push_back(l.name);
+        leaksBefore = e.truth->lights().at(0).comparison.falseLit;
+        return e.gizmo.visible;
+    });
+    dragHandle(s, 0, {120.0f, 0.0f}, false);
+    s.then([&](EditorContext& e, EditorInput&) { return afterDrag = e.truth->computed(), true; });
+    s.then([](EditorContext& e, EditorInput& in) {  // orbit: a right-drag over the view
+        in.mouse = e.viewOrigin + e.viewSize * glm::vec2(0.3f, 0.6f);
+        return in.buttons[1] = true;
+    });
+    for (int i = 0; i < 4; ++i)
+        s.then([](EditorContext&, EditorInput& in) { return in.mouse.x += 20.0f, true; });
+    s.then([](EditorContext&, EditorInput& in) { return !(in.buttons[1] = false); });
+    s.wait(2);
+    s.then([&](EditorContext& e, EditorInput&) { return afterOrbit = e.truth->computed(), true; });
+    s.click("Play");
+    // The entrance's Shadow Switch turns SHADOW off a second into Play: the truth view shows
+    // the point light's shadows as light that should not be there.
+    s.then([&](EditorContext& e, EditorInput&) {
+        played = e.playing;
+        leaks = std::max(leaks, e.truth->lights().at(0).comparison.falseLit);
+        return leaks > leaksBefore + 2000;
+    });
+    s.click("Stop");
+    o.script = s.script(900);
+    ASSERT_EQ(runEditor(o), 0);
+    ASSERT_TRUE(s.finished()) << "stopped at step " << s.at << " (leaks " << leaks << ")";
+    EXPECT_EQ(names, std::vector<std::string>{"Point"}) << "the selected light only";
+    EXPECT_GE(afterDrag, first + 8) << "once a frame while the light is dragged";
+    EXPECT_GT(afterOrbit, afterDrag) << "the camera moved";
+    EXPECT_TRUE(played);
+    EXPECT_GT(leaks, leaksBefore + 2000);
 }
 
 }  // namespace

@@ -161,6 +161,7 @@ static void stopImGui() {
 // folder, and double-clicked the file.
 static void applyStartOptions(EditorState& s, const EditorOptions& o) {
     if (o.startPlaying) setPlaying(s, true);
+    s.context->truthView = o.truthView;
     s.browser.folder = o.browse;
     if (!o.select.empty()) {
         NodeId node = s.scene->find(o.select);
@@ -261,6 +262,8 @@ static void switchScene(EditorState& s, const std::string& path) {
     s.scene = std::move(scene);
     s.gizmo = {};
     s.dropTarget = s.dropShown = {};
+    s.truth.reset();  // its reference holds the old scene's triangles
+    s.truthOverlay.reset();
     s.stepName = "Edit";
     if (projectRootOf(path) != s.browser.root) s.browser = BrowserState{};
     openScene(s, problems, s.fastStart);

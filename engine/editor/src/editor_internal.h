@@ -3,6 +3,7 @@
 // scene edits, undo and keys; editor_panels.cpp: toolbar, hierarchy, inspector, problems and
 // the scene view; editor_layout.cpp: where they go): the orbit camera and the editor's state.
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/vec2.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +21,7 @@
 #include "engine/behaviour.h"
 #include "engine/editor.h"
 #include "engine/scene_edit.h"
+#include "engine/truth_view.h"
 
 struct GLFWwindow;
 
@@ -115,6 +117,12 @@ struct EditorState {
     BrowserState browser;
     // While a material is dragged over the scene view: the object under the mouse, outlined.
     PickHit dropTarget, dropShown;  // this frame's, and the last frame's (outlined)
+    // The truth view while it is on (editor_truth.cpp): what it computed, and its overlay as a
+    // texture of the view's size, last set from compute number `truthOverlayComputed`.
+    std::unique_ptr<TruthView> truth;
+    std::unique_ptr<UiTexture> truthOverlay;
+    glm::ivec2 truthOverlaySize{0};
+    int truthOverlayComputed = -1;
 };
 
 // [SECTION] Actions (editor_actions.cpp)
@@ -165,6 +173,16 @@ void drawProblems(EditorState& s);
 void drawSceneView(EditorState& s);
 // Asks before closing, or before opening another scene, when the scene has unsaved changes.
 void drawQuitPrompt(EditorState& s);
+
+// [SECTION] The truth view (editor_truth.cpp)
+// Computes the truth view of the scene view just drawn again when what it shows changed (on:
+// EditorContext::truthView), or lets it go (off).
+void updateTruthView(EditorState& s, const View& view, int width, int height);
+// Its overlay over the scene view's image at `origin` (window pixels), its counts in a corner.
+void drawTruthView(EditorState& s, glm::vec2 origin, glm::vec2 size);
+// Fix bias (TruthView::fixBias) of the lights the truth view shows, from the scene view as last
+// drawn: one undo step, a message per light. Not while playing.
+void fixBias(EditorState& s);
 
 // [SECTION] Layout (editor_layout.cpp)
 void drawLayout(EditorState& s, int width, int height);

@@ -91,6 +91,25 @@ void drawToolbar(EditorState& s) {
     ImGui::SameLine();
     ImGui::Checkbox("Local", &s.context->gizmoLocal);
     ImGui::SameLine();
+    remembered(s, "Truth view", ImGui::Checkbox("Truth view", &s.context->truthView));
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip(
+            "Embree's shadow rays from the points the GPU shaded, over the scene: "
+            "false shadow magenta, false light green (of the selected light, or of "
+            "every shadow-casting light)");
+    if (s.context->truthView) {
+        ImGui::SameLine();
+        ImGui::BeginDisabled(s.context->playing);
+        if (remembered(s, "Fix bias", ImGui::Button("Fix bias")))
+            s.afterUi.push_back([&s] { fixBias(s); });
+        ImGui::EndDisabled();
+        if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+            ImGui::SetTooltip(s.context->playing
+                                  ? "Stop playing to fix the bias (Play changes do not stay)"
+                                  : "Sets the shadow bias with the fewest wrong pixels from "
+                                    "this view (one undo step)");
+    }
+    ImGui::SameLine();
     ImGui::TextDisabled("%s%s", s.scene->path.c_str(), s.context->sceneUnsaved ? " *" : "");
 }
 
@@ -307,6 +326,7 @@ void drawSceneView(EditorState& s) {
     NodeId drop = s.dropShown.node;  // where a dragged material would go (last frame's)
     if (drop != kNoNode && drop < s.scene->nodes.size())
         s.renderer->drawOutline(*s.scene, view, target, drop, glm::vec4(0.3f, 0.85f, 1.0f, 1.0f));
+    updateTruthView(s, view, w, h);
     bindWindowForUi();
     ImVec2 origin = ImGui::GetCursorScreenPos();
     s.viewOrigin = {origin.x, origin.y};
@@ -318,6 +338,7 @@ void drawSceneView(EditorState& s) {
     ImGui::Image(reinterpret_cast<ImTextureID>(uintptr_t(target.displayTexture())),
                  ImVec2(float(w), float(h)), ImVec2(0, 1), ImVec2(1, 0));
     bool hovered = ImGui::IsItemHovered();
+    drawTruthView(s, s.viewOrigin, s.viewSize);
     if (s.context->sceneStats.pending > 0)  // a fast start: placeholders while shaders build
         ImGui::GetWindowDrawList()->AddText(ImVec2(origin.x + 8.0f, origin.y + 6.0f),
                                             IM_COL32(230, 230, 230, 255), "Compiling shaders...");

@@ -19,6 +19,7 @@
 #include "engine/assets.h"
 #include "engine/renderer.h"
 #include "engine/scene.h"
+#include "engine/truth_view.h"
 
 namespace loom {
 
@@ -55,6 +56,10 @@ struct EditorContext {
     GizmoMode gizmoMode = GizmoMode::Translate;
     bool gizmoLocal = false;
     GizmoHandles gizmo;
+    // The truth view (docs/shadows.md; the toolbar's "Truth view"), and while it is on, what the
+    // scene view shows of it as last computed (its lights' counts, its overlay).
+    bool truthView = false;
+    const TruthView* truth = nullptr;
     // The scene has changes that are not saved (the window's title shows a '*').
     bool sceneUnsaved = false;
     // Where the editor's own buttons and menu items were last drawn (their centres, window
@@ -126,10 +131,11 @@ struct EditorOptions {
     int frames = 0;          // stop after this many frames (0: until closed), for scripts
     std::string screenshot;  // write the last frame here
     bool startPlaying = false;
-    std::string select;   // a node to select at start (its name), as a click would
-    std::string browse;   // the asset browser's folder at start, relative to the project root
-    std::string open;     // a file to open at start, as a double-click in the browser does
-    EditorScript script;  // scripted input (no real input is read while it runs)
+    bool truthView = false;  // start with the truth view on (the toolbar's "Truth view")
+    std::string select;      // a node to select at start (its name), as a click would
+    std::string browse;      // the asset browser's folder at start, relative to the project root
+    std::string open;        // a file to open at start, as a double-click in the browser does
+    EditorScript script;     // scripted input (no real input is read while it runs)
     // Open as fast as it can (`loom edit` does): the scene loads while the window opens, the
     // first frame draws at once with a placeholder for each material whose programs are still
     // being built on worker threads, and each object takes its own look as they arrive.
