@@ -92,6 +92,9 @@ loom_cli_test(render_truth_view_unknown_light_exits_1 1
            -o ${CMAKE_CURRENT_BINARY_DIR}/x.png)
 loom_cli_test(render_light_needs_the_truth_view_exits_2 2 "--light requires --truth-view"
     render content/scenes/shadow-wall-spot.gltf --light Spot -o ${CMAKE_CURRENT_BINARY_DIR}/x.png)
+loom_cli_test(bench_truth_json 0
+    "\"runs\":\\[\\{\"compare_ms_p50\":[0-9.]+,\"covered_px\":[1-9][0-9]*,.*\"moved\":\"Sun\",\"p50_ms\":[0-9.]+,\"p95_ms\":[0-9.]+,.*\"samples\":2\\}"
+    bench truth content/scenes/shadow-resting-directional.gltf --samples 2 --width 160 --height 90 --json)
 loom_cli_test(compile_graph_prints_effect 0 "Shader \"Graph/custom_ok\" \\{"
     compile ${CORPUS}/compile/custom_ok.mat)
 loom_cli_test(compile_broken_graph_exits_1 1 "error: node [0-9]+.*\\[graph\\.cycle\\]"

@@ -12,6 +12,7 @@ add_executable(loom
     loom_bench_edit.cpp
     loom_bench_browser.cpp
     loom_bench_open.cpp
+    loom_bench_truth.cpp
     open_scene.cpp
 )
 find_package(CLI11 REQUIRED)

@@ -45,6 +45,14 @@ struct OpenBench {
 };
 int benchOpen(const OpenBench& options);
 
+struct TruthBench {
+    std::string scene;  // default: the entrance scene
+    std::string light;  // only this light (default: each shadow-casting light, then all)
+    int width = 1280, height = 720, samples = 20;
+    bool json = false;
+};
+int benchTruth(const TruthBench& options);
+
 // Writes `count` graph materials into `folder` (m000.mat, ...), each glossy-graph.mat with
 // its own unpublished constant color, so that each compiles to a shader of its own; texture
 // paths are made relative to `folder` from the content folder `content`.

@@ -302,13 +302,32 @@ Bench addOpenBench(CLI::App& cmd) {
     return {open, [b] { return benchOpen(*b); }};
 }
 
+Bench addTruthBench(CLI::App& cmd) {
+    auto t = std::make_shared<TruthBench>();
+    t->scene = contentPath("scenes/entrance.gltf");
+    auto* truth = cmd.add_subcommand(
+        "truth",
+        "The truth view's update after a light moves (docs/shadows.md), offscreen at 1280x720: "
+        "the frame is drawn, then the light's shadow debug render, Embree's rays and the "
+        "comparison; for each shadow-casting light as the selected one, then all of them.");
+    truth->add_option("scene", t->scene, ".gltf or .glb file (default: the entrance scene)")
+        ->check(CLI::ExistingFile);
+    truth->add_option("--light", t->light, "only this light (its node name)");
+    truth->add_option("--samples", t->samples, "light moves timed (p50 and p95 reported)")
+        ->check(CLI::Range(1, 1000));
+    truth->add_option("--width", t->width)->check(CLI::Range(16, 8192));
+    truth->add_option("--height", t->height)->check(CLI::Range(16, 8192));
+    truth->add_flag("--json", t->json, "one JSON object on standard output");
+    return {truth, [t] { return benchTruth(*t); }};
+}
+
 }  // namespace
 
 Run addBench(CLI::App& app) {
     auto* cmd = app.add_subcommand("bench", "Benchmarks that print figures (docs/benchmarks.md).");
     cmd->require_subcommand(1);
     std::vector<Bench> benches{addVariantsBench(*cmd), addFrameBench(*cmd), addEditBench(*cmd),
-                               addBrowserBench(*cmd), addOpenBench(*cmd)};
+                               addBrowserBench(*cmd),  addOpenBench(*cmd),  addTruthBench(*cmd)};
     return [benches] {
         for (const auto& [bench, run] : benches)
             if (bench->parsed()) return run();
