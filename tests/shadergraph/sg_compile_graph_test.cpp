@@ -127,8 +127,12 @@ TEST(CompileGraph, PublishedInputsNameTheirProperty) {
 TEST(CompileGraph, PreviewsAnyNodesSubgraph) {
     Lit e;
     CompileGraph preview = buildCompileGraph(e.doc.graph, e.lib, {e.tex});
-    ASSERT_EQ(preview.nodes.size(), 1u);
+    // The node's subgraph, and the Output node for what its Vertex Position reads (nothing
+    // here): none of what feeds its Color.
+    ASSERT_EQ(preview.nodes.size(), 2u);
     EXPECT_EQ(preview.nodes[preview.root].id, e.tex);
+    ASSERT_GE(preview.output, 0);
+    EXPECT_EQ(preview.nodes[preview.output].type, "Output");
 }
 
 TEST(CompileGraph, NeedsOneOutput) {

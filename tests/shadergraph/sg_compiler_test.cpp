@@ -524,6 +524,103 @@ TEST(Compiler, AnyNodeCompilesAsThePreviewOfItsSubgraph) {
     EXPECT_TRUE(hasCode(missing.diagnostics, Code::NodeNotFound));
 }
 
+// A group is no node of the compile graph: its preview is what feeds the output it shows.
+TEST(Compiler, AGroupPreviewsWhatFeedsTheOutputItShows) {
+    Editor e;
+    NodeId texture = e.add("Texture 2D"), multiply = e.add("Multiply"), output = e.add("Output");
+    e.wire(texture, "Color", multiply, "A");
+    ASSERT_TRUE(e.apply(op::SetValue{{multiply, "B"}, 0.5}).applied);
+    e.wire(multiply, "Out", output, "Color");
+    e.wire(texture, "Color", output, "Emission");
+    EditResult grouped = e.apply(op::Group{{texture, multiply}, "Tint"});
+    ASSERT_TRUE(grouped.applied) << test::describe(grouped.diagnostics);
+    NodeId group = grouped.created.front();
+    const std::vector<Slot>& outputs = e.node(group).outputs;
+    ASSERT_EQ(outputs.size(), 2u);
+    // What feeds each output inside: its preview shows that node's output.
+    auto fragColor = [&](const Slot& slot) {
+        NodeId inner = slot.connection ? slot.connection->source.node : kNoNode;
+        return "fragColor = vec4(" + std::string(inner == multiply ? "multiply_" : "texture_2d_") +
+               std::to_string(inner);
+    };
+    CompiledEffect first = compile(e, {.preview = group});  // its first output
+    EXPECT_NE(first.text.find(fragColor(outputs[0])), std::string::npos) << first.text;
+    CompiledEffect chosen = compile(e, {.preview = group, .previewOutput = outputs[1].name});
+    EXPECT_NE(chosen.text.find(fragColor(outputs[1])), std::string::npos) << chosen.text;
+    EXPECT_NE(first.text, chosen.text);
+    // A node's own outputs are chosen the same way.
+    CompiledEffect alpha = compile(e, {.preview = texture, .previewOutput = "Alpha"});
+    EXPECT_NE(alpha.text.find("fragColor = vec4(vec3(texture_2d_"), std::string::npos)
+        << alpha.text;
+    CompiledEffect unknown =
+        compileGraph(e.doc.graph, e.lib, {.preview = group, .previewOutput = "Nope"});
+    EXPECT_TRUE(hasCode(unknown.diagnostics, Code::SlotNotFound));
+    EXPECT_TRUE(unknown.text.empty());
+    // A group output with nothing inside feeding it has nothing to preview.
+    for (Node& node : e.doc.graph.nodes)
+        if (node.id == group) node.outputs[0].connection.reset();
+    CompiledEffect empty = compileGraph(e.doc.graph, e.lib, {.preview = group});
+    ASSERT_TRUE(hasCode(empty.diagnostics, Code::NoOutput));
+    EXPECT_EQ(empty.diagnostics.back().node, group);
+}
+
+// thesis fig. 8.6: a preview of any node draws the mesh where the graph moves it, so that it
+// can be framed as the object will look; the shadow caster moves with it.
+TEST(Compiler, APreviewDrawsTheMeshWhereTheGraphsVertexStageMovesIt) {
+    Editor e;
+    NodeId position = e.add("Position"), multiply = e.add("Multiply"), color = e.add("Color"),
+           output = e.add("Output");
+    ASSERT_TRUE(e.set(position, "Space", std::string("object")).applied);
+    e.wire(position, "Position", multiply, "A");
+    ASSERT_TRUE(e.apply(op::SetValue{{multiply, "B"}, 3.0}).applied);
+    e.wire(multiply, "Out", output, "Vertex Position");
+    e.wire(color, "Out", output, "Color");
+    CompiledEffect moved = compile(e, {.preview = color});
+    std::string vertex = stageText(moved.text, "BASE", "VERTEX");
+    EXPECT_NE(vertex.find("movedWorldPosition = loom_objectToWorld(multiply_" +
+                          std::to_string(multiply) + ")"),
+              std::string::npos)
+        << moved.text;
+    EXPECT_NE(vertex.find("gl_Position = loom_worldToClip(movedWorldPosition)"), std::string::npos);
+    EXPECT_NE(pass(moved, "SHADOWCASTER"), nullptr);
+    // The node previewed may itself be what moves the mesh (magnify.mat's Add).
+    CompiledEffect itself = compile(e, {.preview = multiply});
+    EXPECT_NE(stageText(itself.text, "BASE", "VERTEX").find("movedWorldPosition"),
+              std::string::npos);
+    // Without a Vertex Position the mesh stays where it is.
+    ASSERT_TRUE(e.apply(op::Disconnect{{output, "Vertex Position"}}).applied);
+    CompiledEffect still = compile(e, {.preview = color});
+    EXPECT_EQ(still.text.find("movedWorldPosition"), std::string::npos);
+    EXPECT_EQ(pass(still, "SHADOWCASTER"), nullptr);
+}
+
+// Preview on object's "lit": the colour as a matte surface, each light with its shadow.
+TEST(Compiler, ALitPreviewLightsTheColorWithEveryLightAndItsShadow) {
+    Editor e;
+    NodeId texture = e.add("Texture 2D"), lambert = e.add("Lambert"), output = e.add("Output");
+    e.wire(texture, "Color", lambert, "Diffuse");
+    e.wire(lambert, "Color", output, "Color");
+    CompiledEffect unlit = compile(e, {.preview = texture});
+    EXPECT_EQ(unlit.passes.size(), 1u);
+    CompiledEffect lit = compile(e, {.preview = texture, .previewLit = true});
+    ASSERT_EQ(lit.passes.size(), 2u);
+    const CompiledPass* light = pass(lit, "LIGHT");
+    ASSERT_NE(light, nullptr);
+    EXPECT_NE(std::find(light->keywordLines.begin(), light->keywordLines.end(), "SHADOW NOSHADOW"),
+              light->keywordLines.end());
+    std::string color = "texture_2d_" + std::to_string(texture) + "_color";
+    EXPECT_NE(
+        stageText(lit.text, "LIGHT", "FRAGMENT").find("vec3 previewLit = " + color + " * max(dot("),
+        std::string::npos)
+        << lit.text;
+    EXPECT_NE(stageText(lit.text, "BASE", "FRAGMENT").find("vec3 previewLit = " + color + " * "),
+              std::string::npos)
+        << lit.text;
+    // A lighting node's output is lit already: lit or not, the same effect.
+    EXPECT_EQ(compile(e, {.preview = lambert, .previewLit = true}).text,
+              compile(e, {.preview = lambert}).text);
+}
+
 TEST(Compiler, EveryLineOfANodesCodeMapsToTheNode) {
     Editor e;
     NodeId custom = e.add("Custom GLSL"), swizzle = e.add("Swizzle"), output = e.add("Output");

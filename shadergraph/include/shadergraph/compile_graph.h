@@ -72,12 +72,20 @@ struct CompileNode {
 struct CompileGraph {
     std::vector<CompileNode> nodes;  // topological: every source before its readers
     int root = -1;                   // the Output node (or the previewed node)
+    // A preview: the root's output it shows ("": the compiler picks one), and the Output
+    // node (-1: none) with only what its Vertex Position reads, so the preview's mesh moves
+    // as the graph moves it.
+    std::string rootOutput;
+    int output = -1;
     Diagnostics diagnostics;
     const CompileNode* find(NodeId id) const;  // the user node `id`, if it survived pruning
 };
 
 struct CompileOptions {
-    NodeId root = kNoNode;  // kNoNode: the Output node; else preview this node's subgraph
+    // kNoNode: the Output node; else preview this node's subgraph. A group previews what
+    // feeds one of its outputs (`rootOutput`, or its first): the root is that inner node.
+    NodeId root = kNoNode;
+    std::string rootOutput;  // a preview's output ("": the compiler picks; a group: its first)
 };
 
 CompileGraph buildCompileGraph(const Graph& graph, const NodeLibrary& library,

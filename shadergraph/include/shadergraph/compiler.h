@@ -42,7 +42,13 @@ enum class Placement {
 struct CompilerOptions {
     std::string name = "Graph";  // the effect is "Graph/<name>"
     Placement placement = Placement::Exact;
-    NodeId preview = kNoNode;   // compile this node's subgraph (its first output as the color)
+    // Compile this node's subgraph instead, its output as the color (a node preview): on the
+    // mesh as the graph's vertex stage moves it (the Output node's Vertex Position), unlit
+    // unless `previewLit` (a lighting node's output is lit either way). A group previews what
+    // feeds its output.
+    NodeId preview = kNoNode;
+    std::string previewOutput;  // "": the first color output, else the first; a group: its first
+    bool previewLit = false;    // the color lit as a matte surface: every light, its shadows
     int maxInterpolators = 15;  // vec4 slots between the stages (GL 4.5 guarantees 15 + position)
 };
 

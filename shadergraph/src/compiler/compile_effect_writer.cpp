@@ -320,6 +320,7 @@ public:
     CompiledEffect run() {
         CompileOptions compileOptions;
         compileOptions.root = mOptions.preview;
+        compileOptions.rootOutput = mOptions.previewOutput;
         mCompiled = buildCompileGraph(mGraph, mLibrary, compileOptions);
         mResult.diagnostics = mCompiled.diagnostics;
         if (mCompiled.root < 0 || hasErrors(mCompiled.diagnostics)) return std::move(mResult);
@@ -330,9 +331,12 @@ public:
         if (!preview()) mState = renderState(root());
         if (preview() && !choosePreviewOutput()) return std::move(mResult);
 
+        // A lighting node's output is lit already: a lit preview of it is the same.
+        bool readsLight = colorReadsLight(mCompiled, preview(), mPreviewOutput, mProperties);
+        mLitPreview = preview() && mOptions.previewLit && !readsLight;
         std::vector<BuiltPass> passes;
         passes.push_back(build(Mode::Base));
-        if (colorReadsLight(mCompiled, preview(), mPreviewOutput, mProperties)) {
+        if (readsLight || mLitPreview) {
             passes.push_back(build(Mode::Light));
         }
         if (displaced()) passes.push_back(build(Mode::ShadowCaster));
@@ -360,8 +364,10 @@ private:
                                            root().type + " has no output to preview"});
             return false;
         }
-        mPreviewOutput = root().outputs[0].name;
+        mPreviewOutput =
+            mCompiled.rootOutput.empty() ? root().outputs[0].name : mCompiled.rootOutput;
         for (const auto& out : root().outputs) {
+            if (!mCompiled.rootOutput.empty()) break;
             if (out.type == SlotType::Color) {
                 mPreviewOutput = out.name;
                 break;
@@ -379,8 +385,10 @@ private:
     }
 
     bool displaced() const {
-        if (preview()) return false;
-        for (const auto& in : root().inputs) {
+        if (preview() && mCompiled.output < 0) return false;
+        const CompileNode& output =
+            preview() ? mCompiled.nodes[static_cast<size_t>(mCompiled.output)] : root();
+        for (const auto& in : output.inputs) {
             if (in.name == "Vertex Position" && (in.source >= 0 || in.published)) return true;
         }
         return false;
@@ -388,7 +396,8 @@ private:
 
     BuiltPass build(Mode mode) {
         BuiltPass pass =
-            buildPass(mCompiled, {mode, rootInputs(mode), preview(), mPreviewOutput}, mProperties);
+            buildPass(mCompiled, {mode, rootInputs(mode), preview(), mPreviewOutput, mLitPreview},
+                      mProperties);
         place(pass.ops, mOptions.placement, mResult.diagnostics);
         schedule(pass, mResult.diagnostics);
         packInterpolants(pass, mOptions.maxInterpolators, mResult.diagnostics);
@@ -499,6 +508,7 @@ private:
     Properties mProperties;
     RenderState mState;
     std::string mPreviewOutput;
+    bool mLitPreview = false;
 };
 
 }  // namespace

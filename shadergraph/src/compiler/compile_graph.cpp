@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <functional>
 #include <map>
 #include <set>
 
@@ -73,30 +74,24 @@ struct CompileBuilder {
         }
     }
 
-    int findRoot(NodeId requested) {
-        if (requested != kNoNode) {
-            auto it = flat.nodeIndex.find(requested);
-            if (it != flat.nodeIndex.end()) return static_cast<int>(it->second);
-            out.diagnostics.push_back({Code::NodeNotFound,
-                                       Severity::Error,
-                                       requested,
-                                       {},
-                                       "no node " + std::to_string(requested) + " to preview"});
-            return -1;
-        }
+    void problem(Code code, NodeId node, std::string message) {
+        out.diagnostics.push_back({code, Severity::Error, node, {}, std::move(message)});
+    }
+
+    // The Output node (the lowest id when there are several); -1 when there is none.
+    int findOutput(bool report) {
         std::vector<size_t> outputs;
         for (size_t i = 0; i < flat.nodes.size(); ++i) {
             if (flat.nodes[i].node->type == "Output") outputs.push_back(i);
         }
         if (outputs.empty()) {
-            out.diagnostics.push_back(
-                {Code::NoOutput, Severity::Error, kNoNode, {}, "the graph has no Output node"});
+            if (report) problem(Code::NoOutput, kNoNode, "the graph has no Output node");
             return -1;
         }
         std::sort(outputs.begin(), outputs.end(), [&](size_t a, size_t b) {
             return flat.nodes[a].node->id < flat.nodes[b].node->id;
         });
-        for (size_t i = 1; i < outputs.size(); ++i) {
+        for (size_t i = 1; report && i < outputs.size(); ++i) {
             out.diagnostics.push_back({Code::SeveralOutputs,
                                        Severity::Warning,
                                        flat.nodes[outputs[i]].node->id,
@@ -106,43 +101,97 @@ struct CompileBuilder {
         return static_cast<int>(outputs.front());
     }
 
-    // Depth-first from the root through inputs: post-order is a topological order. Wires
-    // that close a cycle (already reported) are not followed.
-    std::vector<size_t> order(size_t root) {
+    // The node a preview of `requested` draws, and its output into `out.rootOutput`. A group
+    // is no node of the compile graph: its preview is the inner node that feeds its output.
+    int findPreviewRoot(NodeId requested, const std::string& output) {
+        const Node* node = findNode(graph, requested);
+        if (!node) {
+            problem(Code::NodeNotFound, requested,
+                    "no node " + std::to_string(requested) + " to preview");
+            return -1;
+        }
+        if (!output.empty() &&
+            !(node->findSlot(output) && node->findSlot(output)->direction == Direction::Output)) {
+            problem(Code::SlotNotFound, requested,
+                    node->title() + " has no output '" + output + "' to preview");
+            return -1;
+        }
+        if (!node->isGroup()) {
+            auto it = flat.nodeIndex.find(requested);
+            if (it == flat.nodeIndex.end()) return -1;  // reported by the flat view
+            out.rootOutput = output;
+            return static_cast<int>(it->second);
+        }
+        if (node->outputs.empty()) {
+            problem(Code::NoOutput, requested, node->title() + " has no output to preview");
+            return -1;
+        }
+        const Slot& slot = output.empty() ? node->outputs.front() : *node->findSlot(output);
+        Connection through;
+        through.source = {requested, slot.name};
+        FlatEnd end = flat.follow(through, scopeOf(graph, requested));
+        if (!end.node) {
+            problem(Code::NoOutput, requested,
+                    node->title() + "'s output '" + slot.name +
+                        "' has nothing inside the group feeding it: nothing to preview");
+            return -1;
+        }
+        out.rootOutput = end.slot->name;
+        return static_cast<int>(flat.nodeIndex.at(end.node->id));
+    }
+
+    // Depth-first from the roots through inputs: post-order is a topological order. Wires
+    // that close a cycle (already reported) are not followed, nor those `follow` refuses.
+    std::vector<size_t> order(const std::vector<size_t>& roots,
+                              const std::function<bool(const FlatWire&)>& follow) {
         std::vector<std::vector<size_t>> sources(flat.nodes.size());
         for (const auto& wire : flat.wires) {
-            if (wire.source) sources[wire.readerNode].push_back(wire.sourceNode);
+            if (wire.source && follow(wire)) sources[wire.readerNode].push_back(wire.sourceNode);
         }
         std::vector<char> state(flat.nodes.size(), 0);
-        std::vector<std::pair<size_t, size_t>> stack{{root, 0}};
         std::vector<size_t> sorted;
-        state[root] = 1;
-        while (!stack.empty()) {
-            auto& [node, next] = stack.back();
-            if (next == sources[node].size()) {
-                state[node] = 2;
-                sorted.push_back(node);
-                stack.pop_back();
-                continue;
-            }
-            size_t source = sources[node][next++];
-            if (state[source] == 0) {
-                state[source] = 1;
-                stack.push_back({source, 0});
+        for (size_t root : roots) {
+            if (state[root] != 0) continue;
+            std::vector<std::pair<size_t, size_t>> stack{{root, 0}};
+            state[root] = 1;
+            while (!stack.empty()) {
+                auto& [node, next] = stack.back();
+                if (next == sources[node].size()) {
+                    state[node] = 2;
+                    sorted.push_back(node);
+                    stack.pop_back();
+                    continue;
+                }
+                size_t source = sources[node][next++];
+                if (state[source] == 0) {
+                    state[source] = 1;
+                    stack.push_back({source, 0});
+                }
             }
         }
         return sorted;
     }
 
-    void build(NodeId requestedRoot) {
-        int root = findRoot(requestedRoot);
+    void build(const CompileOptions& options) {
+        bool preview = options.root != kNoNode;
+        int root = preview ? findPreviewRoot(options.root, options.rootOutput) : findOutput(true);
         if (root < 0) return;
+        // A preview keeps the Output node for what its Vertex Position reads, and nothing else
+        // of it: the preview's mesh is where the graph moves it.
+        int output = preview ? findOutput(false) : -1;
+        if (output == root) output = -1;
+        std::vector<size_t> roots{static_cast<size_t>(root)};
+        if (output >= 0) roots.push_back(static_cast<size_t>(output));
+        auto follow = [&](const FlatWire& wire) {
+            return static_cast<int>(wire.readerNode) != output ||
+                   wire.reader->name == "Vertex Position";
+        };
         compiled.assign(flat.nodes.size(), -1);
         std::vector<std::vector<size_t>> wiresOf(flat.nodes.size());
         for (size_t w = 0; w < flat.wires.size(); ++w) {
             wiresOf[flat.wires[w].readerNode].push_back(w);
         }
-        for (size_t index : order(static_cast<size_t>(root))) {
+        for (size_t index : order(roots, follow)) {
             CompileNode node = userNode(flat.nodes[index]);
             for (size_t w : wiresOf[index]) node.inputs.push_back(input(flat.wires[w]));
             materialise(node);
@@ -150,6 +199,7 @@ struct CompileBuilder {
             out.nodes.push_back(std::move(node));
         }
         out.root = compiled[static_cast<size_t>(root)];
+        if (output >= 0) out.output = compiled[static_cast<size_t>(output)];
     }
 
     CompileNode userNode(const FlatNode& flatNode) {
@@ -338,7 +388,7 @@ CompileGraph buildCompileGraph(const Graph& graph, const NodeLibrary& library,
     resolveGraph(copy);
     CompileBuilder builder(copy, library);
     for (const auto& d : validateGraph(copy)) builder.out.diagnostics.push_back(d);
-    builder.build(options.root);
+    builder.build(options);
     return std::move(builder.out);
 }
 

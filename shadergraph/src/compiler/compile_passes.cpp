@@ -288,6 +288,25 @@ public:
         return at;
     }
 
+    // A preview's color lit as a matte surface, as the Lambert node lights it: the ambient in
+    // the Base pass, each light with its attenuation and shadow in the Light pass.
+    int litOp(int colorOp, const std::string& color) {
+        Op op;
+        op.deps.push_back(colorOp);
+        op.light = lightPass();
+        std::string lighting = lightPass() ? "max(dot($worldNormal, $lightDirection), 0.0) * "
+                                             "($lightColor * ($lightAttenuation * $lightShadow / "
+                                             "3.14159265))"
+                                           : "$ambient";
+        std::string expression = replaceBuiltins(lighting, [&](const std::string& name) {
+            return builtinRead(name, op.deps).value_or("$" + name);
+        });
+        op.variables.push_back({"previewLit", SlotType::Vec3, false});
+        op.code.push_back("vec3 previewLit = " + color + " * " + expression + ";");
+        ops.push_back(std::move(op));
+        return static_cast<int>(ops.size()) - 1;
+    }
+
     std::string variableName(int index, const std::string& slot) const {
         const CompileNode& node = mGraph.nodes[static_cast<size_t>(index)];
         std::string base = identifier(node.origin == NodeOrigin::User        ? node.type
@@ -487,13 +506,6 @@ std::string previewColor(const CompileNode& root, const std::string& output,
     }
 }
 
-void buildPreview(PassBuilder& builder, const CompileGraph& graph, const std::string& output,
-                  BuiltPass& pass) {
-    pass.fragmentRoots.push_back(builder.nodeOp(graph.root, output));
-    pass.outputs.color =
-        previewColor(rootOf(graph), output, builder.variableName(graph.root, output));
-}
-
 // One input of the Output node: what it reads, and where the pass puts it.
 void readOutputInput(PassBuilder& builder, const CompileNode& root, const CompileInput& in,
                      BuiltPass& pass) {
@@ -508,6 +520,30 @@ void readOutputInput(PassBuilder& builder, const CompileNode& root, const Compil
         pass.vertexRoots.push_back(
             builder.moveVertices(deps.empty() ? -1 : deps.front(), expression));
         pass.worldPosition = "movedWorldPosition";
+    }
+}
+
+// A preview: the mesh moved as the Output node's Vertex Position moves it (when the compile
+// graph kept the Output node), then the root's output as the color, lit when asked.
+void buildPreview(PassBuilder& builder, const CompileGraph& graph, const PassRequest& request,
+                  BuiltPass& pass) {
+    if (graph.output >= 0) {
+        const CompileNode& output = graph.nodes[static_cast<size_t>(graph.output)];
+        for (const CompileInput& in : output.inputs) {
+            if (in.name == "Vertex Position" && (in.source >= 0 || in.published))
+                readOutputInput(builder, output, in, pass);
+        }
+    }
+    if (request.mode == Mode::ShadowCaster) return;
+    const std::string& out = request.previewOutput;
+    int colorOp = builder.nodeOp(graph.root, out);
+    std::string color = previewColor(rootOf(graph), out, builder.variableName(graph.root, out));
+    if (request.previewLit) {
+        pass.fragmentRoots.push_back(builder.litOp(colorOp, color));
+        pass.outputs.color = "previewLit";
+    } else {
+        pass.fragmentRoots.push_back(colorOp);
+        pass.outputs.color = color;
     }
 }
 
@@ -540,7 +576,7 @@ BuiltPass buildPass(const CompileGraph& graph, const PassRequest& request, Prope
     pass.mode = request.mode;
     PassBuilder builder(graph, request.mode, properties);
     if (request.preview) {
-        buildPreview(builder, graph, request.previewOutput, pass);
+        buildPreview(builder, graph, request, pass);
     } else {
         buildFromOutputNode(builder, graph, request.rootInputs, pass);
     }

@@ -108,6 +108,7 @@ struct PassRequest {
     std::vector<std::string> rootInputs;  // the Output node's inputs this pass draws
     bool preview = false;                 // draw one output of the root node instead
     std::string previewOutput;
+    bool previewLit = false;  // ... lit as a matte surface (Base: ambient; Light: each light)
 };
 
 // The ops of one pass, from the compile graph's root; textures it reads join `properties`.
