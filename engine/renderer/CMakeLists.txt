@@ -12,6 +12,7 @@ loom_library(loom_renderer EXPORT_NAME renderer
         src/renderer.cpp
         src/shadow_maps.cpp
         src/renderer_shadows.cpp
+        src/renderer_bounds.cpp
         src/behaviour.cpp
     PUBLIC_DEPS
         loom_scene

@@ -542,5 +542,61 @@ TEST(RenderPasses, OpaqueFrontToBackThenTransparentBackToFront) {
     EXPECT_EQ(order, (std::vector<NodeId>{high, low, glassLow, glassHigh}));
 }
 
+// [SECTION] Where the vertex stage puts the vertices (the shader graph previews' framing)
+TEST(RenderVertices, DrawnVerticesAreWhereTheVertexStageMovesThem) {
+    gpu();
+    AssetCache assets;
+    auto swell = std::make_shared<Material>();
+    swell->effect = assets.generatedEffect("swell.shader", R"(Shader "Test/Swell" {
+    Properties { _Swell ("Swell", Float) = 2.0 }
+    SubShader {
+        Pass {
+            Tags { "LightMode" = "Base" }
+            GLSLPROGRAM
+            #include "Loom.glsl"
+            uniform float _Swell;
+            #ifdef VERTEX
+            void main() {
+                vec3 p = loom_Position * vec3(_Swell, 1.0, 1.0) + vec3(0.0, 0.5, 0.0);
+                gl_Position = loom_worldToClip(loom_objectToWorld(p));
+            }
+            #endif
+            #ifdef FRAGMENT
+            out vec4 fragColor;
+            void main() { fragColor = vec4(1.0); }
+            #endif
+            ENDGLSL
+        }
+    }
+})");
+    std::shared_ptr<Mesh> sphere = makeSphere(1.0f, 8, 12);
+    Renderer renderer(assets);
+    glm::mat4 world = glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, 10.0f));
+    auto boundsOf = [](const std::vector<glm::vec3>& points) {
+        Bounds b{glm::vec3(1e30f), glm::vec3(-1e30f)};
+        for (const glm::vec3& p : points) b.min = glm::min(b.min, p), b.max = glm::max(b.max, p);
+        return b;
+    };
+    std::vector<glm::vec3> drawn = renderer.drawnVertices(*sphere, *swell, world);
+    ASSERT_EQ(drawn.size(), sphere->vertices.size());
+    Bounds b = boundsOf(drawn);
+    EXPECT_NEAR(b.min.x, -2.0f, 1e-4f);  // the default _Swell
+    EXPECT_NEAR(b.max.x, 2.0f, 1e-4f);
+    EXPECT_NEAR(b.min.y, -0.5f, 1e-4f);
+    EXPECT_NEAR(b.max.y, 1.5f, 1e-4f);
+    EXPECT_NEAR(b.min.z, 9.0f, 1e-4f);  // and the object's transform
+    EXPECT_NEAR(b.max.z, 11.0f, 1e-4f);
+    // The material's own value, as it draws with it.
+    swell->setFloat("_Swell", 4.0f);
+    EXPECT_NEAR(boundsOf(renderer.drawnVertices(*sphere, *swell, world)).max.x, 4.0f, 1e-4f);
+    // A vertex stage that does not move the mesh gives its own vertices back, moved by world.
+    auto plain = std::make_shared<Material>();
+    plain->effect = assets.builtinEffect("Default");
+    Bounds still = boundsOf(renderer.drawnVertices(*sphere, *plain, world));
+    EXPECT_NEAR(still.max.x, 1.0f, 1e-4f);
+    EXPECT_NEAR(still.max.z, 11.0f, 1e-4f);
+    EXPECT_TRUE(renderer.problems().empty());
+}
+
 }  // namespace
 }  // namespace loom

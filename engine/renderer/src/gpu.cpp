@@ -176,4 +176,31 @@ std::unique_ptr<GpuProgram> GpuCache::link(const CompiledVariant& variant,
     return program;
 }
 
+std::unique_ptr<GpuProgram> GpuCache::linkPositionFeedback(const CompiledVariant& variant,
+                                                           std::vector<Diagnostic>& problems) {
+    auto program = std::make_unique<GpuProgram>();
+    if (!variant.vertex || !variant.vertex->ok) return program;
+    std::string log;
+    GLuint vs = compileGlStage(GL_VERTEX_SHADER, *variant.vertex, log);
+    program->id = glCreateProgram();
+    glAttachShader(program->id, vs);
+    const char* captured[] = {"gl_Position"};
+    glTransformFeedbackVaryings(program->id, 1, captured, GL_INTERLEAVED_ATTRIBS);
+    glLinkProgram(program->id);
+    glDeleteShader(vs);
+    GLint linked = 0;
+    glGetProgramiv(program->id, GL_LINK_STATUS, &linked);
+    if (!linked) {
+        char buffer[4096] = {};
+        glGetProgramInfoLog(program->id, sizeof(buffer), nullptr, buffer);
+        problems.push_back(
+            makeDiagnostic(DiagnosticCode::GlslLinkError, Severity::Error, "", "", 0, 0,
+                           "the GL driver refused the vertex stage: " + log + buffer));
+        return program;
+    }
+    readUniforms(*program);
+    program->ok = true;
+    return program;
+}
+
 }  // namespace loom

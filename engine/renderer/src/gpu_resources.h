@@ -48,6 +48,10 @@ public:
     // Links the two stages; on failure `ok` is false and the log is in `problems`.
     static std::unique_ptr<GpuProgram> link(const CompiledVariant& variant,
                                             std::vector<Diagnostic>& problems);
+    // The vertex stage alone, its gl_Position captured by transform feedback (no fragment
+    // stage: it draws with GL_RASTERIZER_DISCARD). Renderer::drawnVertices.
+    static std::unique_ptr<GpuProgram> linkPositionFeedback(const CompiledVariant& variant,
+                                                            std::vector<Diagnostic>& problems);
 
 private:
     std::map<const Mesh*, std::unique_ptr<GpuMesh>> mMeshes;

@@ -673,7 +673,7 @@ static std::vector<DrawItem>::iterator sortForDrawing(std::vector<DrawItem>& ite
     return opaqueEnd;
 }
 
-static void clearTarget(const RenderTarget& target) {
+static void clearTarget(const RenderTarget& target, glm::vec3 color) {
     glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer());
     glViewport(0, 0, target.width(), target.height());
     glEnable(GL_FRAMEBUFFER_SRGB);
@@ -681,7 +681,7 @@ static void clearTarget(const RenderTarget& target) {
     glDepthMask(GL_TRUE);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glDisable(GL_SCISSOR_TEST);
-    glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+    glClearColor(color.r, color.g, color.b, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 }
 
@@ -769,7 +769,7 @@ FrameStats Renderer::render(const Scene& scene, const View& view, RenderTarget& 
     renderShadowMaps(f, items, lights);
     auto opaqueEnd = sortForDrawing(items);
 
-    clearTarget(target);
+    clearTarget(target, clearColor);
     FrameLights frameLights = lightsInView(f, lights);
     drawOpaque(f, {items.begin(), opaqueEnd}, frameLights);
     drawTransparent(f, {opaqueEnd, items.end()}, frameLights);

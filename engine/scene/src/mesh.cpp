@@ -193,4 +193,52 @@ std::shared_ptr<Mesh> makeSphere(float radius, int rings, int segments) {
     return mesh;
 }
 
+namespace {
+
+// A quad of two triangles facing `normal`, its corners `origin`, +u, +u+v, +v (counter-
+// clockwise seen from the front), UVs 0..1 along u and v.
+void addQuad(Mesh& mesh, glm::vec3 origin, glm::vec3 u, glm::vec3 v) {
+    glm::vec3 normal = glm::normalize(glm::cross(u, v));
+    glm::vec4 tangent(glm::normalize(u), 1.0f);
+    const uint32_t first = uint32_t(mesh.vertices.size());
+    const glm::vec2 uvs[] = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+    const glm::vec3 corners[] = {origin, origin + u, origin + u + v, origin + v};
+    for (int i = 0; i < 4; ++i) {
+        Vertex vertex;
+        vertex.position = corners[i];
+        vertex.normal = normal;
+        vertex.tangent = tangent;
+        vertex.uv0 = uvs[i];
+        mesh.vertices.push_back(vertex);
+    }
+    mesh.indices.insert(mesh.indices.end(),
+                        {first, first + 1, first + 2, first, first + 2, first + 3});
+}
+
+}  // namespace
+
+std::shared_ptr<Mesh> makeCube(float size) {
+    auto mesh = std::make_shared<Mesh>();
+    mesh->name = "cube";
+    const float h = size * 0.5f;
+    const glm::vec3 x(size, 0, 0), y(0, size, 0), z(0, 0, size);
+    addQuad(*mesh, {-h, -h, h}, x, y);   // +Z
+    addQuad(*mesh, {h, -h, -h}, -x, y);  // -Z
+    addQuad(*mesh, {h, -h, h}, -z, y);   // +X
+    addQuad(*mesh, {-h, -h, -h}, z, y);  // -X
+    addQuad(*mesh, {-h, h, h}, x, -z);   // +Y
+    addQuad(*mesh, {-h, -h, -h}, x, z);  // -Y
+    mesh->computeBounds();
+    return mesh;
+}
+
+std::shared_ptr<Mesh> makePlane(float size) {
+    auto mesh = std::make_shared<Mesh>();
+    mesh->name = "plane";
+    const float h = size * 0.5f;
+    addQuad(*mesh, {-h, 0, h}, {size, 0, 0}, {0, 0, -size});
+    mesh->computeBounds();
+    return mesh;
+}
+
 }  // namespace loom

@@ -87,11 +87,20 @@ public:
     SurfaceBuffer renderShadowDebug(const Scene& scene, const View& view, NodeId light, int width,
                                     int height);
 
+    // Where `material`'s vertex stage puts each of `mesh`'s vertices drawn at `world` (its
+    // first pass that is no ShadowCaster, with the material's keywords; time 0), in world
+    // space, read back from the GPU (transform feedback): for framing what a shader that
+    // moves vertices draws (the shader graph's node previews). Empty when the material has no
+    // vertex stage that builds.
+    std::vector<glm::vec3> drawnVertices(const Mesh& mesh, const Material& material,
+                                         const glm::mat4& world);
+
     // Draws `node`'s meshes as an outline (wireframe over what is there), for the editor.
     void drawOutline(const Scene& scene, const View& view, RenderTarget& target, NodeId node,
                      glm::vec4 color);
 
-    float time = 0.0f;  // seconds, for loom_Time
+    float time = 0.0f;           // seconds, for loom_Time
+    glm::vec3 clearColor{0.0f};  // linear: where nothing is drawn
     ShadowTuning shadows;
     bool scissorLights = true;  // limit light passes to the light's screen rectangle
     // ... and, on a target with a stencil buffer, to the pixels inside a point or spot

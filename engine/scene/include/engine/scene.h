@@ -60,6 +60,10 @@ struct Mesh {
 // A UV sphere of `rings` x `segments` quads, with normals, tangents (along +U) and UVs
 // (U around, V from the top): for previews and tests.
 std::shared_ptr<Mesh> makeSphere(float radius, int rings, int segments);
+// A cube of `size` (six faces, each with its own normals and UVs 0..1), and a square plane of
+// `size` facing up (+Y): the editor's Create menu and the graph's preview meshes.
+std::shared_ptr<Mesh> makeCube(float size);
+std::shared_ptr<Mesh> makePlane(float size);
 
 // [SECTION] Components
 enum class LightType { Directional, Point, Spot };
