@@ -198,6 +198,7 @@ static bool buildUi(EditorState& s, const EditorOptions& o, EditorInput& input, 
     ImGui::NewFrame();
     s.context->widgets.clear();
     drawLayout(s, width, height);
+    for (auto& p : s.plugins) p->drawOverlay(*s.context);
     handleShortcuts(s);
     drawQuitPrompt(s);
     std::vector<std::function<void()>> edits;

@@ -1,6 +1,8 @@
 // The editor's panels: toolbar, hierarchy, inspector, problems, the scene view (the real
 // renderer, orbit camera, picking, gizmos) and the quit prompt. Takes the editor's state;
 // gives ImGui windows' contents and edits (undo steps recorded by editor_actions.cpp).
+#include <utility>
+
 #include <imgui.h>
 
 #include "editor_internal.h"
@@ -299,7 +301,15 @@ void drawSceneView(EditorState& s) {
     RenderTarget& target = *s.sceneTarget;
     if (w != target.width() || h != target.height()) target.resize(w, h);
     View view = s.camera.view(float(w) / float(h));
+    // What plugins have nodes drawn with (EditorContext::drawnWith), for this draw only.
+    std::vector<std::pair<MeshRenderer*, std::shared_ptr<Material>>> own;
+    for (const auto& [node, material] : s.context->drawnWith) {
+        if (node >= s.scene->nodes.size() || !material) continue;
+        for (MeshRenderer& r : s.scene->node(node).renderers)
+            own.emplace_back(&r, std::exchange(r.material, material));
+    }
     s.context->sceneStats = s.renderer->render(*s.scene, view, target);
+    for (auto& [r, material] : own) r->material = std::move(material);
     s.sceneViewDrawn = true;
     if (s.context->selection != kNoNode && s.context->selection < s.scene->nodes.size())
         s.renderer->drawOutline(*s.scene, view, target, s.context->selection,

@@ -57,6 +57,10 @@ struct EditorContext {
     GizmoHandles gizmo;
     // The scene has changes that are not saved (the window's title shows a '*').
     bool sceneUnsaved = false;
+    // Materials the scene view draws nodes with instead of their own, for as long as a plugin
+    // keeps them here (the graph plugin's Preview on object): every primitive of the node
+    // draws with it. The scene itself does not change: no undo step, nothing to save.
+    std::map<NodeId, std::shared_ptr<Material>> drawnWith;
     // Where the editor's own buttons and menu items were last drawn (their centres, window
     // pixels), by label ("Play", "Create", "Spot Light", "Don't Save"; an asset browser item
     // by "asset:" and its path, a folder by "folder:" and its path): scripts click them as a
@@ -101,6 +105,9 @@ public:
     // Events.
     virtual void onSelect(EditorContext&, NodeId) {}
     virtual void onFrame(EditorContext&, float /*dt*/) {}
+    // Every frame inside the UI, after the panels, whichever are shown: a plugin's keys that
+    // act anywhere, and what it draws over the scene view (ImGui's foreground draw list).
+    virtual void drawOverlay(EditorContext&) {}
     virtual void onPlay(EditorContext&, bool /*playing*/) {}
     // The asset browser: what the plugin makes with "Create" in a folder ("Graph Material"),
     // making one (returns its path, empty when it could not: the problems in the log), opening
