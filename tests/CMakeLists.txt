@@ -155,7 +155,10 @@ loom_test(graph_materials_test SOURCES plugin/graph_materials_test.cpp DEPS Loom
 # It drives the plugin's private build worker (plugin/graph_editor/src/graph_compiler.h).
 target_include_directories(graph_materials_test PRIVATE ${PROJECT_SOURCE_DIR}/plugin/graph_editor/src)
 loom_test(graph_session_test SOURCES plugin/graph_session_test.cpp DEPS Loom::graph_editor)
+# Node previews offscreen.
+loom_test(graph_preview_test SOURCES plugin/graph_preview_test.cpp DEPS Loom::graph_editor)
 loom_test(editor_graph_test SOURCES plugin/editor_graph_test.cpp DEPS Loom::graph_editor glfw)
+loom_test(editor_preview_test SOURCES plugin/editor_preview_test.cpp DEPS Loom::graph_editor glfw)
 loom_test(editor_kill_test SOURCES plugin/editor_kill_test.cpp DEPS Loom::graph_editor)
 loom_test(editor_startup_test SOURCES plugin/editor_startup_test.cpp DEPS Loom::graph_editor)
 

@@ -7,6 +7,8 @@ loom_library(loom_graph_editor EXPORT_NAME graph_editor
         src/graph_plugin.cpp
         src/graph_plugin_save.cpp
         src/graph_plugin_previews.cpp
+        src/graph_plugin_onobject.cpp
+        src/graph_preview.cpp
         src/graph_plugin_panel.cpp
         src/graph_plugin_inspector.cpp
         src/graph_session.cpp

@@ -3,6 +3,7 @@
 #include "plugin/graph_editor.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "graph_editor_internal.h"
 
@@ -39,6 +40,11 @@ void syncWithDocument(GraphEditorState& s, const sg::Document& document) {
     }
     std::erase_if(s.selection, [&](sg::NodeId id) {
         return !sg::findNode(document.graph, id) || sg::scopeOf(document.graph, id) != s.scope();
+    });
+    std::erase_if(s.previewOutputs, [&](const auto& chosen) {
+        const sg::Node* node = sg::findNode(document.graph, chosen.first);
+        const sg::Slot* slot = node ? node->findSlot(chosen.second) : nullptr;
+        return !slot || slot->direction != sg::Direction::Output;
     });
 }
 
@@ -140,6 +146,8 @@ GraphEditor::~GraphEditor() = default;
 void GraphEditor::draw(GraphSession& session, const GraphView& view) {
     GraphEditorState& s = *mState;
     syncWithDocument(s, session.document());
+    s.onObject = view.onObject;
+    s.onObjectTarget = view.onObjectTarget;
     // The keys are the graph's with the mouse over it, or with it focused and the mouse over
     // no other window (the scene view's keys act while the mouse is over the scene).
     s.panelActive = ImGui::IsWindowHovered(ImGuiHoveredFlags_ChildWindows) ||
@@ -162,6 +170,26 @@ void GraphEditor::draw(GraphSession& session, const GraphView& view) {
 
 void GraphEditor::reset() {
     *mState = ui::GraphEditorState{};
+}
+
+std::string GraphEditor::previewOutput(sg::NodeId node) const {
+    auto it = mState->previewOutputs.find(node);
+    return it == mState->previewOutputs.end() ? std::string() : it->second;
+}
+
+const std::map<sg::NodeId, std::string>& GraphEditor::previewOutputs() const {
+    return mState->previewOutputs;
+}
+
+void GraphEditor::setPreviewOutput(sg::NodeId node, std::string output) {
+    if (output.empty())
+        mState->previewOutputs.erase(node);
+    else
+        mState->previewOutputs[node] = std::move(output);
+}
+
+std::optional<OnObjectRequest> GraphEditor::takeOnObjectRequest() {
+    return std::exchange(mState->onObjectRequest, std::nullopt);
 }
 
 sg::NodeId GraphEditor::scope() const {
@@ -241,6 +269,21 @@ std::optional<ScreenRect> GraphEditor::settingScreenRect(sg::NodeId node,
     return std::nullopt;
 }
 
+std::optional<ScreenRect> GraphEditor::valueScreenRect(sg::NodeId node,
+                                                       const std::string& input) const {
+    const ui::NodeBox* box = mState->geometry.find(node);
+    if (!box || box->mode == sg::WindowMode::Minimized || box->thin || !box->node)
+        return std::nullopt;
+    const sg::Slot* model = box->node->findSlot(input);
+    for (const auto& slot : box->inputs) {
+        if (slot.name != input || slot.connected || !model) continue;
+        double x = box->position.x + box->editorX, y = box->position.y + slot.rowY;
+        double width = ui::editorWidth(ui::valueEditorFor(*model));
+        return ScreenRect{graphToScreen({x, y}), graphToScreen({x + width, y + ui::kRowHeight})};
+    }
+    return std::nullopt;
+}
+
 std::optional<ImVec2> GraphEditor::titleBarScreenPosition(sg::NodeId node) const {
     const ui::NodeBox* box = mState->geometry.find(node);
     if (!box) return std::nullopt;
@@ -253,6 +296,12 @@ std::optional<ImVec2> GraphEditor::modeButtonScreenPosition(sg::NodeId node) con
     if (!box) return std::nullopt;
     double x = box->max().x - ui::kPadding - ui::kModeButtonSize * 0.5;
     return graphToScreen({x, box->position.y + ui::kTitleHeight * 0.5});
+}
+
+std::optional<ImVec2> GraphEditor::menuItemScreenPosition(const std::string& label) const {
+    auto it = mState->menuItems.find(label);
+    if (it == mState->menuItems.end()) return std::nullopt;
+    return it->second;
 }
 
 ImVec2 GraphEditor::graphToScreen(sg::Vec2 position) const {

@@ -458,22 +458,29 @@ void drawSettings(GraphEditorState& s, const NodeBox& box) {
     }
 }
 
+// The preview field: square, centred in the node (the host frames its image for a square).
 void drawPreview(const GraphEditorState& s, const NodeBox& box, const GraphView& view) {
     if (box.previewY < 0.0f) return;
     ImDrawList* dl = canvasDrawList();
-    ImVec2 a = s.screen({box.position.x + kPadding, box.position.y + box.previewY});
-    ImVec2 b = s.screen(
-        {box.position.x + box.size.x - kPadding, box.position.y + box.previewY + kPreviewSize});
+    float left = box.position.x + (box.size.x - kPreviewSize) * 0.5f;
+    ImVec2 a = s.screen({left, box.position.y + box.previewY});
+    ImVec2 b = s.screen({left + kPreviewSize, box.position.y + box.previewY + kPreviewSize});
+    ImVec2 inset{4.0f * s.zoom(), 4.0f * s.zoom()};
     auto it = view.previews.find(box.id);
     if (it == view.previews.end() || !it->second.texture) {
         dl->AddRectFilled(a, b, IM_COL32(24, 24, 28, 255));
-        text(a + ImVec2{4.0f * s.zoom(), 4.0f * s.zoom()}, kTextDim, "no preview");
+        bool failed = it != view.previews.end() && !it->second.message.empty();
+        const char* what = failed ? it->second.message.c_str() : "building...";
+        ImGui::PushClipRect(a, b, true);
+        dl->AddText(ImGui::GetFont(), ImGui::GetFontSize(), a + inset, failed ? kWarning : kTextDim,
+                    what, nullptr, b.x - a.x - 2.0f * inset.x);
+        ImGui::PopClipRect();
         return;
     }
     const NodePreview& preview = it->second;
     ImU32 tint = preview.valid ? IM_COL32_WHITE : IM_COL32(255, 255, 255, 110);
     dl->AddImage(preview.texture, a, b, preview.uv0, preview.uv1, tint);
-    if (!preview.valid) text(a + ImVec2{4.0f * s.zoom(), 4.0f * s.zoom()}, kWarning, "stale");
+    if (!preview.valid) text(a + inset, kWarning, "stale");
 }
 
 void drawNode(GraphEditorState& s, const NodeBox& box, const GraphView& view) {
@@ -497,6 +504,9 @@ void drawNode(GraphEditorState& s, const NodeBox& box, const GraphView& view) {
     }
     if (box.kind == BoxKind::Node) drawPreview(s, box, view);
     ImGui::PopID();
+    if (box.kind == BoxKind::Node && s.onObject.node == box.id)  // Preview on object
+        canvasDrawList()->AddRect(lo + ImVec2{-3.0f, -3.0f}, hi + ImVec2{3.0f, 3.0f},
+                                  IM_COL32(90, 200, 255, 255), 6.0f * s.zoom(), 0, 2.0f);
 }
 
 void drawBezier(ImVec2 from, ImVec2 to, ImU32 color, float thickness, float zoom) {

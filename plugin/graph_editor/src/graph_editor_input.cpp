@@ -402,11 +402,32 @@ void viewKeys(GraphEditorState& s) {
         openAddNodePopup(s, inside ? mouse : s.canvas.center());
     }
     if (pressedNamed(ImGuiKey_Escape)) s.selection.clear();
+    if (pressed('P')) {
+        Hit hit = hitTest(s.geometry, s.view, s.canvas.min, mousePos());
+        sg::NodeId node = hit.box >= 0 && s.geometry.boxes[size_t(hit.box)].kind == BoxKind::Node
+                              ? s.geometry.boxes[size_t(hit.box)].id
+                          : s.selection.size() == 1 ? *s.selection.begin()
+                                                    : sg::kNoNode;
+        togglePreviewOnObject(s, node, !ImGui::GetIO().KeyShift);
+    }
 }
 
 }  // namespace
 
 // [SECTION] Entry points
+void togglePreviewOnObject(GraphEditorState& s, sg::NodeId node, bool lit) {
+    bool same = node == s.onObject.node && lit == s.onObject.lit;
+    if (node == sg::kNoNode || same) {
+        if (s.onObject.node != sg::kNoNode) s.onObjectRequest = OnObjectRequest{sg::kNoNode};
+        return;
+    }
+    if (s.onObjectTarget.empty()) {
+        s.showToast("Select an object in the scene to draw this node on it");
+        return;
+    }
+    s.onObjectRequest = OnObjectRequest{node, lit};
+}
+
 void handleMouse(GraphEditorState& s, const GraphSession& session, const Hit& hit,
                  bool canvasHovered) {
     const sg::Document& document = session.document();

@@ -239,6 +239,13 @@ struct GraphEditorState {
     sg::NodeId renaming = sg::kNoNode;
     std::string renameBuffer;
     const char* openPopup = nullptr;  // opened in the canvas's id scope next
+    // Previews: which output each node's shows, Preview on object as the host does it (the
+    // last frame's GraphView::onObject) and a request for it this frame.
+    std::map<sg::NodeId, std::string> previewOutputs;
+    OnObjectRequest onObject;
+    std::string onObjectTarget;
+    std::optional<OnObjectRequest> onObjectRequest;
+    std::map<std::string, ImVec2> menuItems;  // the open context menu's items, by label
     // Messages and queued edits.
     std::string toast;
     double toastUntil = 0.0;
@@ -283,6 +290,9 @@ void openAddNodePopup(GraphEditorState& s, ImVec2 screen);
 // graph_editor_menus.cpp
 void drawHeader(GraphEditorState& s, const GraphSession& session, const GraphView& view);
 void drawPopups(GraphEditorState& s, const GraphSession& session);
+// P (Shift+P: unlit) on the node under the mouse, else the one selected: Preview on object,
+// or back when it is that node's already (or there is no node).
+void togglePreviewOnObject(GraphEditorState& s, sg::NodeId node, bool lit);
 void drawTextWindows(GraphEditorState& s, const GraphView& view, const void* id);
 std::vector<const sg::NodeDefinition*> searchNodes(const sg::NodeLibrary& library,
                                                    const std::string& text);

@@ -152,11 +152,53 @@ void drawStageMenu(GraphEditorState& s, const sg::Node& node) {
     ImGui::EndMenu();
 }
 
+// The centre of the last item drawn, remembered under `label` for scripts
+// (GraphEditor::menuItemScreenPosition).
+void rememberItem(GraphEditorState& s, const std::string& label) {
+    ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+    s.menuItems[label] = {(lo.x + hi.x) * 0.5f, (lo.y + hi.y) * 0.5f};
+}
+
+bool menuItem(GraphEditorState& s, const char* label, const char* shortcut = nullptr,
+              bool selected = false, bool enabled = true) {
+    bool clicked = ImGui::MenuItem(label, shortcut, selected, enabled);
+    rememberItem(s, label);
+    return clicked;
+}
+
+// Which output the node's preview shows (a node with more than one), and Preview on object.
+void drawPreviewItems(GraphEditorState& s, const sg::Node& node) {
+    if (node.outputs.empty()) return;
+    auto chosen = s.previewOutputs.find(node.id);
+    bool choose = node.outputs.size() > 1 && ImGui::BeginMenu("Preview output");
+    if (node.outputs.size() > 1) rememberItem(s, "Preview output");
+    if (choose) {
+        for (const sg::Slot& slot : node.outputs) {
+            bool current = chosen != s.previewOutputs.end() ? chosen->second == slot.name
+                                                            : &slot == &node.outputs.front();
+            bool clicked = ImGui::MenuItem(slot.name.c_str(), nullptr, current);
+            rememberItem(s, "Preview output: " + slot.name);
+            if (clicked && !current) s.previewOutputs[node.id] = slot.name;
+        }
+        ImGui::EndMenu();
+    }
+    bool on = s.onObject.node == node.id;
+    bool can = !s.onObjectTarget.empty() || on;
+    if (menuItem(s, "Preview on object", "P", on && s.onObject.lit, can))
+        togglePreviewOnObject(s, node.id, true);
+    if (menuItem(s, "Preview on object, unlit", "Shift+P", on && !s.onObject.lit, can))
+        togglePreviewOnObject(s, node.id, false);
+    if (!can && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+        ImGui::SetTooltip("Select an object in the scene to draw this node on it");
+    ImGui::Separator();
+}
+
 void drawNodeMenu(GraphEditorState& s, const GraphSession& session) {
     const sg::Node* node = sg::findNode(session.document().graph, s.menu.node);
     if (!node) return;
     ImGui::TextDisabled("%s", node->title().c_str());
     ImGui::Separator();
+    drawPreviewItems(s, *node);
     drawModeItems(s, session, node->id);
     drawStageMenu(s, *node);
     if (ImGui::MenuItem("Rename...")) {
@@ -232,6 +274,7 @@ void drawHiddenTransformMenu(GraphEditorState& s, const GraphSession& session) {
 }
 
 void drawContextMenu(GraphEditorState& s, const GraphSession& session) {
+    s.menuItems.clear();
     if (!ImGui::BeginPopup("##graph-menu")) return;
     switch (s.menu.kind) {
         case MenuKind::Node: drawNodeMenu(s, session); break;

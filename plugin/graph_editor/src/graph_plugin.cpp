@@ -5,6 +5,10 @@
 // inspector section are in their own files (graph_plugin_internal.h).
 #include "plugin/graph_plugin.h"
 
+#include <imgui.h>
+
+#include <utility>
+
 #include <shadergraph/compile_graph.h>
 
 #include "graph_plugin_internal.h"
@@ -93,8 +97,27 @@ double GraphEditorPlugin::lastGlslangMs() const {
     return mState->lastBuild ? mState->lastBuild->glslangMs : 0.0;
 }
 
+bool GraphEditorPlugin::previewsUpToDate() const {
+    const GraphPluginState& s = *mState;
+    return s.session && s.previews.upToDate(*s.session) && s.onObject.upToDate(*s.session);
+}
+
+std::optional<Image> GraphEditorPlugin::previewPixels(int node) const {
+    return mState->previews.pixels(node);
+}
+
+int GraphEditorPlugin::previewedOnObject() const {
+    return mState->onObject.request().node;
+}
+
+NodeId GraphEditorPlugin::previewObject() const {
+    return mState->onObject.object();
+}
+
 // [SECTION] The editor's events
 void GraphEditorPlugin::onSelect(EditorContext& e, NodeId node) {
+    // Preview on object draws on the object selected when it began: another one ends it.
+    if (node != mState->onObject.object()) mState->onObject.stop(e);
     if (node == kNoNode || node >= static_cast<NodeId>(e.scene.nodes.size())) return;
     for (const MeshRenderer& r : e.scene.node(node).renderers) {
         if (mState->open(e, r.material)) return;
@@ -106,10 +129,34 @@ void GraphEditorPlugin::onFrame(EditorContext& e, float) {
     if (!s.reopen.empty()) s.open(e, e.assets.material(std::exchange(s.reopen, {})));
     s.reloadIfChanged(e);
     if (!s.session) return;
-    s.previews.update(e, *s.session, s.view);
+    s.previews.update(e, *s.session, s.previewChoices(e), s.view);
+    s.onObject.update(e, *s.session, s.editor.previewOutput(s.onObject.request().node));
     if (!s.checkEdits(e) && s.session->modified()) s.materialFile.saveIfDue(e, *s.session);
     if (std::optional<GraphBuild> build = s.compiler.take()) s.applyBuild(e, std::move(*build));
     if (std::optional<GraphCounts> counts = s.compiler.takeCounts()) s.applyCounts(*counts);
+}
+
+void GraphEditorPlugin::drawOverlay(EditorContext& e) {
+    GraphPluginState& s = *mState;
+    bool panelKeys = std::exchange(s.panelHasKeys, false);  // P there is the graph editor's
+    if (!s.onObject.active() || !s.session) return;
+    const ImGuiIO& io = ImGui::GetIO();
+    if (!io.WantTextInput && !io.KeyCtrl) {
+        bool escape = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false);
+        if (escape || (!panelKeys && ImGui::IsKeyPressed('P', false))) {
+            s.onObject.stop(e);
+            return;
+        }
+    }
+    const sg::Node* node = sg::findNode(s.session->document().graph, s.onObject.request().node);
+    std::string text = e.scene.node(s.onObject.object()).name + " shows " +
+                       (node ? node->title() : std::string("?")) + " (Esc returns)";
+    ImVec2 at{e.viewOrigin.x + 8.0f, e.viewOrigin.y + e.viewSize.y - 24.0f};
+    ImDrawList* dl = ImGui::GetForegroundDrawList();
+    ImVec2 size = ImGui::CalcTextSize(text.c_str());
+    dl->AddRectFilled({at.x - 4.0f, at.y - 2.0f}, {at.x + size.x + 4.0f, at.y + size.y + 2.0f},
+                      IM_COL32(0, 0, 0, 150), 3.0f);
+    dl->AddText(at, IM_COL32(90, 200, 255, 255), text.c_str());
 }
 
 // [SECTION] The asset browser's files
@@ -135,12 +182,13 @@ void GraphEditorPlugin::onAssetMoved(EditorContext& e, const std::string& from,
     if (s.session && s.session->modified()) s.materialFile.save(e, *s.session);
     s.session.reset();
     s.material.reset();
-    s.startOver();
+    s.startOver(e);
     s.reopen = to;
 }
 
 // [SECTION] Opening a graph material
-void GraphPluginState::startOver() {
+void GraphPluginState::startOver(EditorContext& e) {
+    onObject.stop(e);
     editor.reset();
     lastBuild.reset();
     previews.clear();
@@ -169,7 +217,7 @@ bool GraphPluginState::open(EditorContext& e, const std::shared_ptr<Material>& g
             e.log.push_back(std::move(d));
         }
         session.reset();
-        startOver();
+        startOver(e);
         return true;
     }
     session = std::make_unique<GraphSession>(library, std::move(asset), file);
@@ -177,7 +225,7 @@ bool GraphPluginState::open(EditorContext& e, const std::shared_ptr<Material>& g
     view.name = file.stem().string();
     seenRevision = session->revision();
     drawnRevision = requestedRevision = seenRevision;
-    startOver();
+    startOver(e);
     compiler.request(generation, seenRevision, session->document().graph, library, view.name);
     requestedRevision = seenRevision;
     return true;
@@ -223,9 +271,10 @@ void GraphPluginState::afterEdit(EditorContext& e) {
         // Properties default differs, which the material's value overrides). A rebuilt
         // effect would make the renderer link every program again.
         applyPublishedValues();
-        if (drawnRevision == requestedRevision)
-            drawnRevision = requestedRevision = session->revision();
     }
+    // Nor for the layout (positions, window modes): the scene draws this revision already.
+    if (change != GraphSession::Change::Structure && drawnRevision == requestedRevision)
+        drawnRevision = requestedRevision = session->revision();
     if (change == GraphSession::Change::Structure) {
         compiler.request(generation, session->revision(), session->document().graph,
                          session->library(), view.name);

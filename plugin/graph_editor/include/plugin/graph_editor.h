@@ -60,6 +60,15 @@ struct NodePreview {
     ImTextureID texture = nullptr;
     bool valid = false;  // false: the last good image is stale (or there is none yet)
     ImVec2 uv0{0.0f, 1.0f}, uv1{1.0f, 0.0f};  // GL textures are upside down for ImGui
+    std::string message;  // why it is not valid ("Output has no output to preview")
+};
+
+// "Preview on object" (P, or the node menu): the node whose output the selected object draws
+// in the scene view instead of its material, until Escape or P again. The editor asks; the
+// host does it and says what it does in GraphView::onObject.
+struct OnObjectRequest {
+    sg::NodeId node = sg::kNoNode;  // kNoNode: stop
+    bool lit = true;                // the colour lit by the scene's lights and shadows
 };
 
 // What the host knows about the graph it hands the editor each frame.
@@ -72,8 +81,12 @@ struct GraphView {
     Cost cost = Cost::Unknown;
     sg::Diagnostics diagnostics;  // drawn on their nodes (and slots); inner ones on the group
     std::map<sg::NodeId, NodePreview> previews;  // for maximized nodes
-    std::string code;                            // the generated effect file ("Code" window)
-    std::string variants;                        // the variant list ("Variants" window)
+    // Preview on object: the node the selected object draws (kNoNode: none) and how, and the
+    // object a request would draw on (empty: none is selected; the menu entry is disabled).
+    OnObjectRequest onObject;
+    std::string onObjectTarget;
+    std::string code;      // the generated effect file ("Code" window)
+    std::string variants;  // the variant list ("Variants" window)
 };
 
 // A rectangle on the screen (ImGui's ImRect lives in imgui_internal.h).
@@ -113,6 +126,16 @@ public:
     std::string toast() const;
     bool addNodePopupOpen() const;
 
+    // [SECTION] Previews (view state, not saved: as pan and zoom)
+    // The output a node's preview shows (its menu's "Preview output"); "": its first colour
+    // output, else its first (a group: its first).
+    std::string previewOutput(sg::NodeId node) const;
+    const std::map<sg::NodeId, std::string>& previewOutputs() const;
+    void setPreviewOutput(sg::NodeId node, std::string output);
+    // A Preview on object asked for in the last frame (P, the node menu, the header's Stop),
+    // once.
+    std::optional<OnObjectRequest> takeOnObjectRequest();
+
     // [SECTION] Where things were drawn in the last frame (for tests and tools); none when
     // the node is not in the current scope or not drawn. Inside a group, `node` = the group
     // itself names its slots as the scope's edges: `output` true for a group input (a source
@@ -122,8 +145,12 @@ public:
     std::optional<ScreenRect> nodeScreenRect(sg::NodeId node) const;
     // The row of a setting's editor (a Custom GLSL node's code editor spans its lines).
     std::optional<ScreenRect> settingScreenRect(sg::NodeId node, const std::string& setting) const;
+    // The value editor of an unconnected input (a drag field, a colour swatch, a path).
+    std::optional<ScreenRect> valueScreenRect(sg::NodeId node, const std::string& input) const;
     std::optional<ImVec2> titleBarScreenPosition(sg::NodeId node) const;  // a place to grab
     std::optional<ImVec2> modeButtonScreenPosition(sg::NodeId node) const;
+    // The centre of an item of the open context menu, by its label ("Preview on object").
+    std::optional<ImVec2> menuItemScreenPosition(const std::string& label) const;
     ImVec2 graphToScreen(sg::Vec2 position) const;
     sg::Vec2 screenToGraph(ImVec2 position) const;
     ScreenRect canvasRect() const;

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include <engine/editor.h>
 
@@ -46,6 +47,9 @@ public:
     void drawInspector(EditorContext& e, NodeId node) override;
     void onSelect(EditorContext& e, NodeId node) override;
     void onFrame(EditorContext& e, float dt) override;
+    // Escape, and P away from the graph panel, end Preview on object; the scene view says
+    // what it shows.
+    void drawOverlay(EditorContext& e) override;
     // The asset browser: "New Graph Material" in a folder; a double-click on a graph material
     // opens its graph; the open one renamed or deleted is saved first and let go.
     std::vector<std::string> assetKinds() const override { return {"Graph Material"}; }
@@ -71,6 +75,14 @@ public:
     std::chrono::steady_clock::time_point drawnSince() const;
     // The glslang part of the last build's compile (0 before the first).
     double lastGlslangMs() const;
+    // Every maximized node's preview and the Preview on object show the graph as it is now.
+    bool previewsUpToDate() const;
+    // A maximized node's preview as drawn (rows top to bottom); none before it is drawn.
+    std::optional<Image> previewPixels(int node) const;  // an sg::NodeId
+    // The graph node (sg::NodeId; sg::kNoNode, -1: none) the selected object draws instead of
+    // its material (Preview on object), and that object (kNoNode: none).
+    int previewedOnObject() const;
+    NodeId previewObject() const;
 
 private:
     std::unique_ptr<GraphPluginState> mState;
