@@ -75,6 +75,30 @@ loom_cli_test(compile_graph_prints_effect 0 "Shader \"Graph/custom_ok\" \\{"
     compile ${CORPUS}/compile/custom_ok.mat)
 loom_cli_test(compile_broken_graph_exits_1 1 "error: node [0-9]+.*\\[graph\\.cycle\\]"
     compile ${CORPUS}/graphs/cycle.mat)
+# `loom preview`: a node's preview headless (what the image holds: graph_preview_test); bad
+# input names what and where, and exits 1.
+loom_cli_test(preview_writes_the_node_it_names 0
+    "wrote .*preview-glossy\\.png \\(64x64: node 4 'Glossy', on a cube\\)"
+    preview content/materials/silver.mat --node Glossy --mesh cube --size 64
+    -o ${CMAKE_CURRENT_BINARY_DIR}/preview-glossy.png)
+loom_cli_test(preview_unknown_node_exits_1 1
+    "silver\\.mat: error: no node named 'Nope'. its nodes are: 1 'Height' .* 4 'Glossy'"
+    preview content/materials/silver.mat --node Nope -o ${CMAKE_CURRENT_BINARY_DIR}/nope.png)
+loom_cli_test(preview_unknown_mesh_exits_1 1 "--mesh wants sphere, cube or plane, got 'cone'"
+    preview content/materials/silver.mat --node Glossy --mesh cone
+    -o ${CMAKE_CURRENT_BINARY_DIR}/nope.png)
+loom_cli_test(preview_unknown_output_exits_1 1
+    "silver\\.mat: error: node 4: Glossy has no output 'Shine' to preview \\[slot\\.not_found\\]"
+    preview content/materials/silver.mat --node Glossy --slot Shine
+    -o ${CMAKE_CURRENT_BINARY_DIR}/nope.png)
+loom_cli_test(preview_output_node_exits_1 1
+    "node 16: Output has no output to preview \\[graph\\.no_output\\]"
+    preview content/materials/silver.mat --node 16 -o ${CMAKE_CURRENT_BINARY_DIR}/nope.png)
+loom_cli_test(preview_broken_graph_exits_1 1 "cycle\\.mat: error: node [0-9]+.*\\[graph\\.cycle\\]"
+    preview ${CORPUS}/graphs/cycle.mat --node 1 -o ${CMAKE_CURRENT_BINARY_DIR}/nope.png)
+loom_cli_test(preview_glsl_error_names_the_node 1
+    "node 1 'Custom GLSL': 'brightnes' : undeclared identifier"
+    preview ${CORPUS}/compile/custom_typo.mat --node 2 -o ${CMAKE_CURRENT_BINARY_DIR}/nope.png)
 loom_cli_test(check_graph_glsl_error_names_node 1
     "custom_typo\\.mat#graph:[0-9]+:[0-9]+: error: node 1 'Custom GLSL': 'brightnes' : undeclared identifier"
     check ${CORPUS}/compile/custom_typo.mat)
@@ -155,8 +179,10 @@ loom_test(graph_materials_test SOURCES plugin/graph_materials_test.cpp DEPS Loom
 # It drives the plugin's private build worker (plugin/graph_editor/src/graph_compiler.h).
 target_include_directories(graph_materials_test PRIVATE ${PROJECT_SOURCE_DIR}/plugin/graph_editor/src)
 loom_test(graph_session_test SOURCES plugin/graph_session_test.cpp DEPS Loom::graph_editor)
-# Node previews offscreen.
+# Node previews offscreen, and `loom preview` run as a user runs it (the program it runs).
 loom_test(graph_preview_test SOURCES plugin/graph_preview_test.cpp DEPS Loom::graph_editor)
+target_compile_definitions(graph_preview_test PRIVATE LOOM_PROGRAM="$<TARGET_FILE:loom>")
+add_dependencies(graph_preview_test loom)
 loom_test(editor_graph_test SOURCES plugin/editor_graph_test.cpp DEPS Loom::graph_editor glfw)
 loom_test(editor_preview_test SOURCES plugin/editor_preview_test.cpp DEPS Loom::graph_editor glfw)
 loom_test(editor_kill_test SOURCES plugin/editor_kill_test.cpp DEPS Loom::graph_editor)

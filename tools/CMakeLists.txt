@@ -9,6 +9,7 @@ add_executable(loom
     loom_textures.cpp
     loom_edit.cpp
     loom_compile.cpp
+    loom_preview.cpp
     loom_bench_edit.cpp
     loom_bench_browser.cpp
     loom_bench_open.cpp

@@ -24,6 +24,7 @@ Run addShadowcheck(CLI::App& app);
 Run addTextures(CLI::App& app);
 Run addEdit(CLI::App& app);
 Run addCompile(CLI::App& app);
+Run addPreview(CLI::App& app);
 
 struct EditBench {
     std::string scene, node = "Steel Wall";

@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
     add(addShadowcheck);
     add(addTextures);
     add(addCompile);
+    add(addPreview);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -1,9 +1,11 @@
 // Node previews as the graph editor and `loom preview` make them (plugin/graph_preview.h),
 // offscreen: every node with an output has one, groups included; silver.mat's Glossy group
 // shows the brushed metal it makes; magnify.mat's Add node, which enlarges the sphere, is
-// framed so that the whole enlarged sphere fits (thesis fig. 8.6); the preview meshes.
+// framed so that the whole enlarged sphere fits (thesis fig. 8.6); the preview meshes; and
+// the `loom` command writing the same image.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <set>
 
 #include <plugin/graph_materials.h>
@@ -199,6 +201,25 @@ TEST(GraphPreview, EveryPreviewMeshFitsTheFieldAndLooksItsOwn) {
     // A sphere's disc, a cube's hexagon and a plane seen slanting cover the field differently.
     EXPECT_GT(std::abs(fractions[0] - fractions[1]), 0.02);
     EXPECT_GT(std::abs(fractions[0] - fractions[2]), 0.02);
+}
+
+// [SECTION] `loom preview`
+TEST(GraphPreview, LoomPreviewWritesSilversGlossyGroup) {
+    fs::path out = testDir() / "x.png";
+    std::string command = std::string(LOOM_PROGRAM) + " preview " +
+                          sourcePath("content/materials/silver.mat") +
+                          " --node Glossy --size 128 -o " + out.string() + " > " +
+                          (testDir() / "stdout.txt").string();
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    std::vector<Diagnostic> problems;
+    std::optional<Image> image = loadImage(out.string(), problems);
+    ASSERT_TRUE(image) << describe(problems);
+    EXPECT_EQ(image->width, 128);
+    Coverage c = coverage(*image);
+    EXPECT_GT(c.colours, 500);
+    EXPECT_EQ(c.borderPixels, 0);
+    EXPECT_GT(brightnessSpread(*image), 12.0);
+    EXPECT_NE(readText(testDir() / "stdout.txt").find("node 4 'Glossy'"), std::string::npos);
 }
 
 }  // namespace
