@@ -139,7 +139,7 @@ void GraphEditorPlugin::onFrame(EditorContext& e, float) {
 void GraphEditorPlugin::drawOverlay(EditorContext& e) {
     GraphPluginState& s = *mState;
     bool panelKeys = std::exchange(s.panelHasKeys, false);  // P there is the graph editor's
-    if (!s.onObject.active() || !s.session) return;
+    if (!s.onObject.active() || !s.session || s.onObject.object() >= e.scene.nodes.size()) return;
     const ImGuiIO& io = ImGui::GetIO();
     if (!io.WantTextInput && !io.KeyCtrl) {
         bool escape = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false);

@@ -133,7 +133,8 @@ private:
     std::uint64_t mSerial = 0;  // grows when mGraph changes
     // GL: the frame thread's. Made with the first preview drawn.
     std::unique_ptr<Renderer> mRenderer;
-    PreviewStage mStage;  // the mesh and the light, plain data
+    PreviewStage mStage;                      // the mesh and the light, plain data
+    PreviewMesh mMesh = PreviewMesh::Sphere;  // as chosen
     std::shared_ptr<Mesh> mObjectMesh;
     View mView;  // the framing, of the mesh as the newest batch's vertex stage moves it
 };

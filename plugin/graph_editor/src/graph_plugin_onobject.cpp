@@ -88,8 +88,9 @@ void ObjectPreview::update(EditorContext& e, const GraphSession& session,
                            const std::string& output) {
     if (!active()) return;
     if (mObject >= static_cast<NodeId>(e.scene.nodes.size()) ||
-        e.scene.node(mObject).renderers.empty()) {
-        stop(e);  // the object went (an undo of its creation)
+        e.scene.node(mObject).renderers.empty() ||
+        !sg::findNode(session.document().graph, mWanted.node)) {
+        stop(e);  // the object went (an undo of its creation), or the node did
         return;
     }
     mWanted.output = output;

@@ -112,10 +112,12 @@ void GraphPreviews::update(EditorContext& e, const GraphSession& session,
             ++mSerial;
         }
     }
+    // (The stage draws a sphere for the selected object's mesh while nothing is selected.)
     bool objectChanged = choices.mesh == PreviewMesh::Object && choices.objectMesh != mObjectMesh;
-    if (choices.mesh != mStage.mesh() || objectChanged) {
+    if (choices.mesh != mMesh || objectChanged) {
+        mMesh = choices.mesh;
         mObjectMesh = choices.objectMesh;
-        mStage.setMesh(choices.mesh, mObjectMesh);
+        mStage.setMesh(mMesh, mObjectMesh);
         drawAgain(e);
     }
     drawBuilt(e, session);

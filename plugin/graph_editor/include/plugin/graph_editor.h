@@ -35,9 +35,12 @@
 //   Ctrl+G, Ctrl+Shift+G            group, ungroup
 //   Ctrl+A, Escape                  select everything; drop the selection (or a dragged wire)
 //   Ctrl+Z, Ctrl+Shift+Z, Ctrl+Y    undo, redo
+//   P, Shift+P                      Preview on object (lit, unlit) of the node under the
+//                                   mouse, or the one selected; again: back (the host does
+//                                   it: takeOnObjectRequest)
 // Shortcuts work while the mouse is over the panel (or it has focus) and no text field is
-// being typed in (io.WantTextInput), also while the canvas or a drag field is active. D, G
-// and F read io.KeysDown['D'] (GLFW's key codes for letters are their ASCII capitals); A, C,
+// being typed in (io.WantTextInput), also while the canvas or a drag field is active. D, G,
+// F and P read io.KeysDown['D'] (GLFW's key codes for letters are their ASCII capitals); A, C,
 // V, Y, Z, Delete, Backspace, Home, Space, Tab, Enter and Escape go through io.KeyMap (ImGui
 // 1.86's input API). A Custom GLSL node's code settings get a multi-line field: Tab indents
 // with spaces, a click away (or Ctrl+Enter) commits it as one edit.
