@@ -167,6 +167,16 @@ void header(const NodeLibrary& library, std::string& out) {
            "connected to; a float connects into any vector or color. Unconnected inputs use "
            "their default, or the built-in value named there. See "
            "[shadergraph.md](shadergraph.md) for the rules and for adding nodes.\n\n";
+    out +=
+        "**Previews.** Every node with an output shows what it computes in the graph editor: "
+        "maximize it (the button at the right of its title bar) and its preview draws the "
+        "node's output as colour on a sphere, cube, plane or the selected object's mesh, "
+        "framed on where the graph's Vertex Position puts the mesh. A group shows what feeds "
+        "its first output; the node menu's **Preview output** chooses another. **P** (or "
+        "**Preview on object** in the node menu) draws it on the selected object in the scene "
+        "view, with the scene's lights and shadows ([editor.md](editor.md#the-shader-graph-panel))"
+        ". The same image, headless: `loom preview content/materials/silver.mat --node Glossy "
+        "-o glossy.png` (`--mesh cube`, `--slot Alpha`, `--size 128`).\n\n";
 }
 
 void builtinsTable(std::string& out) {
