@@ -54,7 +54,7 @@ inline glm::vec2 toGlm(ImVec2 v) {
 struct Script {
     using Step = std::function<bool(EditorContext&, EditorInput&)>;
     std::deque<Step> steps;
-    int frames = 0, limit = 600;  // llvmpipe draws this scene at a few frames per second
+    int frames = 0, limit = 600;       // llvmpipe draws this scene at a few frames per second
     EditorContext* context = nullptr;  // while it runs
     bool run(EditorContext& e, EditorInput& in) {
         context = &e;
