@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 
+#include "engine/signature.h"
 #include "engine/variants.h"
 
 namespace loom {
@@ -18,24 +19,6 @@ using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
-
-// FNV-1a over what a truth view shows: when it is the same as at the last compute, the view is
-// kept.
-struct Signature {
-    uint64_t value = 1469598103934665603ull;
-    void bytes(const void* data, size_t size) {
-        const auto* p = static_cast<const unsigned char*>(data);
-        for (size_t i = 0; i < size; ++i) value = (value ^ p[i]) * 1099511628211ull;
-    }
-    template <typename T>
-    void add(const T& v) {
-        bytes(&v, sizeof v);
-    }
-    void text(const std::string& s) {
-        add(s.size());
-        bytes(s.data(), s.size());
-    }
-};
 
 // What the debug render and the reference see of the scene: every transform, light, mesh and
 // renderer (its material and effect decide the culling, its switches the shadows), and the

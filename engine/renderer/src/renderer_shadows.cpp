@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "engine/limits.h"
+#include "engine/signature.h"
 #include "renderer_internal.h"
 
 namespace loom {
@@ -93,19 +94,6 @@ static ShadowProjection fit(const FrameContext& f, const LightInfo& l, const Bou
     }
     return {};
 }
-
-// FNV-1a over what a shadow map shows: when it is the same as last frame's, the map is kept.
-struct Signature {
-    uint64_t value = 1469598103934665603ull;
-    void bytes(const void* data, size_t size) {
-        const auto* p = static_cast<const unsigned char*>(data);
-        for (size_t i = 0; i < size; ++i) value = (value ^ p[i]) * 1099511628211ull;
-    }
-    template <typename T>
-    void add(const T& v) {
-        bytes(&v, sizeof v);
-    }
-};
 
 static uint64_t shadowSignature(const FrameContext& f, const std::vector<DrawItem>& items,
                                 const ShadowMap& map) {

@@ -28,15 +28,6 @@ std::shared_ptr<Material> valuesOf(EditorContext& e, NodeId object,
     return graph;
 }
 
-// Why the build failed, as the user reads it.
-std::string firstError(const PreviewBuild& built) {
-    for (const sg::Diagnostic& d : built.effect.diagnostics)
-        if (d.severity == sg::Severity::Error) return d.message;
-    for (const Diagnostic& d : built.problems)
-        if (d.severity == Severity::Error) return d.message;
-    return "it does not compile";
-}
-
 }  // namespace
 
 // A build still going is waited for (std::future's destructor): it holds only copies.

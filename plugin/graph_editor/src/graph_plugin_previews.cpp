@@ -59,7 +59,8 @@ std::set<sg::NodeId> maximizedNodes(const sg::Document& doc) {
     return maximized;
 }
 
-// Why a preview did not build: its first error, as the user reads it.
+}  // namespace
+
 std::string firstError(const PreviewBuild& built) {
     for (const sg::Diagnostic& d : built.effect.diagnostics)
         if (d.severity == sg::Severity::Error) return d.message;
@@ -67,8 +68,6 @@ std::string firstError(const PreviewBuild& built) {
         if (d.severity == Severity::Error) return d.message;
     return "it does not compile";
 }
-
-}  // namespace
 
 GraphPreviews::GraphPreviews() = default;
 

@@ -59,6 +59,8 @@ struct PreviewBuild {
     std::vector<Diagnostic> problems;  // the parser's and glslang's (the graph's: effect)
     bool ok() const;
 };
+// Why a build failed, as the user reads it: its first error.
+std::string firstError(const PreviewBuild& built);
 // `key` names the effect as the asset cache will (its problems' file); `threads` as
 // VariantCompiler::compileAll (0: all cores).
 PreviewBuild buildPreview(const sg::Graph& graph, const sg::NodeLibrary& library,
