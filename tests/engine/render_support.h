@@ -135,4 +135,12 @@ inline std::filesystem::path scratchDir(const std::string& name) {
     return dir;
 }
 
+// A content scene's test name, for a parameterized suite: "shadow-wall-spot" -> "wall_spot".
+inline std::string sceneName(const testing::TestParamInfo<std::string>& param) {
+    std::string name = param.param.substr(7);
+    for (char& c : name)
+        if (c == '-') c = '_';
+    return name;
+}
+
 }  // namespace loom::test

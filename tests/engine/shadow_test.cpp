@@ -55,14 +55,6 @@ std::string describe(const ShadowComparison& c) {
            ", outside band " + std::to_string(c.outsideBandPixels);
 }
 
-// "shadow-wall-spot" -> "wall_spot"
-std::string sceneName(const testing::TestParamInfo<std::string>& param) {
-    std::string name = param.param.substr(7);
-    for (char& c : name)
-        if (c == '-') c = '_';
-    return name;
-}
-
 // [SECTION] Every light type on every setup meets the bar
 class ShadowBar : public testing::TestWithParam<std::string> {};
 

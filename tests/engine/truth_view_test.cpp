@@ -49,14 +49,6 @@ bool samePixel(const Image& a, const Image& b, size_t pixel) {
     return std::equal(&a.rgba[pixel * 4], &a.rgba[pixel * 4 + 4], &b.rgba[pixel * 4]);
 }
 
-// "shadow-resting-spot" -> "resting_spot"
-std::string sceneName(const testing::TestParamInfo<std::string>& param) {
-    std::string name = param.param.substr(7);
-    for (char& c : name)
-        if (c == '-') c = '_';
-    return name;
-}
-
 class RestingScenes : public testing::TestWithParam<std::string> {};
 // The spot and point light's resting scenes: with no bias at all but the slope-scaled polygon
 // offset, the directional one's acne is a pixel or two (its map's texels are the smallest).

@@ -22,15 +22,15 @@ const ImVec4 kOverridden(0.35f, 0.65f, 1.0f, 1.0f);  // Unity marks overrides wi
 
 // The instance's file as last read, read again when its material changed since.
 InstanceFile* fileOf(EditorState& s, const Material& material) {
-    InstanceEdit& e = s.instance;
-    if (e.path == material.path && e.revision == material.revision && e.file) return &*e.file;
-    e.path = material.path;
-    e.revision = material.revision;
+    s.instance.path = material.path;
+    InstanceEdit::Read& read = s.instance.files[material.path];
+    if (read.file && read.revision == material.revision) return &*read.file;
+    read.revision = material.revision;
     std::vector<Diagnostic> unread;  // the asset cache reports the file's problems
     std::optional<std::string> text =
         readContentFile(material.path, limits::kTextFileBytes, "material file", unread);
-    e.file = text ? InstanceFile::parse(*text) : std::nullopt;
-    return e.file ? &*e.file : nullptr;
+    read.file = text ? InstanceFile::parse(*text) : std::nullopt;
+    return read.file ? &*read.file : nullptr;
 }
 
 // Writes `text` as the instance's file; the cache reads it, and its own instances, now.
@@ -58,16 +58,19 @@ void recordInstanceStep(EditorState& s, const std::string& path, const std::stri
 void endPendingStep(EditorState& s) {
     InstanceEdit& e = s.instance;
     if (e.pendingStep.empty()) return;
-    std::string after = e.file ? e.file->text() : e.pendingBefore;
-    recordInstanceStep(s, e.path, e.pendingStep, e.pendingBefore, after);
+    auto read = e.files.find(e.pendingPath);
+    bool known = read != e.files.end() && read->second.file;
+    std::string after = known ? read->second.file->text() : e.pendingBefore;
+    recordInstanceStep(s, e.pendingPath, e.pendingStep, e.pendingBefore, after);
     e.pendingStep.clear();
 }
 
 void change(EditorState& s, InstanceFile& file, const Property& p, Json value, bool byDisplay) {
     InstanceEdit& e = s.instance;
     std::string what = "Set " + (p.displayName.empty() ? p.name : p.displayName);
-    if (e.pendingStep != what) {
+    if (e.pendingStep != what || e.pendingPath != e.path) {
         endPendingStep(s);
+        e.pendingPath = e.path;
         e.pendingStep = what;
         e.pendingBefore = file.text();
     }
@@ -231,7 +234,6 @@ void openParent(EditorState& s, const std::string& parent) {
 
 void drawInstanceInspector(EditorState& s, const std::shared_ptr<Material>& material) {
     if (!material || material->parent.empty()) return;
-    if (s.instance.path != material->path) endPendingStep(s);  // another instance shown now
     ImGui::PushID("instance");
     drawParents(s, *material);
     InstanceFile* file = fileOf(s, *material);

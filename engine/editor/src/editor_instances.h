@@ -5,6 +5,7 @@
 // are written to the instance's own file at once (never to a parent), read back by the asset
 // cache with its instances, and each drag or revert is one scene undo step.
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,12 +17,17 @@ namespace loom::editor {
 
 struct EditorState;
 
-// What the inspector holds of the instance it shows: the file as last read (read again when
-// the material changed), and an edit under way (one undo step once nothing is dragged).
+// What the inspector holds of the instances it shows: each file as last read (read again only
+// when its material changed, not every frame), and an edit under way (one undo step once
+// nothing is dragged).
 struct InstanceEdit {
-    std::string path;       // the instance's file (the asset cache's key)
-    uint64_t revision = 0;  // the material's when `file` was read
-    std::optional<InstanceFile> file;
+    struct Read {
+        uint64_t revision = 0;  // the material's when `file` was read
+        std::optional<InstanceFile> file;
+    };
+    std::map<std::string, Read> files;  // by the instance's file (the asset cache's key)
+    std::string path;                   // the instance being drawn
+    std::string pendingPath;            // the instance of the edit under way
     std::string pendingStep;    // a property being dragged ("Set Main Color"), empty for none
     std::string pendingBefore;  // the file's text before the drag
 };
