@@ -201,11 +201,31 @@ TEST(GltfValidate, AHugeNumberIsAParseErrorNotAnException) {
 
 TEST(GltfValidate, OnlyExtensionsLoomDrawsMayBeRequired) {
     Json doc = triangle();
-    doc["extensionsUsed"] = {"KHR_texture_transform", "KHR_mesh_quantization"};
-    doc["extensionsRequired"] = {"KHR_texture_transform", "KHR_mesh_quantization"};
+    doc["extensionsUsed"] = {"KHR_texture_basisu", "KHR_mesh_quantization"};
+    doc["extensionsRequired"] = {"KHR_texture_basisu", "KHR_mesh_quantization"};
     auto problems = loadJson(doc);
     EXPECT_EQ(codeSet(problems), std::set<std::string>{"gltf.unsupported"}) << describe(problems);
     EXPECT_EQ(problems.size(), 1u);
+}
+
+// A file that requires an extension Loom lacks is refused with that one error: what tinygltf
+// would have said of the rest (here a buffer without a URI, as a compressed file's fallback
+// buffer is) does not come before it, and nothing is drawn.
+TEST(GltfValidate, ARequiredExtensionLoomLacksIsOneErrorWithNoParseErrorBeforeIt) {
+    Json doc = triangle();
+    doc["extensionsUsed"] = {"KHR_texture_basisu"};
+    doc["extensionsRequired"] = {"KHR_texture_basisu"};
+    doc["buffers"].push_back({{"byteLength", 64}});
+    fs::path path = loom::test::testDir() / "requires.gltf";
+    std::ofstream(path) << doc.dump(1);
+    AssetCache assets;
+    std::vector<Diagnostic> problems;
+    EXPECT_EQ(loadGltfScene(path.string(), assets, problems), nullptr);
+    ASSERT_EQ(codeMultiset(problems), std::multiset<std::string>{"gltf.unsupported"})
+        << describe(problems);
+    EXPECT_NE(problems[0].message.find("'KHR_texture_basisu'"), std::string::npos)
+        << problems[0].message;
+    EXPECT_EQ(codeMultiset(load(path)), std::multiset<std::string>{"gltf.unsupported"});
 }
 
 // [SECTION] The loader and the validator read accessors alike

@@ -210,6 +210,10 @@ bool checkDocument(LoadContext& state, nlohmann::json& document) {
         return false;
     }
     document = nlohmann::json::parse(state.text, nullptr, /*allow_exceptions=*/false);
+    // A file that requires what Loom cannot read is refused before tinygltf sees it: the
+    // validator's gltf.unsupported says why, and nothing tinygltf makes of the rest (a Draco
+    // accessor without a bufferView, a meshopt buffer without a URI) comes before it.
+    if (document.is_object() && requiresUnsupportedExtension(document)) return false;
     if (document.is_object()) checkReferences(document, state);
     return true;
 }

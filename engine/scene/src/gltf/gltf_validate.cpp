@@ -21,8 +21,8 @@ void validate(const std::string& path, const Json& document, const tinygltf::Mod
     std::set<std::string> loaderReported;
     if (model) loaderReported = loaderReports(document, *model);
     Report report(path, problems, loaderReported);
+    checkExtensions(document, report);  // first: a file Loom cannot read says so first
     checkSchema(document, report);
-    checkExtensions(document, report);
     checkVersion(document, report);
     checkBoundsDeclared(document, report);
     checkTexcoords(document, report);

@@ -8,6 +8,7 @@
 //     /meshes/0/primitives/0/attributes/NORMAL: 3 of 3 normals are not unit length [gltf.non_unit]
 #include <nlohmann/json_fwd.hpp>
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -28,5 +29,13 @@ namespace loom {
 // Never throws.
 void validateGltf(const std::string& path, const nlohmann::json& document,
                   const tinygltf::Model* model, std::vector<Diagnostic>& problems);
+
+// The extensions Loom reads, and so the ones a file may require (docs/gltf.md, "Extensions").
+const std::set<std::string>& supportedGltfExtensions();
+
+// Whether `document` requires an extension Loom does not read. Such a file is not handed to
+// tinygltf at all (glTF 2.0 §3.12: a loader must refuse it): the validator's gltf.unsupported
+// is its one error, with no parse error before it.
+bool requiresUnsupportedExtension(const nlohmann::json& document);
 
 }  // namespace loom

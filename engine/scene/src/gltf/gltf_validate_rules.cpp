@@ -6,6 +6,7 @@
 #include <cmath>
 #include <tuple>
 
+#include "gltf/gltf_validate.h"
 #include "gltf/gltf_validate_internal.h"
 
 namespace loom::gltf::validator {
@@ -36,7 +37,7 @@ void forEachPrimitive(const Json& document,
 
 // Every extension the file requires is declared used, and is one Loom draws.
 void checkExtensions(const Json& document, Report& report) {
-    static const std::set<std::string> kSupported{"KHR_lights_punctual", "KHR_mesh_quantization"};
+    const std::set<std::string>& kSupported = supportedGltfExtensions();
     const Json* required = arrayMember(document, "extensionsRequired");
     const Json* used = arrayMember(document, "extensionsUsed");
     for (size_t i = 0; required && i < required->size(); ++i) {
@@ -134,3 +135,21 @@ void checkRotations(const Json& document, Report& report) {
 }
 
 }  // namespace loom::gltf::validator
+
+namespace loom {
+
+const std::set<std::string>& supportedGltfExtensions() {
+    static const std::set<std::string> kSupported{"KHR_lights_punctual", "KHR_mesh_quantization"};
+    return kSupported;
+}
+
+bool requiresUnsupportedExtension(const nlohmann::json& document) {
+    const auto* required = gltf::validator::arrayMember(document, "extensionsRequired");
+    for (size_t i = 0; required && i < required->size(); ++i)
+        if ((*required)[i].is_string() &&
+            !supportedGltfExtensions().count((*required)[i].get_ref<const std::string&>()))
+            return true;
+    return false;
+}
+
+}  // namespace loom
