@@ -3,6 +3,11 @@ loom_test(effect_parser_test SOURCES engine/effect_parser_test.cpp DEPS Loom::ef
 loom_test(scene_test SOURCES engine/scene_test.cpp DEPS Loom::renderer)
 loom_test(scene_edit_test SOURCES engine/scene_edit_test.cpp DEPS Loom::renderer)
 loom_test(gltf_validate_test SOURCES engine/gltf_validate_test.cpp DEPS Loom::scene Loom::graph)
+# It runs `loom render` and the glTF tools (gltfpack, draco_transcoder, gltf-pipeline) on the
+# content scenes.
+loom_test(gltf_pipeline_test SOURCES engine/gltf_pipeline_test.cpp DEPS Loom::renderer Loom::graph)
+target_compile_definitions(gltf_pipeline_test PRIVATE LOOM_COMMAND="$<TARGET_FILE:loom>")
+add_dependencies(gltf_pipeline_test loom)
 # It checks the serializer's number layout (engine/scene/src/gltf_json.h) and saves graph materials.
 loom_test(scene_save_test SOURCES engine/scene_save_test.cpp DEPS Loom::renderer Loom::graph)
 target_include_directories(scene_save_test PRIVATE ${PROJECT_SOURCE_DIR}/engine/scene/src)

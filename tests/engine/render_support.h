@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "test_files.h"
 
@@ -115,6 +116,22 @@ inline int differingPixels(const Image& a, const Image& b) {
                 break;
             }
     return count;
+}
+
+// The peak signal-to-noise ratio of `b` against `a` over the colour channels, in dB (as image
+// tools compute it: 10 log10(255^2 / mean squared error)); infinity for equal images, 0 when
+// the sizes differ.
+inline double psnr(const Image& a, const Image& b) {
+    if (a.width != b.width || a.height != b.height || a.rgba.size() != b.rgba.size()) return 0.0;
+    double sum = 0.0;
+    size_t n = 0;
+    for (size_t i = 0; i + 3 < a.rgba.size(); i += 4)
+        for (size_t c = 0; c < 3; ++c, ++n) {
+            double d = double(a.rgba[i + c]) - double(b.rgba[i + c]);
+            sum += d * d;
+        }
+    if (sum == 0.0) return std::numeric_limits<double>::infinity();
+    return 10.0 * std::log10(255.0 * 255.0 / (sum / double(n)));
 }
 
 inline float srgbEncode(float linear) {

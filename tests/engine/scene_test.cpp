@@ -14,6 +14,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "engine/assets.h"
 #include "engine/scene.h"
@@ -953,4 +954,48 @@ TEST(SceneSave, AGlbSourceIsRefusedWithAMessage) {
     EXPECT_FALSE(saveGltfScene(scene, (testDir() / "out.gltf").string(), problems));
     ASSERT_EQ(problems.size(), 1u);
     EXPECT_EQ(problems[0].code, DiagnosticCode::GltfUnsupported);
+}
+
+// [SECTION] Compressed files (tests/corpus/gltf/make_compressed.py)
+namespace {
+
+// The world positions a scene draws, rounded to a thousandth, and its triangle count.
+std::pair<std::set<std::tuple<int, int, int>>, size_t> drawnGrid(const fs::path& file) {
+    AssetCache assets;
+    std::vector<Diagnostic> problems;
+    auto scene = loadGltfScene(file.string(), assets, problems);
+    EXPECT_TRUE(scene) << file;
+    EXPECT_TRUE(problems.empty()) << file << ":\n" << loom::test::describe(problems);
+    std::set<std::tuple<int, int, int>> points;
+    size_t triangles = 0;
+    for (NodeId id = 0; scene && id < scene->nodes.size(); ++id)
+        for (const MeshRenderer& r : scene->node(id).renderers) {
+            glm::mat4 world = scene->worldMatrix(id);
+            for (const Vertex& v : r.mesh->vertices) {
+                glm::vec3 p = glm::vec3(world * glm::vec4(v.position, 1.0f)) * 1000.0f;
+                points.insert(
+                    {int(std::lround(p.x)), int(std::lround(p.y)), int(std::lround(p.z))});
+                EXPECT_NEAR(
+                    glm::dot(glm::normalize(glm::mat3(world) * v.normal), glm::vec3(0, 1, 0)), 1.0f,
+                    1e-3f)
+                    << file;
+            }
+            triangles += r.mesh->indices.size() / 3;
+        }
+    return {points, triangles};
+}
+
+}  // namespace
+
+// gltfpack -cc's grid, as .gltf (floats) and .glb (quantized: KHR_mesh_quantization and the
+// octahedral filter on the normals), draws the 5 x 5 lattice it was made from, facing up.
+TEST(GltfCompression, AMeshoptGridDrawsTheGridItWasMadeFrom) {
+    std::set<std::tuple<int, int, int>> lattice;
+    for (int z = -2; z <= 2; ++z)
+        for (int x = -2; x <= 2; ++x) lattice.insert({x * 1000, 0, z * 1000});
+    for (const char* name : {"meshopt_grid.gltf", "meshopt_grid.glb"}) {
+        auto [points, triangles] = drawnGrid(kGltfCorpus / "valid" / name);
+        EXPECT_EQ(points, lattice) << name;
+        EXPECT_EQ(triangles, 32u) << name;
+    }
 }

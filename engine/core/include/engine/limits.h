@@ -15,6 +15,10 @@ inline constexpr int kJsonDepth = 64;
 // limit.image_size: checked from the image's header, before any pixel is decoded.
 inline constexpr int kImageSide = 16384;
 inline constexpr size_t kImagePixels = size_t(64) << 20;  // 256 MiB as RGBA8
+// limit.decoded_size: the data one scene's compressed meshes decode to (Draco,
+// EXT_meshopt_compression), summed from what the file claims before anything is decoded: a
+// compressed file unpacks to no more than the largest plain one Loom reads.
+inline constexpr size_t kDecodedBytes = kSceneFileBytes;
 // limit.triangles: triangles in one scene, summed over its meshes.
 inline constexpr size_t kSceneTriangles = size_t(16) << 20;
 // limit.shadow_lights: shadow-map memory of one scene (16-bit depth; a 2048 cube map is

@@ -19,6 +19,7 @@
 #include "engine/limits.h"
 #include "engine/project.h"
 #include "engine/scene.h"
+#include "gltf/gltf_compression.h"
 #include "gltf/gltf_loader_internal.h"
 #include "gltf/gltf_validate.h"
 
@@ -228,15 +229,22 @@ bool parseModel(const std::string& path, const std::string& bytes, tinygltf::Mod
     parser.SetFsCallbacks(
         {&allowedFileExists, &checkedFilePath, &readAllowedFile, &writeNothing, &state});
     std::string err, warn, base = fs::path(path).parent_path().string();
-    auto data = reinterpret_cast<const unsigned char*>(bytes.data());
+    // A compressed file is read through a view of its JSON tinygltf can take
+    // (gltf_compression.h); any other as it is.
+    bool binary = isBinaryGltf(path, bytes);
+    std::optional<std::string> view = gltf::tinygltfJson(document);
+    std::string viewBytes;
+    if (view) viewBytes = binary ? gltf::glbWithJson(bytes, *view) : std::move(*view);
+    const std::string& input = view ? viewBytes : bytes;
+    auto data = reinterpret_cast<const unsigned char*>(input.data());
     bool ok = false;
     try {
-        if (isBinaryGltf(path, bytes))
-            ok = parser.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(bytes.size()),
+        if (binary)
+            ok = parser.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(input.size()),
                                              base);
         else
-            ok = parser.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
-                                            unsigned(bytes.size()), base);
+            ok = parser.LoadASCIIFromString(&model, &err, &warn, input.data(),
+                                            unsigned(input.size()), base);
     } catch (const std::exception& e) {  // tinygltf's JSON library may throw
         err += std::string("glTF parser failed: ") + e.what();
         ok = false;
@@ -260,9 +268,11 @@ std::unique_ptr<Scene> loadGltfScene(const std::string& path, AssetCache& assets
     tinygltf::Model model;
     nlohmann::json document;  // the raw JSON, as tinygltf read it (null if unreadable)
     bool parsed = parseModel(path, *bytes, model, document, problems);
+    gltf::FailedPrimitives failed;
+    if (parsed) failed = gltf::decodeCompressed(path, document, model, problems);
     validateGltf(path, document, parsed ? &model : nullptr, problems);  // docs/gltf.md
     if (!parsed) return nullptr;
-    return gltf::GltfReader(path, gltfJson(path, *bytes), model, assets, problems).read();
+    return gltf::GltfReader(path, gltfJson(path, *bytes), model, assets, problems, failed).read();
 }
 
 }  // namespace loom

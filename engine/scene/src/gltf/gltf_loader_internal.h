@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -49,9 +50,17 @@ struct AttributesRead {
 // they draw (gltf_loader_mesh.cpp). Each problem becomes a diagnostic; what can be read is.
 class GltfReader {
 public:
+    // `undecoded`: primitives whose compressed data did not decode (gltf_compression.h),
+    // already reported; they are skipped.
     GltfReader(const std::string& path, std::string_view text, const tinygltf::Model& model,
-               AssetCache& assets, std::vector<Diagnostic>& problems)
-        : mPath(path), mText(text), mModel(model), mAssets(assets), mProblems(problems) {}
+               AssetCache& assets, std::vector<Diagnostic>& problems,
+               std::set<std::pair<int, int>> undecoded = {})
+        : mPath(path),
+          mText(text),
+          mModel(model),
+          mAssets(assets),
+          mProblems(problems),
+          mUndecoded(std::move(undecoded)) {}
 
     std::unique_ptr<Scene> read();
 
@@ -116,6 +125,7 @@ private:
     const tinygltf::Model& mModel;
     AssetCache& mAssets;
     std::vector<Diagnostic>& mProblems;
+    std::set<std::pair<int, int>> mUndecoded;  // (mesh, primitive)
     std::map<int, std::vector<MeshRenderer>> mRenderers;
     std::map<int, std::shared_ptr<Material>> mMaterials;
     std::map<std::pair<int, ColorSpace>, std::shared_ptr<Texture>> mTextures;

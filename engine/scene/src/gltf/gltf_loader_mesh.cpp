@@ -77,6 +77,7 @@ const std::vector<MeshRenderer>& GltfReader::renderersFor(int meshIndex) {
     const tinygltf::Mesh& gltf = mModel.meshes[size_t(meshIndex)];
     std::string name = gltf.name.empty() ? "Mesh " + std::to_string(meshIndex) : gltf.name;
     for (size_t p = 0; p < gltf.primitives.size(); ++p) {
+        if (mUndecoded.count({meshIndex, int(p)})) continue;  // its decoding failed, and said so
         std::string what = "mesh \"" + name + "\" primitive " + std::to_string(p);
         std::shared_ptr<Mesh> mesh = buildPrimitive(gltf.primitives[p], what);
         if (!mesh) continue;

@@ -139,7 +139,8 @@ void checkRotations(const Json& document, Report& report) {
 namespace loom {
 
 const std::set<std::string>& supportedGltfExtensions() {
-    static const std::set<std::string> kSupported{"KHR_lights_punctual", "KHR_mesh_quantization"};
+    static const std::set<std::string> kSupported{"KHR_lights_punctual", "KHR_mesh_quantization",
+                                                  "EXT_meshopt_compression"};
     return kSupported;
 }
 
