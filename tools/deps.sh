@@ -8,6 +8,7 @@ PACKAGES=(
     libglfw3-dev libglm-dev libtinygltf-dev libstb-dev nlohmann-json3-dev libpng-dev
     libopenimageio-dev glslang-dev glslang-tools spirv-tools libembree-dev libimgui-dev libcli11-dev
     libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libgtest-dev
+    libdraco-dev libmeshoptimizer-dev draco gltfpack
     xvfb xauth xdotool clang-format
 )
 

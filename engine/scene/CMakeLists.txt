@@ -14,6 +14,7 @@ loom_library(loom_scene EXPORT_NAME scene
         src/gltf/gltf_accessor.cpp
         src/gltf/gltf_compression.cpp
         src/gltf/gltf_meshopt.cpp
+        src/gltf/gltf_draco.cpp
         src/gltf/gltf_loader.cpp
         src/gltf/gltf_loader_scene.cpp
         src/gltf/gltf_loader_mesh.cpp
@@ -33,4 +34,5 @@ loom_library(loom_scene EXPORT_NAME scene
     PRIVATE_DEPS
         TinyGLTF::TinyGLTF
         meshoptimizer::meshoptimizer
+        draco::draco
 )

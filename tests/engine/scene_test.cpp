@@ -959,7 +959,7 @@ TEST(SceneSave, AGlbSourceIsRefusedWithAMessage) {
 // [SECTION] Compressed files (tests/corpus/gltf/make_compressed.py)
 namespace {
 
-// The world positions a scene draws, rounded to a thousandth, and its triangle count.
+// The world positions a scene draws, rounded to a hundredth, and its triangle count.
 std::pair<std::set<std::tuple<int, int, int>>, size_t> drawnGrid(const fs::path& file) {
     AssetCache assets;
     std::vector<Diagnostic> problems;
@@ -972,7 +972,7 @@ std::pair<std::set<std::tuple<int, int, int>>, size_t> drawnGrid(const fs::path&
         for (const MeshRenderer& r : scene->node(id).renderers) {
             glm::mat4 world = scene->worldMatrix(id);
             for (const Vertex& v : r.mesh->vertices) {
-                glm::vec3 p = glm::vec3(world * glm::vec4(v.position, 1.0f)) * 1000.0f;
+                glm::vec3 p = glm::vec3(world * glm::vec4(v.position, 1.0f)) * 100.0f;
                 points.insert(
                     {int(std::lround(p.x)), int(std::lround(p.y)), int(std::lround(p.z))});
                 EXPECT_NEAR(
@@ -992,8 +992,21 @@ std::pair<std::set<std::tuple<int, int, int>>, size_t> drawnGrid(const fs::path&
 TEST(GltfCompression, AMeshoptGridDrawsTheGridItWasMadeFrom) {
     std::set<std::tuple<int, int, int>> lattice;
     for (int z = -2; z <= 2; ++z)
-        for (int x = -2; x <= 2; ++x) lattice.insert({x * 1000, 0, z * 1000});
+        for (int x = -2; x <= 2; ++x) lattice.insert({x * 100, 0, z * 100});
     for (const char* name : {"meshopt_grid.gltf", "meshopt_grid.glb"}) {
+        auto [points, triangles] = drawnGrid(kGltfCorpus / "valid" / name);
+        EXPECT_EQ(points, lattice) << name;
+        EXPECT_EQ(triangles, 32u) << name;
+    }
+}
+
+// draco_transcoder's grid, as .gltf and .glb: the lattice it was made from (within Draco's
+// default 11-bit positions), facing up.
+TEST(GltfCompression, ADracoGridDrawsTheGridItWasMadeFrom) {
+    std::set<std::tuple<int, int, int>> lattice;
+    for (int z = -2; z <= 2; ++z)
+        for (int x = -2; x <= 2; ++x) lattice.insert({x * 100, 0, z * 100});
+    for (const char* name : {"draco_grid.gltf", "draco_grid.glb"}) {
         auto [points, triangles] = drawnGrid(kGltfCorpus / "valid" / name);
         EXPECT_EQ(points, lattice) << name;
         EXPECT_EQ(triangles, 32u) << name;

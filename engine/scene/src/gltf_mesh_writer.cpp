@@ -104,9 +104,12 @@ long long SceneWriter::meshFor(const Node& n, bool fresh, long long current) {
     }
     Json& primitives = built["primitives"];
     for (const MeshRenderer& r : n.renderers) {
-        if (source >= 0 && r.sourcePrimitive >= 0 && size_t(r.sourcePrimitive) < primitives.size())
-            retarget(primitives[size_t(r.sourcePrimitive)], r);
-        else if (r.mesh)
+        if (source >= 0 && r.sourcePrimitive >= 0 &&
+            size_t(r.sourcePrimitive) < primitives.size()) {
+            Json& primitive = primitives[size_t(r.sourcePrimitive)];
+            if (r.mesh && r.mesh->revision != 0) writePlainly(primitive, r, n);
+            retarget(primitive, r);
+        } else if (r.mesh)
             if (std::optional<Json> primitive = geometryPrimitive(r, n))
                 primitives.push_back(std::move(*primitive));
     }
@@ -120,6 +123,22 @@ long long SceneWriter::meshFor(const Node& n, bool fresh, long long current) {
     }
     list.push_back(std::move(built));
     return (long long)list.size() - 1;
+}
+
+// A loaded primitive whose vertices changed since the load (Mesh::revision): its geometry is
+// written anew, plainly, into the editor buffer, and a compression extension that held the old
+// one is dropped (its bytes stay in their buffer, unused). An unedited primitive, compressed or
+// not, keeps the accessors and bytes it had.
+void SceneWriter::writePlainly(Json& primitive, const MeshRenderer& r, const Node& n) {
+    std::optional<Json> plain = geometryPrimitive(r, n);
+    if (!plain) return;
+    primitive["attributes"] = (*plain)["attributes"];
+    slot(primitive, "indices") = (*plain)["indices"];
+    primitive.erase("mode");  // a triangle list now
+    if (primitive.contains("extensions") && primitive["extensions"].is_object()) {
+        primitive["extensions"].erase("KHR_draco_mesh_compression");
+        if (primitive["extensions"].empty()) primitive.erase("extensions");
+    }
 }
 
 // A primitive of geometry made in code, drawn with the renderer's `.mat` (or the default).

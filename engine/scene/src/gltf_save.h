@@ -95,6 +95,7 @@ private:
     std::string linkedMaterial(long long index) const;
     long long materialIndexFor(const Material& material);
     void retarget(Json& primitive, const MeshRenderer& r);
+    void writePlainly(Json& primitive, const MeshRenderer& r, const Node& n);
     std::optional<Json> geometryPrimitive(const MeshRenderer& r, const Node& n);
     Json geometryAttributes(const Mesh& mesh);
     long long bufferView(const void* data, size_t size, int target);

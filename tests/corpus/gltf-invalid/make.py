@@ -219,7 +219,7 @@ def required_texture_index():
 
 @case
 def required_extensions_used():
-    return edit(triangle, lambda g: g.update(extensionsRequired=['KHR_draco_mesh_compression']))
+    return edit(triangle, lambda g: g.update(extensionsRequired=['KHR_texture_basisu']))
 
 
 # Accessor data

@@ -49,9 +49,8 @@ std::optional<std::string> tinygltfJson(const nlohmann::json& document) {
     if (Json* meshes = view.contains("meshes") ? &view["meshes"] : nullptr;
         meshes && meshes->is_array())
         for (Json& mesh : *meshes) {
-            Json* primitives = mesh.is_object() && mesh.contains("primitives")
-                                   ? &mesh["primitives"]
-                                   : nullptr;
+            Json* primitives =
+                mesh.is_object() && mesh.contains("primitives") ? &mesh["primitives"] : nullptr;
             if (!primitives || !primitives->is_array()) continue;
             for (Json& primitive : *primitives)
                 if (extension(primitive, "KHR_draco_mesh_compression") &&
@@ -84,9 +83,9 @@ std::string glbWithJson(std::string_view glb, const std::string& json) {
 
 namespace compression_detail {
 
-void Decoding::fail(const std::string& pointer, const std::string& why) {
-    mProblems.push_back(makeDiagnostic(DiagnosticCode::GltfBadCompression, Severity::Error, path,
-                                       {}, 0, 0, pointer + ": " + why));
+void Decoding::fail(const std::string& pointer, const std::string& why, DiagnosticCode code) {
+    mProblems.push_back(
+        makeDiagnostic(code, Severity::Error, path, {}, 0, 0, pointer + ": " + why));
 }
 
 bool Decoding::take(size_t bytes, const std::string& pointer) {
@@ -114,18 +113,19 @@ std::optional<std::pair<int, int>> accessorLayout(const tinygltf::Model& model, 
 
 }  // namespace compression_detail
 
-FailedPrimitives decodeCompressed(const std::string& path, const nlohmann::json& document,
-                                  tinygltf::Model& model, std::vector<Diagnostic>& problems) {
+Decoded decodeCompressed(const std::string& path, const nlohmann::json& document,
+                         tinygltf::Model& model, std::vector<Diagnostic>& problems) {
     compression_detail::Decoding decoding(path, document, model, problems);
     try {
         compression_detail::decodeMeshopt(decoding);
+        compression_detail::decodeDraco(decoding);
     } catch (const std::exception& e) {  // an allocation the decoders could not make
         decoding.fail("/", std::string("decoding stopped: ") + e.what());
         for (size_t m = 0; m < model.meshes.size(); ++m)
             for (size_t p = 0; p < model.meshes[m].primitives.size(); ++p)
-                decoding.failed.insert({int(m), int(p)});
+                decoding.result.failed.insert({int(m), int(p)});
     }
-    return decoding.failed;
+    return decoding.result;
 }
 
 }  // namespace loom::gltf

@@ -42,14 +42,20 @@ std::optional<std::string> tinygltfJson(const nlohmann::json& document);
 // A .glb's bytes with another JSON chunk (its BIN chunk as it was).
 std::string glbWithJson(std::string_view glb, const std::string& json);
 
-// The primitives, as (mesh, primitive), whose compressed data could not be decoded: their
-// problem is reported, and the loader skips them without another word.
-using FailedPrimitives = std::set<std::pair<int, int>>;
+// What decoding did. `failed`: the primitives, as (mesh, primitive), whose compressed data
+// could not be decoded (their problem is reported; the loader skips them without another
+// word). `fromDraco`: the accessors Draco decoded; its quantization moves values a little, and
+// the accessors' min and max are the data's before it, so the validator does not hold the
+// decoded data to them.
+struct Decoded {
+    std::set<std::pair<int, int>> failed;
+    std::set<int> fromDraco;
+};
 
 // Decodes every Draco primitive and meshopt buffer view of `document` into `model`
 // (tinygltf's reading of `document` through tinygltfJson). Problems are appended.
-FailedPrimitives decodeCompressed(const std::string& path, const nlohmann::json& document,
-                                  tinygltf::Model& model, std::vector<Diagnostic>& problems);
+Decoded decodeCompressed(const std::string& path, const nlohmann::json& document,
+                         tinygltf::Model& model, std::vector<Diagnostic>& problems);
 
 namespace compression_detail {
 
@@ -60,8 +66,9 @@ public:
              std::vector<Diagnostic>& problems)
         : path(file), document(json), model(read), mProblems(problems) {}
 
-    // gltf.bad_compression at `pointer`.
-    void fail(const std::string& pointer, const std::string& why);
+    // gltf.bad_compression (or `code`) at `pointer`.
+    void fail(const std::string& pointer, const std::string& why,
+              DiagnosticCode code = DiagnosticCode::GltfBadCompression);
     // Takes `bytes` from the file's decoding budget (limits::kDecodedBytes), or reports
     // limit.decoded_size at `pointer` and takes nothing.
     bool take(size_t bytes, const std::string& pointer);
@@ -69,7 +76,7 @@ public:
     const std::string& path;
     const nlohmann::json& document;
     tinygltf::Model& model;
-    FailedPrimitives failed;
+    Decoded result;
 
 private:
     std::vector<Diagnostic>& mProblems;
@@ -82,6 +89,8 @@ bool isFallbackWithoutData(const nlohmann::json& buffer);
 
 // gltf_meshopt.cpp: every EXT_meshopt_compression buffer view whose buffer is a fallback.
 void decodeMeshopt(Decoding& decoding);
+// gltf_draco.cpp: every KHR_draco_mesh_compression primitive.
+void decodeDraco(Decoding& decoding);
 
 // Accessor `index`'s components per element and bytes per component, or nullopt when it is
 // not an accessor of a known type.

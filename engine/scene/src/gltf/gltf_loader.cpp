@@ -268,11 +268,13 @@ std::unique_ptr<Scene> loadGltfScene(const std::string& path, AssetCache& assets
     tinygltf::Model model;
     nlohmann::json document;  // the raw JSON, as tinygltf read it (null if unreadable)
     bool parsed = parseModel(path, *bytes, model, document, problems);
-    gltf::FailedPrimitives failed;
-    if (parsed) failed = gltf::decodeCompressed(path, document, model, problems);
-    validateGltf(path, document, parsed ? &model : nullptr, problems);  // docs/gltf.md
+    gltf::Decoded decoded;
+    if (parsed) decoded = gltf::decodeCompressed(path, document, model, problems);
+    validateGltf(path, document, parsed ? &model : nullptr, problems,  // docs/gltf.md
+                 decoded.fromDraco);
     if (!parsed) return nullptr;
-    return gltf::GltfReader(path, gltfJson(path, *bytes), model, assets, problems, failed).read();
+    return gltf::GltfReader(path, gltfJson(path, *bytes), model, assets, problems, decoded.failed)
+        .read();
 }
 
 }  // namespace loom

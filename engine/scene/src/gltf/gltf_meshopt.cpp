@@ -88,11 +88,13 @@ std::optional<Block> MeshoptDecoder::parse(size_t view, const Json& ext) {
     if (member(ext, "byteOffset")) ok = required("byteOffset", b.byteOffset) && ok;
     b.buffer = buffer < mD.model.buffers.size() ? int(buffer) : -1;
     if (ok && b.buffer < 0) {
-        mD.fail(b.at + "/buffer", "names buffers[" + std::to_string(buffer) + "], which is not there");
+        mD.fail(b.at + "/buffer",
+                "names buffers[" + std::to_string(buffer) + "], which is not there");
         ok = false;
     }
-    static const std::map<std::string, Mode> kModes{
-        {"ATTRIBUTES", Mode::Attributes}, {"TRIANGLES", Mode::Triangles}, {"INDICES", Mode::Indices}};
+    static const std::map<std::string, Mode> kModes{{"ATTRIBUTES", Mode::Attributes},
+                                                    {"TRIANGLES", Mode::Triangles},
+                                                    {"INDICES", Mode::Indices}};
     static const std::map<std::string, Filter> kFilters{{"NONE", Filter::None},
                                                         {"OCTAHEDRAL", Filter::Octahedral},
                                                         {"QUATERNION", Filter::Quaternion},
@@ -150,8 +152,8 @@ bool MeshoptDecoder::checkBlock(const Block& b) {
     if (view.byteOffset > limits::kDecodedBytes)
         return refuse("", "its view starts past the limit of decoded data");
     if (decoded > view.byteLength)
-        return refuse("/count", std::to_string(b.count) + " elements of " +
-                                    std::to_string(stride) + " bytes do not fit in the view's " +
+        return refuse("/count", std::to_string(b.count) + " elements of " + std::to_string(stride) +
+                                    " bytes do not fit in the view's " +
                                     std::to_string(view.byteLength) + " bytes");
     return true;
 }
@@ -211,7 +213,8 @@ void MeshoptDecoder::run() {
     for (auto& [target, blocks] : byTarget) {
         size_t end = 0, decoded = 0;
         for (const Block& b : blocks) {
-            end = std::max(end, mD.model.bufferViews[size_t(b.view)].byteOffset + b.count * b.byteStride);
+            end = std::max(
+                end, mD.model.bufferViews[size_t(b.view)].byteOffset + b.count * b.byteStride);
             decoded += b.count * b.byteStride;
         }
         // Blocks are packed (4-byte aligned); one laid a gigabyte into its buffer is refused
@@ -249,7 +252,7 @@ void MeshoptDecoder::run() {
             bool failed = failedAccessor(primitive.indices);
             for (const auto& [name, accessor] : primitive.attributes)
                 failed = failed || failedAccessor(accessor);
-            if (failed) mD.failed.insert({int(m), int(p)});
+            if (failed) mD.result.failed.insert({int(m), int(p)});
         }
 }
 

@@ -17,7 +17,7 @@ namespace {
 
 // [SECTION] The entry point
 void validate(const std::string& path, const Json& document, const tinygltf::Model* model,
-              std::vector<Diagnostic>& problems) {
+              std::vector<Diagnostic>& problems, const std::set<int>& lossy) {
     std::set<std::string> loaderReported;
     if (model) loaderReported = loaderReports(document, *model);
     Report report(path, problems, loaderReported);
@@ -27,7 +27,7 @@ void validate(const std::string& path, const Json& document, const tinygltf::Mod
     checkBoundsDeclared(document, report);
     checkTexcoords(document, report);
     checkRotations(document, report);
-    if (model) checkAccessorData(document, *model, report);
+    if (model) checkAccessorData(document, *model, lossy, report);
 }
 
 }  // namespace
@@ -118,10 +118,11 @@ int componentsOf(const Json& accessor) {
 }  // namespace gltf::validator
 
 void validateGltf(const std::string& path, const nlohmann::json& document,
-                  const tinygltf::Model* model, std::vector<Diagnostic>& problems) {
+                  const tinygltf::Model* model, std::vector<Diagnostic>& problems,
+                  const std::set<int>& lossy) {
     if (!document.is_object()) return;
     try {
-        gltf::validator::validate(path, document, model, problems);
+        gltf::validator::validate(path, document, model, problems, lossy);
     } catch (const std::exception& e) {  // a bug, not the content: say so and go on
         problems.push_back(makeDiagnostic(DiagnosticCode::GltfParse, Severity::Warning, path, {}, 0,
                                           0, std::string("validation stopped: ") + e.what()));

@@ -26,9 +26,11 @@ namespace loom {
 // accessor data is checked too, and what the loader reports itself on the parts it reads is
 // left to the loader, so nothing is told twice. Errors are what Loom would draw wrong or not
 // at all; warnings what it tolerates or never reads (samplers, skins, animations, ...).
-// Never throws.
+// Never throws. `lossy`: accessors whose data was decoded lossily (Draco): their min and max
+// are not compared with the data.
 void validateGltf(const std::string& path, const nlohmann::json& document,
-                  const tinygltf::Model* model, std::vector<Diagnostic>& problems);
+                  const tinygltf::Model* model, std::vector<Diagnostic>& problems,
+                  const std::set<int>& lossy = {});
 
 // The extensions Loom reads, and so the ones a file may require (docs/gltf.md, "Extensions").
 const std::set<std::string>& supportedGltfExtensions();

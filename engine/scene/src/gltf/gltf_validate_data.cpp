@@ -82,8 +82,13 @@ std::map<size_t, AccessorUse> attributeUses(const Json& document) {
 
 class DataCheck {
 public:
-    DataCheck(const Json& document, const tinygltf::Model& model, Report& report)
-        : mDocument(document), mModel(model), mReport(report), mUses(attributeUses(document)) {}
+    DataCheck(const Json& document, const tinygltf::Model& model, const std::set<int>& lossy,
+              Report& report)
+        : mDocument(document),
+          mModel(model),
+          mLossy(lossy),
+          mReport(report),
+          mUses(attributeUses(document)) {}
     void run();
 
 private:
@@ -93,6 +98,7 @@ private:
 
     const Json& mDocument;
     const tinygltf::Model& mModel;
+    const std::set<int>& mLossy;
     Report& mReport;
     std::map<size_t, AccessorUse> mUses;
 };
@@ -107,8 +113,10 @@ void DataCheck::run() {
         auto use = mUses.find(i);
         AccessorStats stats = gather(*reader, use != mUses.end() ? use->second.semantic : "");
         reportFinite(i, stats);
-        reportBound(i, *reader, stats, false);
-        reportBound(i, *reader, stats, true);
+        if (!mLossy.count(int(i))) {
+            reportBound(i, *reader, stats, false);
+            reportBound(i, *reader, stats, true);
+        }
         if (use != mUses.end()) reportUnit(use->second, reader->count, stats);
     }
 }
@@ -159,8 +167,9 @@ void DataCheck::reportUnit(const AccessorUse& use, size_t count, const AccessorS
 
 }  // namespace
 
-void checkAccessorData(const Json& document, const tinygltf::Model& model, Report& report) {
-    DataCheck(document, model, report).run();
+void checkAccessorData(const Json& document, const tinygltf::Model& model,
+                       const std::set<int>& lossy, Report& report) {
+    DataCheck(document, model, lossy, report).run();
 }
 
 }  // namespace loom::gltf::validator

@@ -131,7 +131,9 @@ void checkBoundsDeclared(const Json& document, Report& report);
 void checkTexcoords(const Json& document, Report& report);
 void checkRotations(const Json& document, Report& report);
 
-// The accessor data as tinygltf read it (gltf_validate_data.cpp).
-void checkAccessorData(const Json& document, const tinygltf::Model& model, Report& report);
+// The accessor data as tinygltf read it, and as the compressed files decoded
+// (gltf_validate_data.cpp); the min and max of the `lossy` ones are not compared with it.
+void checkAccessorData(const Json& document, const tinygltf::Model& model,
+                       const std::set<int>& lossy, Report& report);
 
 }  // namespace loom::gltf::validator

@@ -140,7 +140,8 @@ namespace loom {
 
 const std::set<std::string>& supportedGltfExtensions() {
     static const std::set<std::string> kSupported{"KHR_lights_punctual", "KHR_mesh_quantization",
-                                                  "EXT_meshopt_compression"};
+                                                  "EXT_meshopt_compression",
+                                                  "KHR_draco_mesh_compression"};
     return kSupported;
 }
 
