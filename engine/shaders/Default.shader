@@ -7,6 +7,10 @@ Shader "Loom/Default" {
         _BumpMap ("Normal Map", 2D) = "bump" {}
         _Emission ("Emission", Color) = (0, 0, 0, 1)
         _Roughness ("Roughness", Range(0, 1)) = 1
+        _MainTexUV ("Base Color UV Transform", Vector) = (1, 0, 0, 1)
+        _MainTexUVOffset ("Base Color UV Offset, Set", Vector) = (0, 0, 0, 0)
+        _BumpMapUV ("Normal Map UV Transform", Vector) = (1, 0, 0, 1)
+        _BumpMapUVOffset ("Normal Map UV Offset, Set", Vector) = (0, 0, 0, 0)
     }
     SubShader {
         Tags { "Queue" = "Geometry" }
@@ -22,16 +26,26 @@ Shader "Loom/Default" {
             uniform float _Roughness;
             uniform sampler2D _MainTex;
             uniform sampler2D _BumpMap;
+            // KHR_texture_transform: each texture's UV set (offset.z: 0 or 1), then
+            // (m.x m.y; m.z m.w) * uv + offset.xy. The identity leaves the UVs exactly as they are.
+            uniform vec4 _MainTexUV;
+            uniform vec4 _MainTexUVOffset;
+            uniform vec4 _BumpMapUV;
+            uniform vec4 _BumpMapUVOffset;
+            vec2 textureUv(vec4 uvs, vec4 m, vec4 offset) {
+                vec2 uv = offset.z == 0.0 ? uvs.xy : uvs.zw;
+                return vec2(m.x * uv.x + m.y * uv.y, m.z * uv.x + m.w * uv.y) + offset.xy;
+            }
             #ifdef VERTEX
             out vec3 worldPos;
             out vec3 worldNormal;
             out vec4 worldTangent;
-            out vec2 uv;
+            out vec4 uvs;
             void main() {
                 worldPos = loom_objectToWorld(loom_Position);
                 worldNormal = loom_normalToWorld(loom_Normal);
                 worldTangent = vec4(loom_directionToWorld(loom_Tangent.xyz), loom_Tangent.w);
-                uv = loom_UV0;
+                uvs = vec4(loom_UV0, loom_UV1);
                 gl_Position = loom_worldToClip(worldPos);
             }
             #endif
@@ -39,10 +53,10 @@ Shader "Loom/Default" {
             in vec3 worldPos;
             in vec3 worldNormal;
             in vec4 worldTangent;
-            in vec2 uv;
+            in vec4 uvs;
             out vec4 fragColor;
             void main() {
-                vec4 albedo = _Color * texture(_MainTex, uv);
+                vec4 albedo = _Color * texture(_MainTex, textureUv(uvs, _MainTexUV, _MainTexUVOffset));
                 fragColor = vec4(albedo.rgb * loom_Ambient + _Emission.rgb, albedo.a);
             }
             #endif
@@ -63,16 +77,26 @@ Shader "Loom/Default" {
             uniform float _Roughness;
             uniform sampler2D _MainTex;
             uniform sampler2D _BumpMap;
+            // KHR_texture_transform: each texture's UV set (offset.z: 0 or 1), then
+            // (m.x m.y; m.z m.w) * uv + offset.xy. The identity leaves the UVs exactly as they are.
+            uniform vec4 _MainTexUV;
+            uniform vec4 _MainTexUVOffset;
+            uniform vec4 _BumpMapUV;
+            uniform vec4 _BumpMapUVOffset;
+            vec2 textureUv(vec4 uvs, vec4 m, vec4 offset) {
+                vec2 uv = offset.z == 0.0 ? uvs.xy : uvs.zw;
+                return vec2(m.x * uv.x + m.y * uv.y, m.z * uv.x + m.w * uv.y) + offset.xy;
+            }
             #ifdef VERTEX
             out vec3 worldPos;
             out vec3 worldNormal;
             out vec4 worldTangent;
-            out vec2 uv;
+            out vec4 uvs;
             void main() {
                 worldPos = loom_objectToWorld(loom_Position);
                 worldNormal = loom_normalToWorld(loom_Normal);
                 worldTangent = vec4(loom_directionToWorld(loom_Tangent.xyz), loom_Tangent.w);
-                uv = loom_UV0;
+                uvs = vec4(loom_UV0, loom_UV1);
                 gl_Position = loom_worldToClip(worldPos);
             }
             #endif
@@ -80,16 +104,17 @@ Shader "Loom/Default" {
             in vec3 worldPos;
             in vec3 worldNormal;
             in vec4 worldTangent;
-            in vec2 uv;
+            in vec4 uvs;
             out vec4 fragColor;
             // Lambert (albedo / pi) plus a normalised Blinn-Phong lobe that fades out as
             // roughness goes to 1 (glTF's default roughness gives pure Lambert).
             void main() {
-                vec4 albedo = _Color * texture(_MainTex, uv);
+                vec4 albedo = _Color * texture(_MainTex, textureUv(uvs, _MainTexUV, _MainTexUVOffset));
                 vec3 n = normalize(worldNormal);
                 vec3 t = normalize(worldTangent.xyz - n * dot(n, worldTangent.xyz));
                 vec3 b = cross(n, t) * (worldTangent.w < 0.0 ? -1.0 : 1.0);
-                n = normalize(mat3(t, b, n) * loom_unpackNormal(texture(_BumpMap, uv)));
+                n = normalize(mat3(t, b, n) * loom_unpackNormal(
+                    texture(_BumpMap, textureUv(uvs, _BumpMapUV, _BumpMapUVOffset))));
                 vec3 l = loom_lightDirection(worldPos);
                 vec3 v = normalize(loom_CameraPos - worldPos);
                 float nl = max(dot(n, l), 0.0);

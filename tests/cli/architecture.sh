@@ -40,13 +40,17 @@ gl-only-in-renderer)  # GL calls and GL headers only in the renderer target
                $(files engine plugin tools examples tests) | grep -v '^engine/renderer/' |
            grep -v '^tests/corpus/')
     [ -z "$hits" ] || breach "$hits" ;;
-packages-where-used)  # ImGui only in the editors, Embree only in the reference
+packages-where-used)  # ImGui only in the editors, Embree only in the reference, Draco and
+    # meshoptimizer only in the glTF loader
     hits=$(grep -nE '#include [<"](imgui|backends/imgui)' $(files engine plugin tools examples) |
            grep -vE '^(engine/editor|plugin/graph_editor)/')
     [ -z "$hits" ] || breach "ImGui outside the editors: $hits"
     hits=$(grep -nE '#include [<"]embree' $(files engine plugin tools examples) |
            grep -v '^engine/reference/')
     [ -z "$hits" ] || breach "Embree outside the reference: $hits"
+    hits=$(grep -nE '#include [<"](draco/|meshoptimizer)' $(files engine plugin tools examples) |
+           grep -v '^engine/scene/src/gltf/')
+    [ -z "$hits" ] || breach "a mesh decoder outside the glTF loader: $hits"
     hits=$(grep -nE '#include "\.\./' $(files engine plugin shadergraph tools examples))
     [ -z "$hits" ] || breach "an include reaching into another folder: $hits" ;;
 file-sizes)  # no source file outside tests/ over 800 lines

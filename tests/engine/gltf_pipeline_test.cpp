@@ -15,6 +15,9 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <sstream>
+
+#include <sys/wait.h>
 #include <filesystem>
 #include <fstream>
 
@@ -299,4 +302,166 @@ TEST(CompressedSave, ADracoSceneKeepsItsCompressedMeshesAndWritesAnEditedOnePlai
     if (std::optional<int> errors = khronosErrors(edited)) {
         EXPECT_EQ(*errors, 0) << edited;
     }
+}
+
+// [SECTION] What a material reads, the mesh must have
+// What `loom check FILE` prints, and its exit status.
+std::pair<int, std::string> loomCheck(const fs::path& file) {
+    std::string command = std::string(LOOM_COMMAND) + " check '" + file.string() + "' 2>&1";
+    FILE* out = popen(command.c_str(), "r");
+    std::string text;
+    char buffer[4096];
+    while (out && std::fgets(buffer, sizeof buffer, out)) text += buffer;
+    int status = out ? pclose(out) : -1;
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
+// The entrance as an optimizer that saw the floor's material untextured leaves it: the floor
+// without TEXCOORD_0. stone-floor.mat samples its textures with them.
+TEST(MaterialReads, AFloorThatLostItsUvsIsAWarningNamingFloorItsMaterialAndTexcoord0) {
+    fs::path scenes = project() / "scenes";
+    Json scene = readJson(scenes / "entrance.gltf");
+    ASSERT_EQ(scene["meshes"][0]["name"], "Floor");
+    scene["meshes"][0]["primitives"][0]["attributes"].erase("TEXCOORD_0");
+    fs::path file = scenes / "entrance-no-floor-uvs.gltf";
+    writeJson(file, scene);
+    auto [status, output] = loomCheck(file);
+    EXPECT_EQ(status, 0) << output;  // a warning: the floor still draws
+    std::istringstream lines(output);
+    bool named = false;
+    for (std::string line; std::getline(lines, line);)
+        named = named || (line.find("warning") != std::string::npos &&
+                          line.find("\"Floor\"") != std::string::npos &&
+                          line.find("stone-floor.mat") != std::string::npos &&
+                          line.find("TEXCOORD_0") != std::string::npos &&
+                          line.find("[gltf.missing_attribute]") != std::string::npos);
+    EXPECT_TRUE(named) << output;
+    // The scene as it is reads what its meshes have.
+    std::vector<Diagnostic> problems = checkFile((scenes / "entrance.gltf").string());
+    EXPECT_EQ(loom::test::codeSet(problems).count("gltf.missing_attribute"), 0u)
+        << loom::test::describe(problems);
+}
+
+// [SECTION] KHR_texture_transform and KHR_materials_emissive_strength
+namespace {
+
+std::string base64(const std::string& bytes) {
+    static const char* kDigits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < bytes.size(); i += 3) {
+        size_t n = std::min<size_t>(3, bytes.size() - i);
+        uint32_t v = 0;
+        for (size_t k = 0; k < 3; ++k) v = v << 8 | (k < n ? uint8_t(bytes[i + k]) : 0u);
+        for (size_t k = 0; k < 4; ++k) out += k <= n ? kDigits[(v >> (18 - 6 * k)) & 63] : '=';
+    }
+    return out;
+}
+
+// A 2 x 2 quad facing an orthographic camera, drawn with glTF material `material` (the
+// brick texture as its base colour, when the material names texture 0), UVs `uvs` (4 pairs).
+Json quadScene(const std::vector<float>& uvs, const Json& material) {
+    std::vector<float> positions{-1, -1, 0, 1, -1, 0, -1, 1, 0, 1, 1, 0};
+    std::vector<float> normals{0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    std::vector<uint16_t> indices{0, 1, 2, 2, 1, 3};
+    std::string bytes;
+    auto put = [&](const void* data, size_t size) {
+        bytes.append(static_cast<const char*>(data), size);
+    };
+    put(positions.data(), 48);
+    put(normals.data(), 48);
+    put(uvs.data(), 32);
+    put(indices.data(), 12);
+    Json views = Json::array();
+    for (auto [offset, length] : {std::pair{0, 48}, {48, 48}, {96, 32}, {128, 12}})
+        views.push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}});
+    return {
+        {"asset", {{"version", "2.0"}}},
+        {"scene", 0},
+        {"scenes", {{{"nodes", {0, 1, 2}}}}},
+        {"nodes",
+         {{{"name", "Quad"}, {"mesh", 0}},
+          {{"name", "Camera"}, {"translation", {0, 0, 3}}, {"camera", 0}},
+          {{"name", "Sun"},
+           {"translation", {0, 0, 3}},
+           {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}}}},
+        {"extensionsUsed",
+         {"KHR_lights_punctual", "KHR_texture_transform", "KHR_materials_emissive_strength"}},
+        {"extensions",
+         {{"KHR_lights_punctual", {{"lights", {{{"type", "directional"}, {"intensity", 3.0}}}}}}}},
+        {"cameras",
+         {{{"type", "orthographic"},
+           {"orthographic", {{"xmag", 1.2}, {"ymag", 1.2}, {"znear", 0.1}, {"zfar", 10}}}}}},
+        {"meshes",
+         {{{"primitives",
+            {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"TEXCOORD_0", 2}}},
+              {"indices", 3},
+              {"material", 0}}}}}}},
+        {"materials", {material}},
+        {"images", {{{"uri", "../textures/brick-color.png"}}}},
+        {"textures", {{{"source", 0}}}},
+        {"accessors",
+         {{{"bufferView", 0},
+           {"componentType", 5126},
+           {"count", 4},
+           {"type", "VEC3"},
+           {"min", {-1, -1, 0}},
+           {"max", {1, 1, 0}}},
+          {{"bufferView", 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}},
+          {{"bufferView", 2}, {"componentType", 5126}, {"count", 4}, {"type", "VEC2"}},
+          {{"bufferView", 3}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}}}},
+        {"bufferViews", views},
+        {"buffers",
+         {{{"byteLength", bytes.size()},
+           {"uri", "data:application/octet-stream;base64," + base64(bytes)}}}}};
+}
+
+const std::vector<float> kQuadUvs{0, 1, 1, 1, 0, 0, 1, 0};
+
+}  // namespace
+
+// The base colour texture with offset, rotation and scale draws as the same quad with its UVs
+// moved by that transform (T * R * S, counter-clockwise), and not as the untransformed one.
+TEST(TextureTransform, ATransformedTextureDrawsAsItsUvsTransformedInTheMesh) {
+    fs::path scenes = project() / "scenes";
+    const float ox = 0.25f, oy = 0.1f, rotation = 0.3f, sx = 2.0f, sy = 1.5f;
+    Json transform = {{"offset", {ox, oy}}, {"rotation", rotation}, {"scale", {sx, sy}}};
+    Json textured = {{"pbrMetallicRoughness",
+                      {{"baseColorTexture",
+                        {{"index", 0}, {"extensions", {{"KHR_texture_transform", transform}}}}}}}};
+    writeJson(scenes / "transformed.gltf", quadScene(kQuadUvs, textured));
+    std::vector<float> moved;
+    float c = std::cos(rotation), s = std::sin(rotation);
+    for (size_t i = 0; i < kQuadUvs.size(); i += 2) {
+        float u = kQuadUvs[i], v = kQuadUvs[i + 1];
+        moved.push_back(c * sx * u + s * sy * v + ox);
+        moved.push_back(-s * sx * u + c * sy * v + oy);
+    }
+    Json plain = {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}};
+    writeJson(scenes / "baked.gltf", quadScene(moved, plain));
+    writeJson(scenes / "untransformed.gltf", quadScene(kQuadUvs, plain));
+    expectNoErrors(scenes / "transformed.gltf");
+    Image transformed = render(scenes / "transformed.gltf");
+    EXPECT_GE(loom::test::psnr(render(scenes / "baked.gltf"), transformed), 40.0);
+    EXPECT_LT(loom::test::psnr(render(scenes / "untransformed.gltf"), transformed), 25.0);
+}
+
+// emissiveFactor x emissiveStrength: a factor of 0.2 at strength 4 glows as 0.8 does (on a
+// black surface, so that only the emission shows).
+TEST(TextureTransform, EmissiveStrengthScalesTheEmissiveFactor) {
+    fs::path scenes = project() / "scenes";
+    auto glowing = [](Json factor, std::optional<double> strength) {
+        Json material = {{"pbrMetallicRoughness", {{"baseColorFactor", {0, 0, 0, 1}}}},
+                         {"emissiveFactor", factor}};
+        if (strength)
+            material["extensions"] = {
+                {"KHR_materials_emissive_strength", {{"emissiveStrength", *strength}}}};
+        return material;
+    };
+    writeJson(scenes / "strong.gltf", quadScene(kQuadUvs, glowing({0.2, 0.1, 0.05}, 4.0)));
+    writeJson(scenes / "bright.gltf", quadScene(kQuadUvs, glowing({0.8, 0.4, 0.2}, {})));
+    writeJson(scenes / "weak.gltf", quadScene(kQuadUvs, glowing({0.2, 0.1, 0.05}, {})));
+    expectNoErrors(scenes / "strong.gltf");
+    Image image = render(scenes / "strong.gltf");
+    EXPECT_LE(loom::test::maxChannelDifference(render(scenes / "bright.gltf"), image), 1);
+    EXPECT_LT(loom::test::psnr(render(scenes / "weak.gltf"), image), 30.0);
 }

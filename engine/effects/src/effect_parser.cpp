@@ -3,7 +3,11 @@
 // skips to the end of the line or the matching '}' and goes on. This file reads the blocks;
 // the statements inside them (render states, property lines) are in effect_statements.cpp.
 #include <algorithm>
+#include <cctype>
+#include <cstring>
 #include <filesystem>
+#include <regex>
+#include <sstream>
 
 #include "effect_lexer.h"
 #include "effect_parser.h"
@@ -434,6 +438,31 @@ void Parser::properties(Effect& fx) {
 }  // namespace effect_detail
 
 // [SECTION] Files and include resolution
+std::set<std::string> Effect::vertexInputsRead() const {
+    static const std::regex kDeclaration(R"(^\s*(layout\s*\([^)]*\)\s*)?in\s+\w+\s+loom_\w+\s*;)");
+    static const std::pair<const char*, const char*> kInputs[] = {
+        {"loom_UV0", "TEXCOORD_0"}, {"loom_UV1", "TEXCOORD_1"}, {"loom_Tangent", "TANGENT"}};
+    std::set<std::string> read;
+    for (const SubShader& subShader : subShaders)
+        for (const Pass& pass : subShader.passes) {
+            std::istringstream lines(pass.program.glsl);
+            for (std::string line; std::getline(lines, line);) {
+                if (line.find("loom_") == std::string::npos ||
+                    std::regex_search(line, kDeclaration))
+                    continue;
+                for (auto [identifier, attribute] : kInputs) {
+                    size_t at = line.find(identifier);
+                    size_t end = at + std::strlen(identifier);
+                    bool whole = at != std::string::npos &&
+                                 (end == line.size() ||
+                                  !(std::isalnum((unsigned char)line[end]) || line[end] == '_'));
+                    if (whole) read.insert(attribute);
+                }
+            }
+        }
+    return read;
+}
+
 std::string glslLibraryDir() {
     return (engineDataDir() / "glsl").string();
 }

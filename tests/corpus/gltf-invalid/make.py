@@ -222,6 +222,37 @@ def required_extensions_used():
     return edit(triangle, lambda g: g.update(extensionsRequired=['KHR_texture_basisu']))
 
 
+# What a material needs of its primitive
+@case
+def tangent_space_clearcoat_normal():
+    # A clearcoat normal map needs a tangent space; no TANGENT, and no base normal map to make
+    # one from.
+    def change(g):
+        g['materials'][0]['extensions'] = {
+            'KHR_materials_clearcoat': {'clearcoatFactor': 1, 'clearcoatNormalTexture': {'index': 0}}}
+        g['extensionsUsed'] = ['KHR_materials_clearcoat']
+    return edit(textured, change)
+
+
+# Extension objects
+@case
+def texture_transform_offset_type():
+    def change(g):
+        g['materials'][0]['pbrMetallicRoughness']['baseColorTexture']['extensions'] = {
+            'KHR_texture_transform': {'offset': '0.5 0.5'}}
+        g['extensionsUsed'] = ['KHR_texture_transform']
+    return edit(textured, change)
+
+
+@case
+def texture_transform_not_object():
+    def change(g):
+        g['materials'][0]['pbrMetallicRoughness']['baseColorTexture']['extensions'] = {
+            'KHR_texture_transform': [0.5, 0.5]}
+        g['extensionsUsed'] = ['KHR_texture_transform']
+    return edit(textured, change)
+
+
 # Accessor data
 @case
 def non_finite_position():

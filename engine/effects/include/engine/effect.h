@@ -13,6 +13,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -123,6 +124,11 @@ struct Effect {
     std::string fallback;  // empty when none
 
     const Property* findProperty(std::string_view name) const;
+    // The optional vertex inputs its programs read, by glTF attribute name: "TEXCOORD_0"
+    // (loom_UV0), "TEXCOORD_1" (loom_UV1), "TANGENT" (loom_Tangent). What a program reads is
+    // what its text names outside Loom.glsl's declarations, in any variant: a mesh drawn with
+    // the effect must have them (the glTF loader warns, gltf.missing_attribute).
+    std::set<std::string> vertexInputsRead() const;
 };
 
 // [SECTION] Parsing

@@ -30,8 +30,9 @@ const Json* member(const Json& object, const char* key) {
 // An index into a list of `size`, or -1.
 int indexIn(const Json* value, size_t size) {
     if (!value || !value->is_number_integer()) return -1;
-    int64_t v = value->is_number_unsigned() ? int64_t(std::min<uint64_t>(value->get<uint64_t>(), 1u << 31))
-                                            : value->get<int64_t>();
+    int64_t v = value->is_number_unsigned()
+                    ? int64_t(std::min<uint64_t>(value->get<uint64_t>(), 1u << 31))
+                    : value->get<int64_t>();
     return v >= 0 && uint64_t(v) < size ? int(v) : -1;
 }
 
@@ -75,7 +76,8 @@ void DracoDecoder::run() {
         for (size_t p = 0; p < count; ++p) {
             const Json& primitive = (*primitives)[p];
             const Json* extensions = member(primitive, "extensions");
-            const Json* ext = extensions ? member(*extensions, "KHR_draco_mesh_compression") : nullptr;
+            const Json* ext =
+                extensions ? member(*extensions, "KHR_draco_mesh_compression") : nullptr;
             if (!ext) continue;
             std::string at = "/meshes/" + std::to_string(m) + "/primitives/" + std::to_string(p);
             // tinygltf read it without its indices (tinygltfJson): they are given back.
@@ -144,8 +146,8 @@ bool DracoDecoder::decodePrimitive(int mesh, int p, const Json& primitive, const
             ? &mD.model.buffers[size_t(v.buffer)].data
             : nullptr;
     if (!data || v.byteOffset > data->size() || v.byteLength > data->size() - v.byteOffset) {
-        mD.fail(extAt + "/bufferView", "bufferView " + std::to_string(view) +
-                                           " does not lie inside its buffer's data");
+        mD.fail(extAt + "/bufferView",
+                "bufferView " + std::to_string(view) + " does not lie inside its buffer's data");
         return false;
     }
     draco::DecoderBuffer buffer;
@@ -238,16 +240,27 @@ bool DracoDecoder::write(const draco::Mesh& decoded, const std::vector<Target>& 
                         std::to_string(components) + " components");
             return false;
         }
-        size_t offset = (buffer.data.size() + 3) / 4 * 4, length = points * size_t(components * size);
+        size_t offset = (buffer.data.size() + 3) / 4 * 4,
+               length = points * size_t(components * size);
         buffer.data.resize(offset + length);
         uint8_t* out = buffer.data.data() + offset;
         bool ok = false;
         switch (accessor.componentType) {
-            case TINYGLTF_COMPONENT_TYPE_BYTE: ok = convertAttribute<int8_t>(*attribute, points, components, out); break;
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: ok = convertAttribute<uint8_t>(*attribute, points, components, out); break;
-            case TINYGLTF_COMPONENT_TYPE_SHORT: ok = convertAttribute<int16_t>(*attribute, points, components, out); break;
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: ok = convertAttribute<uint16_t>(*attribute, points, components, out); break;
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: ok = convertAttribute<uint32_t>(*attribute, points, components, out); break;
+            case TINYGLTF_COMPONENT_TYPE_BYTE:
+                ok = convertAttribute<int8_t>(*attribute, points, components, out);
+                break;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+                ok = convertAttribute<uint8_t>(*attribute, points, components, out);
+                break;
+            case TINYGLTF_COMPONENT_TYPE_SHORT:
+                ok = convertAttribute<int16_t>(*attribute, points, components, out);
+                break;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+                ok = convertAttribute<uint16_t>(*attribute, points, components, out);
+                break;
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+                ok = convertAttribute<uint32_t>(*attribute, points, components, out);
+                break;
             default: ok = convertAttribute<float>(*attribute, points, components, out); break;
         }
         if (!ok) {

@@ -98,6 +98,8 @@ private:
                                                  const std::string& name, int components,
                                                  size_t count, const std::string& what);
     bool toTriangleList(int mode, std::vector<uint32_t>& indices, const std::string& what);
+    void checkMaterialReads(const tinygltf::Primitive& primitive, const Material& material,
+                            const std::string& what);
 
     // Materials and textures (gltf_loader_mesh.cpp)
     std::shared_ptr<Material> materialFor(int index);
@@ -105,6 +107,8 @@ private:
     std::shared_ptr<Material> linkedMaterial(const tinygltf::Material& gltf, int index);
     std::shared_ptr<Material> pbrMaterial(const tinygltf::Material& gltf, int index);
     std::shared_ptr<Texture> textureFor(int textureIndex, ColorSpace colorSpace);
+    void setUvTransform(Material& material, const std::string& texture, int texCoord,
+                        const tinygltf::ExtensionMap& extensions);
 
     // Nodes, lights, cameras, the scene (gltf_loader_scene.cpp)
     void readHierarchy(Scene& scene, const std::vector<int>& roots);

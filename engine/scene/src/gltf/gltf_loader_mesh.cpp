@@ -4,6 +4,7 @@
 // Default effect or linked to a Loom material (extras.material), and their textures.
 #include <glm/gtc/type_ptr.hpp>
 
+#include <cmath>
 #include <filesystem>
 
 #include "engine/limits.h"
@@ -82,7 +83,9 @@ const std::vector<MeshRenderer>& GltfReader::renderersFor(int meshIndex) {
         std::shared_ptr<Mesh> mesh = buildPrimitive(gltf.primitives[p], what);
         if (!mesh) continue;
         mesh->name = gltf.primitives.size() > 1 ? name + "/" + std::to_string(p) : name;
-        renderers.push_back({mesh, materialFor(gltf.primitives[p].material), true, true, int(p)});
+        std::shared_ptr<Material> material = materialFor(gltf.primitives[p].material);
+        checkMaterialReads(gltf.primitives[p], *material, what);
+        renderers.push_back({mesh, material, true, true, int(p)});
     }
     return renderers;
 }
@@ -119,6 +122,27 @@ std::shared_ptr<Mesh> GltfReader::buildPrimitive(const tinygltf::Primitive& prim
     mesh->computeBounds();
     mesh->revision = 0;
     return mesh;
+}
+
+// A Loom material (a `.mat`, effect or graph) reads what its effect's programs name
+// (Effect::vertexInputsRead); a primitive without it draws with zeros, flat where the material
+// has texture. Tangents are made from TEXCOORD_0 when missing, so only a primitive with
+// neither lacks them. (glTF's own materials are the validator's: gltf.texcoord.)
+void GltfReader::checkMaterialReads(const tinygltf::Primitive& primitive, const Material& material,
+                                    const std::string& what) {
+    if (material.path.empty() || !material.effect || !material.effect->effect) return;
+    auto has = [&](const char* name) { return primitive.attributes.count(name) != 0; };
+    for (const std::string& attribute : material.effect->effect->vertexInputsRead()) {
+        bool missing = attribute == "TANGENT" ? !has("TANGENT") && !has("TEXCOORD_0")
+                                              : !has(attribute.c_str());
+        if (!missing) continue;
+        std::string file = fs::path(material.path).filename().string();
+        warning(DiagnosticCode::GltfMissingAttribute,
+                what + ": material \"" + file + "\" reads " + attribute +
+                    ", which the primitive does not have" +
+                    (attribute == "TANGENT" ? " (nor TEXCOORD_0 to make it from)" : "") +
+                    "; it draws with zeros there");
+    }
 }
 
 // What the primitive's accessors claim, before anything is read.
@@ -263,6 +287,10 @@ std::shared_ptr<Material> GltfReader::pbrMaterial(const tinygltf::Material& gltf
         if (transparent && transparent->effect) material->effect = transparent;
     }
     const auto& pbr = gltf.pbrMetallicRoughness;
+    setUvTransform(*material, "_MainTex", pbr.baseColorTexture.texCoord,
+                   pbr.baseColorTexture.extensions);
+    setUvTransform(*material, "_BumpMap", gltf.normalTexture.texCoord,
+                   gltf.normalTexture.extensions);
     if (pbr.baseColorFactor.size() == 4)
         material->setColor("_Color", glm::vec4(pbr.baseColorFactor[0], pbr.baseColorFactor[1],
                                                pbr.baseColorFactor[2], pbr.baseColorFactor[3]));
@@ -270,10 +298,50 @@ std::shared_ptr<Material> GltfReader::pbrMaterial(const tinygltf::Material& gltf
         material->setTexture("_MainTex", texture);
     if (auto texture = textureFor(gltf.normalTexture.index, ColorSpace::Linear))
         material->setTexture("_BumpMap", texture);
-    if (gltf.emissiveFactor.size() == 3)
-        material->setColor("_Emission", glm::vec4(toVec3(gltf.emissiveFactor), 1.0f));
+    if (gltf.emissiveFactor.size() == 3) {
+        // KHR_materials_emissive_strength scales the factor past 1.
+        float strength = 1.0f;
+        auto ext = gltf.extensions.find("KHR_materials_emissive_strength");
+        const tinygltf::Value* v =
+            ext != gltf.extensions.end() ? extra(ext->second, "emissiveStrength") : nullptr;
+        if (v && v->IsNumber() && v->GetNumberAsDouble() >= 0.0)
+            strength = float(v->GetNumberAsDouble());
+        material->setColor("_Emission", glm::vec4(toVec3(gltf.emissiveFactor) * strength, 1.0f));
+    }
     material->setFloat("_Roughness", float(pbr.roughnessFactor));
     return material;
+}
+
+// KHR_texture_transform on a texture the Default effect samples, and its UV set (the
+// extension's texCoord over the texture's own): `<texture>UV` holds the 2 x 2 matrix
+// rotation x scale, `<texture>UVOffset` the offset and the set. What is not a number of the
+// right shape is left at its default (the validator says so: gltf.type).
+void GltfReader::setUvTransform(Material& material, const std::string& texture, int texCoord,
+                                const tinygltf::ExtensionMap& extensions) {
+    glm::vec2 offset(0.0f), scale(1.0f);
+    float rotation = 0.0f;
+    auto ext = extensions.find("KHR_texture_transform");
+    const tinygltf::Value* transform = ext != extensions.end() ? &ext->second : nullptr;
+    auto pair = [&](const char* key, glm::vec2& out) {
+        const tinygltf::Value* v = transform ? extra(*transform, key) : nullptr;
+        if (v && v->IsArray() && v->ArrayLen() == 2 && v->Get(0).IsNumber() && v->Get(1).IsNumber())
+            out = glm::vec2(v->Get(0).GetNumberAsDouble(), v->Get(1).GetNumberAsDouble());
+    };
+    pair("offset", offset);
+    pair("scale", scale);
+    if (const tinygltf::Value* v = transform ? extra(*transform, "rotation") : nullptr;
+        v && v->IsNumber())
+        rotation = float(v->GetNumberAsDouble());
+    if (const tinygltf::Value* v = transform ? extra(*transform, "texCoord") : nullptr;
+        v && v->IsInt())
+        texCoord = v->GetNumberAsInt();
+    if (!transform && texCoord <= 0) return;  // the effect's defaults: UV0 as it is
+    float c = std::cos(rotation), s = std::sin(rotation);
+    // T * R * S with R = (cos sin; -sin cos): the UVs turn counter-clockwise, as the Khronos
+    // sample viewer, three.js and Cesium read the extension.
+    material.setVector(texture + "UV",
+                       glm::vec4(c * scale.x, s * scale.y, -s * scale.x, c * scale.y));
+    material.setVector(texture + "UVOffset", glm::vec4(offset, texCoord == 1 ? 1.0f : 0.0f, 0.0f));
 }
 
 std::shared_ptr<Texture> GltfReader::textureFor(int textureIndex, ColorSpace colorSpace) {

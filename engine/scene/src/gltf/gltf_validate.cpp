@@ -26,6 +26,7 @@ void validate(const std::string& path, const Json& document, const tinygltf::Mod
     checkVersion(document, report);
     checkBoundsDeclared(document, report);
     checkTexcoords(document, report);
+    checkTangentSpace(document, report);
     checkRotations(document, report);
     if (model) checkAccessorData(document, *model, lossy, report);
 }

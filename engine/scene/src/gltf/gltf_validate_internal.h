@@ -7,7 +7,7 @@
 //                             enums, ranges, references
 //   gltf_validate_loader.cpp  where the loader reports a problem itself (not told twice)
 //   gltf_validate_rules.cpp   rules across objects: extensions, the version, min/max declared,
-//                             texture coordinates, rotations
+//                             texture coordinates, tangent spaces, rotations
 //   gltf_validate_data.cpp    the accessor data: non-finite values, min/max, unit vectors
 //
 // Every access to the JSON is checked first (is_xxx, find): nothing here throws on content.
@@ -129,6 +129,7 @@ void checkExtensions(const Json& document, Report& report);
 void checkVersion(const Json& document, Report& report);
 void checkBoundsDeclared(const Json& document, Report& report);
 void checkTexcoords(const Json& document, Report& report);
+void checkTangentSpace(const Json& document, Report& report);
 void checkRotations(const Json& document, Report& report);
 
 // The accessor data as tinygltf read it, and as the compressed files decoded

@@ -109,13 +109,47 @@ void checkTexcoords(const Json& document, Report& report) {
                                            {&material, "emissiveTexture", false}}) {
             const Json* info = holder ? member(*holder, slot) : nullptr;
             if (!info || !info->is_object()) continue;
-            std::string set =
-                "TEXCOORD_" + std::to_string(integerMember(*info, "texCoord").value_or(0));
+            // KHR_texture_transform's texCoord, when it has one, overrides the texture's.
+            const Json* extensions = member(*info, "extensions");
+            const Json* transform =
+                extensions ? member(*extensions, "KHR_texture_transform") : nullptr;
+            std::optional<int64_t> texCoord =
+                transform ? integerMember(*transform, "texCoord") : std::nullopt;
+            if (!texCoord) texCoord = integerMember(*info, "texCoord");
+            std::string set = "TEXCOORD_" + std::to_string(texCoord.value_or(0));
             if (!attributes || !member(*attributes, set))
                 report(DiagnosticCode::GltfTexcoord, !drawn, where + "/material",
                        std::string(slot) + " of material " + std::to_string(*index) + " reads " +
                            set + ", which the primitive does not have");
         }
+    });
+}
+
+// A material whose extensions need a tangent space (an anisotropy texture; a clearcoat normal
+// map) on a primitive that has no NORMAL and TANGENT, with no normal map to make them from (the
+// Khronos validator's MESH_PRIMITIVE_NO_TANGENT_SPACE). Loom draws neither extension: a warning.
+void checkTangentSpace(const Json& document, Report& report) {
+    const Json* materials = arrayMember(document, "materials");
+    forEachPrimitive(document, [&](const Json& primitive, const std::string& where) {
+        std::optional<int64_t> index = integerMember(primitive, "material");
+        if (!materials || !index || *index < 0 || uint64_t(*index) >= materials->size()) return;
+        const Json& material = (*materials)[size_t(*index)];
+        const Json* extensions = member(material, "extensions");
+        const Json* clearcoat =
+            extensions ? member(*extensions, "KHR_materials_clearcoat") : nullptr;
+        const Json* anisotropy =
+            extensions ? member(*extensions, "KHR_materials_anisotropy") : nullptr;
+        std::string needs = anisotropy && member(*anisotropy, "anisotropyTexture")
+                                ? "KHR_materials_anisotropy's anisotropyTexture"
+                            : clearcoat && member(*clearcoat, "clearcoatNormalTexture")
+                                ? "KHR_materials_clearcoat's clearcoatNormalTexture"
+                                : "";
+        const Json* attributes = member(primitive, "attributes");
+        bool given = attributes && member(*attributes, "NORMAL") && member(*attributes, "TANGENT");
+        if (needs.empty() || given || member(material, "normalTexture")) return;
+        report(DiagnosticCode::GltfMissingAttribute, true, where + "/material",
+               "material " + std::to_string(*index) + " needs a tangent space (" + needs +
+                   "); the primitive has no NORMAL and TANGENT, nor a normal map to make them");
     });
 }
 
@@ -139,9 +173,9 @@ void checkRotations(const Json& document, Report& report) {
 namespace loom {
 
 const std::set<std::string>& supportedGltfExtensions() {
-    static const std::set<std::string> kSupported{"KHR_lights_punctual", "KHR_mesh_quantization",
-                                                  "EXT_meshopt_compression",
-                                                  "KHR_draco_mesh_compression"};
+    static const std::set<std::string> kSupported{
+        "KHR_lights_punctual",        "KHR_mesh_quantization", "EXT_meshopt_compression",
+        "KHR_draco_mesh_compression", "KHR_texture_transform", "KHR_materials_emissive_strength"};
     return kSupported;
 }
 

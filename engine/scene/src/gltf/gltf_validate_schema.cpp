@@ -1,7 +1,8 @@
 // The glTF validator's table of the glTF 2.0 schema (gltf_validate_internal.h): a Rule for
 // each object Loom reads, with the types, required properties, enums, ranges and indices the
 // schema gives it. Properties it does not name are let be, extensions other than
-// KHR_lights_punctual too; what Loom never reads is `ignored` (its problems are warnings).
+// KHR_lights_punctual, KHR_texture_transform and KHR_materials_emissive_strength too; what Loom
+// never reads is `ignored` (its problems are warnings).
 #include <numbers>
 
 #include "gltf/gltf_accessor.h"
@@ -57,8 +58,19 @@ Rule ignored(Rule rule) {
     return rule;
 }
 
+// KHR_texture_transform, on any texture reference.
+Rule textureTransform() {
+    return object({{"offset", numbers(2)},
+                   {"rotation", number()},
+                   {"scale", numbers(2)},
+                   {"texCoord", integer(0)}});
+}
+
 Rule textureInfo(std::vector<Field> more = {}) {
-    std::vector<Field> fields{{"index", index("/textures"), true}, {"texCoord", integer(0)}};
+    std::vector<Field> fields{
+        {"index", index("/textures"), true},
+        {"texCoord", integer(0)},
+        {"extensions", object({{"KHR_texture_transform", textureTransform()}})}};
     fields.insert(fields.end(), more.begin(), more.end());
     return object(std::move(fields));
 }
@@ -77,7 +89,9 @@ Rule materialRule() {
                    {"emissiveFactor", numbers(3, 0, 1)},
                    {"alphaMode", names({"OPAQUE", "MASK", "BLEND"})},
                    {"alphaCutoff", ignored(number(0))},
-                   {"doubleSided", ignored(boolean())}});
+                   {"doubleSided", ignored(boolean())},
+                   {"extensions", object({{"KHR_materials_emissive_strength",
+                                           object({{"emissiveStrength", number(0)}})}})}});
 }
 
 Rule accessorRule() {
