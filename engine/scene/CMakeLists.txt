@@ -27,6 +27,7 @@ loom_library(loom_scene EXPORT_NAME scene
         src/gltf_writer.cpp
         src/gltf_value_writer.cpp
         src/gltf_mesh_writer.cpp
+        src/gltf_standin_writer.cpp
         src/gltf_json_writer.cpp
         src/check.cpp
     PUBLIC_DEPS

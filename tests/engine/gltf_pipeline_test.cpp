@@ -176,9 +176,8 @@ TEST_P(DracoScene, GltfPipelineDracoRendersWithin40DbOfTheOriginal) {
     EXPECT_GE(db, 40.0) << GetParam();
 }
 
-// gltfpack drops the texture coordinates of materials it sees untextured: lights' materials
-// are glTF's own.
-INSTANTIATE_TEST_SUITE_P(Content, MeshoptScene, ::testing::Values("lights"));
+// gltfpack flattens the node hierarchy (docs/gltf.md): at 40 dB, the scenes it leaves alike.
+INSTANTIATE_TEST_SUITE_P(Content, MeshoptScene, ::testing::Values("lights", "effects", "ship"));
 INSTANTIATE_TEST_SUITE_P(Content, DracoScene,
                          ::testing::Values("lights", "entrance", "shadows", "magnify", "ship"));
 
@@ -226,15 +225,21 @@ std::optional<int> khronosErrors(const fs::path& file) {
 }
 
 // A compressed file from a tool, loaded and saved unchanged: the same document (Loom's layout
-// is its own, so the first save changes the text, not the JSON), its buffers untouched, and
-// saved again the same bytes.
+// is its own, so the first save changes the text; it gives Loom's materials their stand-ins,
+// with their images and textures: all else is as it was), its buffers untouched, and saved
+// again the same bytes.
 void expectUnchangedSaveKeepsTheFile(const fs::path& file, const fs::path& bin) {
     std::string binBefore = bytesOf(bin);
+    auto withoutMaterials = [](Json document) {
+        for (const char* key : {"materials", "images", "textures"}) document.erase(key);
+        return document;
+    };
     Json before = readJson(file);
     AssetCache assets;
     auto scene = loadScene(file, assets);
     ASSERT_TRUE(scene && save(*scene, file));
-    EXPECT_EQ(readJson(file), before) << file;
+    EXPECT_EQ(withoutMaterials(readJson(file)), withoutMaterials(before)) << file;
+    EXPECT_EQ(readJson(file)["materials"].size(), before["materials"].size()) << file;
     EXPECT_EQ(bytesOf(bin), binBefore) << bin;
     std::string saved = bytesOf(file);
     AssetCache again;
@@ -465,3 +470,104 @@ TEST(TextureTransform, EmissiveStrengthScalesTheEmissiveFactor) {
     EXPECT_LE(loom::test::maxChannelDifference(render(scenes / "bright.gltf"), image), 1);
     EXPECT_LT(loom::test::psnr(render(scenes / "weak.gltf"), image), 30.0);
 }
+
+// [SECTION] Materials other tools can see
+// Every glTF material of a content scene that names a `.mat` carries the PBR stand-in a save
+// derives from it: stripped of its stand-ins, images and textures, the entrance saves back to
+// the committed file, byte for byte.
+TEST(StandIns, ASaveDerivesEachLoomMaterialsStandInAsTheContentHasIt) {
+    fs::path scenes = project() / "scenes";
+    fs::path file = scenes / "entrance.gltf";
+    std::string committed = bytesOf(file);
+    // In the file's own key order, which a save keeps.
+    nlohmann::ordered_json scene = nlohmann::ordered_json::parse(committed);
+    size_t stripped = 0;
+    for (auto& material : scene["materials"])
+        if (material.contains("extras") && material["extras"].contains("material")) {
+            ASSERT_TRUE(material.contains("pbrMetallicRoughness"));
+            material.erase("pbrMetallicRoughness");
+            material.erase("normalTexture");
+            material.erase("alphaMode");
+            ++stripped;
+        }
+    EXPECT_EQ(stripped, 4u);
+    scene.erase("images");
+    scene.erase("textures");
+    std::ofstream(file) << scene.dump(1);
+    AssetCache assets;
+    auto loaded = loadScene(file, assets);
+    ASSERT_TRUE(loaded && save(*loaded, file));
+    EXPECT_EQ(bytesOf(file), committed);
+    // What the stand-ins say: the floor's stone textures, the steel's colour, blended glass.
+    Json saved = readJson(file);
+    auto uriOf = [&](const Json& info) {
+        return saved["images"]
+                    [saved["textures"][info["index"].get<size_t>()]["source"].get<size_t>()]["uri"]
+                        .get<std::string>();
+    };
+    const Json& floor = saved["materials"][0];
+    EXPECT_EQ(uriOf(floor["pbrMetallicRoughness"]["baseColorTexture"]),
+              "../textures/stone-color.png");
+    EXPECT_EQ(uriOf(floor["normalTexture"]), "../textures/stone-normal.png");
+    const Json& steel = saved["materials"][1]["pbrMetallicRoughness"]["baseColorFactor"];
+    EXPECT_NEAR(steel[0].get<double>(), 0.32, 1e-6);
+    EXPECT_EQ(saved["materials"][2].value("alphaMode", ""), "BLEND");
+    if (std::optional<int> errors = khronosErrors(file)) {
+        EXPECT_EQ(*errors, 0) << file;
+    }
+}
+
+namespace {
+
+// What gltfpack -ke (keep extras; `extra` its other flags) makes of a Loom-saved content scene,
+// against the original at 640 x 360. The bar is 30 dB; two scenes fall short for reasons of
+// gltfpack's, not Loom's (docs/gltf.md, "Optimizers"): it bakes every mesh drawn once into world
+// space and merges the nodes, so magnify's graph, which reads object-space position, moves its
+// surface, and the entrance loses its glass doors' castShadows (a node's extras) and their
+// nodes' order among the transparent draws.
+double packedPsnr(const std::string& name, const std::string& extra) {
+    fs::path scenes = project() / "scenes";
+    fs::path original = scenes / (name + ".gltf");
+    fs::path packed = scenes / (name + "-packed.gltf");
+    EXPECT_EQ(
+        run("gltfpack -i '" + original.string() + "' -o '" + packed.string() + "' -ke " + extra),
+        0);
+    expectNoErrors(packed);
+    return loom::test::psnr(render(original), render(packed));
+}
+
+double packedBar(const std::string& name) {
+    if (name == "magnify") return 18.0;
+    if (name == "entrance") return 25.0;
+    return 30.0;
+}
+
+class PackedScene : public ::testing::TestWithParam<const char*> {};
+
+}  // namespace
+
+TEST_P(PackedScene, GltfpackKeNoqRendersWithin30DbOfTheOriginal) {
+    if (!haveTool("gltfpack")) GTEST_SKIP() << "gltfpack is not installed (tools/deps.sh)";
+    double db = packedPsnr(GetParam(), "-noq");
+    RecordProperty("psnr_db", std::to_string(db));
+    std::printf("gltfpack -ke -noq %s: %.1f dB\n", GetParam(), db);
+    EXPECT_GE(db, packedBar(GetParam())) << GetParam();
+}
+
+// gltfpack's default quantization: positions and normals in fewer bits, UVs quantized with a
+// KHR_texture_transform on the stand-in's textures that the loader applies to the `.mat`'s UVs.
+TEST_P(PackedScene, GltfpackKeQuantizedRendersCloseToTheOriginal) {
+    if (!haveTool("gltfpack")) GTEST_SKIP() << "gltfpack is not installed (tools/deps.sh)";
+    double db = packedPsnr(GetParam(), "");
+    RecordProperty("psnr_db", std::to_string(db));
+    std::printf("gltfpack -ke %s: %.1f dB\n", GetParam(), db);
+    EXPECT_GE(db, packedBar(GetParam())) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Content, PackedScene,
+                         ::testing::Values("effects", "entrance", "lights", "magnify", "shadows",
+                                           "ship", "shadow-resting-directional",
+                                           "shadow-resting-point", "shadow-resting-spot",
+                                           "shadow-sphere-directional", "shadow-sphere-point",
+                                           "shadow-sphere-spot", "shadow-wall-directional",
+                                           "shadow-wall-point", "shadow-wall-spot"));

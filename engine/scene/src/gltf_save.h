@@ -1,7 +1,8 @@
 #pragma once
 // Saving a scene as glTF, shared by the parts of the writer: gltf_writer.cpp (which nodes go
-// where, the hierarchy, the file), gltf_value_writer.cpp (a node's and a light's values) and
-// gltf_mesh_writer.cpp (meshes, materials, geometry made in code). docs/scene-files.md says
+// where, the hierarchy, the file), gltf_value_writer.cpp (a node's and a light's values),
+// gltf_mesh_writer.cpp (meshes, materials, geometry made in code) and gltf_standin_writer.cpp
+// (the glTF PBR stand-ins of Loom materials). docs/scene-files.md says
 // what a save keeps.
 #include <filesystem>
 #include <map>
@@ -90,6 +91,11 @@ private:
     void dropMeshesNoLongerDrawn(const std::set<long long>& drawnBefore);
     void remapScenesSkinsAnimations();
     void writeAmbient();
+
+    // gltf_standin_writer.cpp
+    void writeStandIns();
+    long long textureIndexFor(const std::string& file);
+    long long materialIndexOf(const Material& material) const;
 
     // gltf_mesh_writer.cpp
     std::string linkedMaterial(long long index) const;

@@ -14,8 +14,9 @@ using gltfjson::indexValue;
 
 // [SECTION] Editing JSON the way the source wrote it
 // One order for every kind of object, each kind's keys in make_scenes.py's order: a node's
-// name, translation, rotation, scale, extras, mesh, camera, extensions, children; the root's
-// asset, scene, scenes, nodes, meshes, ... buffers, extensions, extensionsUsed, cameras; a
+// name, translation, rotation, scale, extras, mesh, camera, extensions, children; a PBR
+// stand-in's (gltf_standin_writer.cpp) base colour factor and texture, metallic, roughness; the
+// root's asset, scene, scenes, nodes, meshes, ... buffers, extensions, extensionsUsed, cameras; a
 // light's name, type, color, intensity, range, spot, extras. A key not listed goes last.
 namespace {
 
@@ -23,6 +24,7 @@ namespace {
 const std::vector<std::string> kKeyOrder = {
     "asset", "scene", "scenes", "name", "type", "color", "intensity", "range", "spot",
     "translation", "rotation", "scale", "matrix", "pbrMetallicRoughness",
+    "baseColorFactor", "baseColorTexture", "metallicFactor", "roughnessFactor",
     "nodes", "meshes", "materials", "accessors", "bufferViews", "buffers",
     "extras", "mesh", "camera", "skin", "extensions", "extensionsUsed", "cameras", "children"};
 // clang-format on

@@ -401,6 +401,7 @@ bool SceneWriter::write() {
     std::set<long long> drawnBefore = meshesDrawn();
     writeNodes();
     dropMeshesNoLongerDrawn(drawnBefore);
+    writeStandIns();
     remapScenesSkinsAnimations();
     writeAmbient();
     return finishBuffer() && !mRefused;

@@ -40,11 +40,15 @@ struct LoadContext {
     // symlink from where the symlink leads).
     std::map<std::string, std::string> allowed;
     std::set<std::string> refused;  // URIs as tinygltf decodes them
+    // The images a glTF material Loom draws samples (base colour, normal map); the rest (a
+    // Loom material's stand-in's, docs/gltf.md) are not decoded.
+    std::set<int> drawnImages;
 };
 
 bool decodeGltfImage(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
                      const unsigned char* bytes, int size, void* user) {
     auto& state = *static_cast<LoadContext*>(user);
+    if (!state.drawnImages.count(index)) return true;  // left empty: nothing draws it
     std::string name = state.file + "#image" + std::to_string(index);
     auto decoded = decodeImage(bytes, size_t(std::max(size, 0)), name, *state.problems);
     // Returning false would make tinygltf drop the whole file; an undecodable image only
@@ -144,6 +148,39 @@ void checkReferences(const nlohmann::json& document, LoadContext& state) {
     }
 }
 
+// The images the loader's glTF materials sample: those of materials without a Loom material
+// (extras.material), through their base colour and normal textures.
+std::set<int> drawnImages(const nlohmann::json& document) {
+    std::set<int> images;
+    auto at = [](const nlohmann::json& object, const char* key) -> const nlohmann::json* {
+        if (!object.is_object()) return nullptr;
+        auto it = object.find(key);
+        return it == object.end() ? nullptr : &*it;
+    };
+    const nlohmann::json* materials = at(document, "materials");
+    const nlohmann::json* textures = at(document, "textures");
+    if (!materials || !materials->is_array()) return images;
+    for (const nlohmann::json& material : *materials) {
+        const nlohmann::json* extras = at(material, "extras");
+        const nlohmann::json* link = extras ? at(*extras, "material") : nullptr;
+        if (link && link->is_string()) continue;
+        const nlohmann::json* pbr = at(material, "pbrMetallicRoughness");
+        for (const nlohmann::json* info :
+             {pbr ? at(*pbr, "baseColorTexture") : nullptr, at(material, "normalTexture")}) {
+            const nlohmann::json* index = info ? at(*info, "index") : nullptr;
+            if (!index || !index->is_number_integer() || !textures || !textures->is_array())
+                continue;
+            int64_t t = index->get<int64_t>();
+            if (t < 0 || uint64_t(t) >= textures->size()) continue;
+            const nlohmann::json* source = at((*textures)[size_t(t)], "source");
+            if (source && source->is_number_integer() && source->get<int64_t>() >= 0 &&
+                source->get<int64_t>() < INT32_MAX)
+                images.insert(int(source->get<int64_t>()));
+        }
+    }
+    return images;
+}
+
 bool isBinaryGltf(const std::string& path, std::string_view bytes) {
     if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) return true;
     std::string ext = fs::path(path).extension().string();
@@ -216,13 +253,14 @@ bool checkDocument(LoadContext& state, nlohmann::json& document) {
     // accessor without a bufferView, a meshopt buffer without a URI) comes before it.
     if (document.is_object() && requiresUnsupportedExtension(document)) return false;
     if (document.is_object()) checkReferences(document, state);
+    state.drawnImages = drawnImages(document);
     return true;
 }
 
 bool parseModel(const std::string& path, const std::string& bytes, tinygltf::Model& model,
                 nlohmann::json& document, std::vector<Diagnostic>& problems) {
     size_t before = problems.size();
-    LoadContext state{path, gltfJson(path, bytes), &problems, {}, {}};
+    LoadContext state{path, gltfJson(path, bytes), &problems, {}, {}, {}};
     if (!checkDocument(state, document)) return false;
     tinygltf::TinyGLTF parser;
     parser.SetImageLoader(&decodeGltfImage, &state);

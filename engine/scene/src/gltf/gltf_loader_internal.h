@@ -6,7 +6,9 @@
 //   gltf_loader_scene.cpp  nodes and their hierarchy, transforms, extras, lights, cameras,
 //                          the ambient light, the shadow budget
 //   gltf_loader_mesh.cpp   meshes, primitives and their attributes (gltf_accessor.h reads
-//                          the accessors), materials and textures
+//                          the accessors), materials and textures, what a material reads
+//   gltf_compression.h     Draco and meshopt, decoded into tinygltf's model before the
+//                          reader sees it
 #include <tiny_gltf.h>
 
 #include <glm/vec3.hpp>
@@ -98,6 +100,7 @@ private:
                                                  const std::string& name, int components,
                                                  size_t count, const std::string& what);
     bool toTriangleList(int mode, std::vector<uint32_t>& indices, const std::string& what);
+    void applyStandInTransform(int materialIndex, Mesh& mesh);
     void checkMaterialReads(const tinygltf::Primitive& primitive, const Material& material,
                             const std::string& what);
 

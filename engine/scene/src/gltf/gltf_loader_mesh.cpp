@@ -85,6 +85,7 @@ const std::vector<MeshRenderer>& GltfReader::renderersFor(int meshIndex) {
         mesh->name = gltf.primitives.size() > 1 ? name + "/" + std::to_string(p) : name;
         std::shared_ptr<Material> material = materialFor(gltf.primitives[p].material);
         checkMaterialReads(gltf.primitives[p], *material, what);
+        if (!material->path.empty()) applyStandInTransform(gltf.primitives[p].material, *mesh);
         renderers.push_back({mesh, material, true, true, int(p)});
     }
     return renderers;
@@ -143,6 +144,29 @@ void GltfReader::checkMaterialReads(const tinygltf::Primitive& primitive, const 
                     (attribute == "TANGENT" ? " (nor TEXCOORD_0 to make it from)" : "") +
                     "; it draws with zeros there");
     }
+}
+
+// A Loom material's glTF stand-in (docs/gltf.md) has no texture transform of Loom's making: one
+// there is how a tool says it stored the UVs (gltfpack's quantization writes the dequantizing
+// KHR_texture_transform on the material's textures). The `.mat` samples UV0 itself, so the
+// transform of the stand-in's base colour texture (or, without one, its normal map) is applied
+// to the mesh's UV0, and the `.mat` sees the coordinates it was made for.
+void GltfReader::applyStandInTransform(int materialIndex, Mesh& mesh) {
+    if (materialIndex < 0 || size_t(materialIndex) >= mModel.materials.size()) return;
+    const tinygltf::Material& gltf = mModel.materials[size_t(materialIndex)];
+    const tinygltf::ExtensionMap* extensions =
+        &gltf.pbrMetallicRoughness.baseColorTexture.extensions;
+    if (gltf.pbrMetallicRoughness.baseColorTexture.index < 0)
+        extensions = &gltf.normalTexture.extensions;
+    if (!extensions->count("KHR_texture_transform")) return;
+    Material transform;
+    setUvTransform(transform, "_T", 0, *extensions);
+    auto m = std::get_if<glm::vec4>(&transform.values["_TUV"]);
+    auto o = std::get_if<glm::vec4>(&transform.values["_TUVOffset"]);
+    if (!m || !o || o->z != 0.0f) return;  // a transform of the second set: not UV0's
+    for (Vertex& v : mesh.vertices)
+        v.uv0 = glm::vec2(m->x * v.uv0.x + m->y * v.uv0.y + o->x,
+                          m->z * v.uv0.x + m->w * v.uv0.y + o->y);
 }
 
 // What the primitive's accessors claim, before anything is read.

@@ -93,7 +93,9 @@ void checkBoundsDeclared(const Json& document, Report& report) {
 }
 
 // Every texture of a primitive's material has its TEXCOORD_n in the primitive. Loom draws
-// base color and normal textures: without their coordinates, an error.
+// base color and normal textures: without their coordinates, an error; but not those of a
+// material that names a Loom material (extras.material), whose PBR is a stand-in for other
+// tools: a warning (what the `.mat` reads is the loader's gltf.missing_attribute).
 void checkTexcoords(const Json& document, Report& report) {
     const Json* materials = arrayMember(document, "materials");
     forEachPrimitive(document, [&](const Json& primitive, const std::string& where) {
@@ -102,6 +104,9 @@ void checkTexcoords(const Json& document, Report& report) {
         const Json& material = (*materials)[size_t(*index)];
         const Json* pbr = member(material, "pbrMetallicRoughness");
         const Json* attributes = member(primitive, "attributes");
+        const Json* extras = member(material, "extras");
+        const Json* link = extras ? member(*extras, "material") : nullptr;
+        bool standIn = link && link->is_string();
         for (auto [holder, slot, drawn] : {std::tuple{pbr, "baseColorTexture", true},
                                            {pbr, "metallicRoughnessTexture", false},
                                            {&material, "normalTexture", true},
@@ -118,7 +123,7 @@ void checkTexcoords(const Json& document, Report& report) {
             if (!texCoord) texCoord = integerMember(*info, "texCoord");
             std::string set = "TEXCOORD_" + std::to_string(texCoord.value_or(0));
             if (!attributes || !member(*attributes, set))
-                report(DiagnosticCode::GltfTexcoord, !drawn, where + "/material",
+                report(DiagnosticCode::GltfTexcoord, !drawn || standIn, where + "/material",
                        std::string(slot) + " of material " + std::to_string(*index) + " reads " +
                            set + ", which the primitive does not have");
         }
