@@ -19,6 +19,7 @@
 #include "engine/limits.h"
 #include "engine/project.h"
 #include "engine/scene.h"
+#include "gltf/gltf_compression.h"
 #include "gltf/gltf_loader_internal.h"
 #include "gltf/gltf_validate.h"
 
@@ -39,11 +40,15 @@ struct LoadContext {
     // symlink from where the symlink leads).
     std::map<std::string, std::string> allowed;
     std::set<std::string> refused;  // URIs as tinygltf decodes them
+    // The images a glTF material Loom draws samples (base colour, normal map); the rest (a
+    // Loom material's stand-in's, docs/gltf.md) are not decoded.
+    std::set<int> drawnImages;
 };
 
 bool decodeGltfImage(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
                      const unsigned char* bytes, int size, void* user) {
     auto& state = *static_cast<LoadContext*>(user);
+    if (!state.drawnImages.count(index)) return true;  // left empty: nothing draws it
     std::string name = state.file + "#image" + std::to_string(index);
     auto decoded = decodeImage(bytes, size_t(std::max(size, 0)), name, *state.problems);
     // Returning false would make tinygltf drop the whole file; an undecodable image only
@@ -143,6 +148,39 @@ void checkReferences(const nlohmann::json& document, LoadContext& state) {
     }
 }
 
+// The images the loader's glTF materials sample: those of materials without a Loom material
+// (extras.material), through their base colour and normal textures.
+std::set<int> drawnImages(const nlohmann::json& document) {
+    std::set<int> images;
+    auto at = [](const nlohmann::json& object, const char* key) -> const nlohmann::json* {
+        if (!object.is_object()) return nullptr;
+        auto it = object.find(key);
+        return it == object.end() ? nullptr : &*it;
+    };
+    const nlohmann::json* materials = at(document, "materials");
+    const nlohmann::json* textures = at(document, "textures");
+    if (!materials || !materials->is_array()) return images;
+    for (const nlohmann::json& material : *materials) {
+        const nlohmann::json* extras = at(material, "extras");
+        const nlohmann::json* link = extras ? at(*extras, "material") : nullptr;
+        if (link && link->is_string()) continue;
+        const nlohmann::json* pbr = at(material, "pbrMetallicRoughness");
+        for (const nlohmann::json* info :
+             {pbr ? at(*pbr, "baseColorTexture") : nullptr, at(material, "normalTexture")}) {
+            const nlohmann::json* index = info ? at(*info, "index") : nullptr;
+            if (!index || !index->is_number_integer() || !textures || !textures->is_array())
+                continue;
+            int64_t t = index->get<int64_t>();
+            if (t < 0 || uint64_t(t) >= textures->size()) continue;
+            const nlohmann::json* source = at((*textures)[size_t(t)], "source");
+            if (source && source->is_number_integer() && source->get<int64_t>() >= 0 &&
+                source->get<int64_t>() < INT32_MAX)
+                images.insert(int(source->get<int64_t>()));
+        }
+    }
+    return images;
+}
+
 bool isBinaryGltf(const std::string& path, std::string_view bytes) {
     if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) return true;
     std::string ext = fs::path(path).extension().string();
@@ -210,29 +248,41 @@ bool checkDocument(LoadContext& state, nlohmann::json& document) {
         return false;
     }
     document = nlohmann::json::parse(state.text, nullptr, /*allow_exceptions=*/false);
+    // A file that requires what Loom cannot read is refused before tinygltf sees it: the
+    // validator's gltf.unsupported says why, and nothing tinygltf makes of the rest (a Draco
+    // accessor without a bufferView, a meshopt buffer without a URI) comes before it.
+    if (document.is_object() && requiresUnsupportedExtension(document)) return false;
     if (document.is_object()) checkReferences(document, state);
+    state.drawnImages = drawnImages(document);
     return true;
 }
 
 bool parseModel(const std::string& path, const std::string& bytes, tinygltf::Model& model,
                 nlohmann::json& document, std::vector<Diagnostic>& problems) {
     size_t before = problems.size();
-    LoadContext state{path, gltfJson(path, bytes), &problems, {}, {}};
+    LoadContext state{path, gltfJson(path, bytes), &problems, {}, {}, {}};
     if (!checkDocument(state, document)) return false;
     tinygltf::TinyGLTF parser;
     parser.SetImageLoader(&decodeGltfImage, &state);
     parser.SetFsCallbacks(
         {&allowedFileExists, &checkedFilePath, &readAllowedFile, &writeNothing, &state});
     std::string err, warn, base = fs::path(path).parent_path().string();
-    auto data = reinterpret_cast<const unsigned char*>(bytes.data());
+    // A compressed file is read through a view of its JSON tinygltf can take
+    // (gltf_compression.h); any other as it is.
+    bool binary = isBinaryGltf(path, bytes);
+    std::optional<std::string> view = gltf::tinygltfJson(document);
+    std::string viewBytes;
+    if (view) viewBytes = binary ? gltf::glbWithJson(bytes, *view) : std::move(*view);
+    const std::string& input = view ? viewBytes : bytes;
+    auto data = reinterpret_cast<const unsigned char*>(input.data());
     bool ok = false;
     try {
-        if (isBinaryGltf(path, bytes))
-            ok = parser.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(bytes.size()),
+        if (binary)
+            ok = parser.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(input.size()),
                                              base);
         else
-            ok = parser.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
-                                            unsigned(bytes.size()), base);
+            ok = parser.LoadASCIIFromString(&model, &err, &warn, input.data(),
+                                            unsigned(input.size()), base);
     } catch (const std::exception& e) {  // tinygltf's JSON library may throw
         err += std::string("glTF parser failed: ") + e.what();
         ok = false;
@@ -256,9 +306,13 @@ std::unique_ptr<Scene> loadGltfScene(const std::string& path, AssetCache& assets
     tinygltf::Model model;
     nlohmann::json document;  // the raw JSON, as tinygltf read it (null if unreadable)
     bool parsed = parseModel(path, *bytes, model, document, problems);
-    validateGltf(path, document, parsed ? &model : nullptr, problems);  // docs/gltf.md
+    gltf::Decoded decoded;
+    if (parsed) decoded = gltf::decodeCompressed(path, document, model, problems);
+    validateGltf(path, document, parsed ? &model : nullptr, problems,  // docs/gltf.md
+                 decoded.fromDraco);
     if (!parsed) return nullptr;
-    return gltf::GltfReader(path, gltfJson(path, *bytes), model, assets, problems).read();
+    return gltf::GltfReader(path, gltfJson(path, *bytes), model, assets, problems, decoded.failed)
+        .read();
 }
 
 }  // namespace loom

@@ -6,7 +6,9 @@
 //   gltf_loader_scene.cpp  nodes and their hierarchy, transforms, extras, lights, cameras,
 //                          the ambient light, the shadow budget
 //   gltf_loader_mesh.cpp   meshes, primitives and their attributes (gltf_accessor.h reads
-//                          the accessors), materials and textures
+//                          the accessors), materials and textures, what a material reads
+//   gltf_compression.h     Draco and meshopt, decoded into tinygltf's model before the
+//                          reader sees it
 #include <tiny_gltf.h>
 
 #include <glm/vec3.hpp>
@@ -14,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -49,9 +52,17 @@ struct AttributesRead {
 // they draw (gltf_loader_mesh.cpp). Each problem becomes a diagnostic; what can be read is.
 class GltfReader {
 public:
+    // `undecoded`: primitives whose compressed data did not decode (gltf_compression.h),
+    // already reported; they are skipped.
     GltfReader(const std::string& path, std::string_view text, const tinygltf::Model& model,
-               AssetCache& assets, std::vector<Diagnostic>& problems)
-        : mPath(path), mText(text), mModel(model), mAssets(assets), mProblems(problems) {}
+               AssetCache& assets, std::vector<Diagnostic>& problems,
+               std::set<std::pair<int, int>> undecoded = {})
+        : mPath(path),
+          mText(text),
+          mModel(model),
+          mAssets(assets),
+          mProblems(problems),
+          mUndecoded(std::move(undecoded)) {}
 
     std::unique_ptr<Scene> read();
 
@@ -89,6 +100,9 @@ private:
                                                  const std::string& name, int components,
                                                  size_t count, const std::string& what);
     bool toTriangleList(int mode, std::vector<uint32_t>& indices, const std::string& what);
+    void applyStandInTransform(int materialIndex, Mesh& mesh);
+    void checkMaterialReads(const tinygltf::Primitive& primitive, const Material& material,
+                            const std::string& what);
 
     // Materials and textures (gltf_loader_mesh.cpp)
     std::shared_ptr<Material> materialFor(int index);
@@ -96,6 +110,8 @@ private:
     std::shared_ptr<Material> linkedMaterial(const tinygltf::Material& gltf, int index);
     std::shared_ptr<Material> pbrMaterial(const tinygltf::Material& gltf, int index);
     std::shared_ptr<Texture> textureFor(int textureIndex, ColorSpace colorSpace);
+    void setUvTransform(Material& material, const std::string& texture, int texCoord,
+                        const tinygltf::ExtensionMap& extensions);
 
     // Nodes, lights, cameras, the scene (gltf_loader_scene.cpp)
     void readHierarchy(Scene& scene, const std::vector<int>& roots);
@@ -116,6 +132,7 @@ private:
     const tinygltf::Model& mModel;
     AssetCache& mAssets;
     std::vector<Diagnostic>& mProblems;
+    std::set<std::pair<int, int>> mUndecoded;  // (mesh, primitive)
     std::map<int, std::vector<MeshRenderer>> mRenderers;
     std::map<int, std::shared_ptr<Material>> mMaterials;
     std::map<std::pair<int, ColorSpace>, std::shared_ptr<Texture>> mTextures;
