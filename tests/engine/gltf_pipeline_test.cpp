@@ -15,6 +15,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include <sys/wait.h>
@@ -347,6 +348,29 @@ TEST(MaterialReads, AFloorThatLostItsUvsIsAWarningNamingFloorItsMaterialAndTexco
         << loom::test::describe(problems);
 }
 
+// The pillars and the pedestal are drawn with a glTF material of their own (Concrete: the
+// Default effect, no texture), so their UVs are read by nothing that shows: an optimizer drops
+// them (gltfpack did) and the scene must draw as before. Tangents are still made, perpendicular to
+// the normal; the Default effect's tangent frame used to turn a +X face's default +X tangent into
+// NaN and draw it black (27.6 dB against the original).
+TEST(MaterialReads, UntexturedMeshesThatLostTheirUvsDrawAsBefore) {
+    fs::path scenes = project() / "scenes";
+    Json scene = readJson(scenes / "entrance.gltf");
+    int stripped = 0;
+    for (Json& mesh : scene["meshes"])
+        if (mesh["name"] == "Pillar Left" || mesh["name"] == "Pillar Right" ||
+            mesh["name"] == "Pedestal") {
+            mesh["primitives"][0]["attributes"].erase("TEXCOORD_0");
+            ++stripped;
+        }
+    ASSERT_EQ(stripped, 3);
+    fs::path file = scenes / "entrance-no-pillar-uvs.gltf";
+    writeJson(file, scene);
+    Image original = render(scenes / "entrance.gltf");
+    Image withoutUvs = render(file);
+    EXPECT_EQ(loom::test::psnr(original, withoutUvs), std::numeric_limits<double>::infinity());
+}
+
 // [SECTION] KHR_texture_transform and KHR_materials_emissive_strength
 namespace {
 
@@ -520,11 +544,11 @@ TEST(StandIns, ASaveDerivesEachLoomMaterialsStandInAsTheContentHasIt) {
 namespace {
 
 // What gltfpack -ke (keep extras; `extra` its other flags) makes of a Loom-saved content scene,
-// against the original at 640 x 360. The bar is 30 dB; two scenes fall short for reasons of
-// gltfpack's, not Loom's (docs/gltf.md, "Optimizers"): it bakes every mesh drawn once into world
-// space and merges the nodes, so magnify's graph, which reads object-space position, moves its
-// surface, and the entrance loses its glass doors' castShadows (a node's extras) and their
-// nodes' order among the transparent draws.
+// against the original at 640 x 360. The bar is 30 dB; magnify falls short for a reason of
+// gltfpack's, not Loom's (docs/gltf.md, "What the tools make of the content scenes"): it bakes
+// every mesh drawn once into world space and merges the nodes, so magnify's graph, which reads
+// object-space position, scales its shapes about the scene's origin instead of their own centres.
+// With -kn (named nodes kept) it is within the bar (PackedScene.Gltfpack...KeepingNamedNodes).
 double packedPsnr(const std::string& name, const std::string& extra) {
     fs::path scenes = project() / "scenes";
     fs::path original = scenes / (name + ".gltf");
@@ -536,11 +560,7 @@ double packedPsnr(const std::string& name, const std::string& extra) {
     return loom::test::psnr(render(original), render(packed));
 }
 
-double packedBar(const std::string& name) {
-    if (name == "magnify") return 18.0;
-    if (name == "entrance") return 25.0;
-    return 30.0;
-}
+double packedBar(const std::string& name) { return name == "magnify" ? 18.0 : 30.0; }
 
 class PackedScene : public ::testing::TestWithParam<const char*> {};
 
@@ -552,6 +572,80 @@ TEST_P(PackedScene, GltfpackKeNoqRendersWithin30DbOfTheOriginal) {
     RecordProperty("psnr_db", std::to_string(db));
     std::printf("gltfpack -ke -noq %s: %.1f dB\n", GetParam(), db);
     EXPECT_GE(db, packedBar(GetParam())) << GetParam();
+}
+
+// gltfpack merges the entrance's nodes into one and drops their extras, the glass doors'
+// castShadows: false with them; the glass door's glTF material says it too (Loom writes it where
+// no object drawn with the material casts) and gltfpack keeps a material's extras. Without it the
+// doors shadowed the lobby behind them (33 dB).
+TEST(PackedScene, GltfpackKeepsTheGlassDoorsFromCastingShadows) {
+    if (!haveTool("gltfpack")) GTEST_SKIP() << "gltfpack is not installed (tools/deps.sh)";
+    fs::path scenes = project() / "scenes";
+    fs::path packed = scenes / "entrance-packed.gltf";
+    ASSERT_EQ(run("gltfpack -i '" + (scenes / "entrance.gltf").string() + "' -o '" +
+                  packed.string() + "' -ke -noq"),
+              0);
+    double db = loom::test::psnr(render(scenes / "entrance.gltf"), render(packed));
+    std::printf("gltfpack -ke -noq entrance: %.1f dB\n", db);
+    EXPECT_GE(db, 45.0);
+    AssetCache assets;
+    auto scene = loadScene(packed, assets);
+    ASSERT_TRUE(scene);
+    int glass = 0, others = 0;
+    for (const Node& n : scene->nodes)
+        for (const MeshRenderer& r : n.renderers) {
+            bool isGlass = r.material && fs::path(r.material->path).filename() == "glass-door.mat";
+            EXPECT_EQ(r.castShadows, !isGlass) << n.name << " " << (r.material ? r.material->path : "");
+            ++(isGlass ? glass : others);
+        }
+    EXPECT_GT(glass, 0);
+    EXPECT_GT(others, 0);
+}
+
+// The glass door's material says castShadows: false only while no object drawn with it casts:
+// a door set to cast drops it (the node says so itself), both set back bring it back, and the
+// file reads back as it was saved.
+TEST(MaterialShadowFlags, AMaterialSaysItCastsNoShadowsOnlyWhileNoObjectWithItDoes) {
+    fs::path file = project() / "scenes" / "entrance.gltf";
+    auto glassFlag = [&] {
+        Json document = readJson(file);
+        for (const Json& m : document["materials"])
+            if (m["name"] == "Glass Door")
+                return m.contains("extras") && m["extras"].contains("castShadows")
+                           ? m["extras"]["castShadows"].dump()
+                           : std::string("absent");
+        return std::string("no glass");
+    };
+    ASSERT_EQ(glassFlag(), "false");
+    auto setDoor = [&](const char* name, bool casts) {
+        AssetCache assets;
+        auto scene = loadScene(file, assets);
+        ASSERT_TRUE(scene);
+        NodeId door = scene->find(name);
+        ASSERT_NE(door, kNoNode);
+        for (MeshRenderer& r : scene->node(door).renderers) r.castShadows = casts;
+        ASSERT_TRUE(save(*scene, file));
+        AssetCache again;
+        auto reloaded = loadScene(file, again);
+        ASSERT_TRUE(reloaded);
+        EXPECT_EQ(reloaded->node(reloaded->find(name)).renderers.at(0).castShadows, casts);
+    };
+    std::string before = bytesOf(file);
+    setDoor("Glass Door Left", true);
+    EXPECT_EQ(glassFlag(), "absent");
+    setDoor("Glass Door Left", false);
+    EXPECT_EQ(glassFlag(), "false");
+    EXPECT_EQ(bytesOf(file), before);
+}
+
+// gltfpack -kn keeps the named nodes, and with them each mesh in its own object space: magnify's
+// graph then scales each shape about its own centre again, as in the original.
+TEST(PackedScene, GltfpackKeepingNamedNodesKeepsMagnifysObjectSpace) {
+    if (!haveTool("gltfpack")) GTEST_SKIP() << "gltfpack is not installed (tools/deps.sh)";
+    double db = packedPsnr("magnify", "-kn -noq");
+    RecordProperty("psnr_db", std::to_string(db));
+    std::printf("gltfpack -ke -kn -noq magnify: %.1f dB\n", db);
+    EXPECT_GE(db, 40.0);
 }
 
 // gltfpack's default quantization: positions and normals in fewer bits, UVs quantized with a

@@ -90,6 +90,36 @@ void SceneWriter::retarget(Json& primitive, const MeshRenderer& r) {
     slot(primitive, "material") = index;
 }
 
+// Whether some renderer drawn with the primitive's glTF material casts shadows
+// (writeMaterialShadowFlags).
+void SceneWriter::noteCaster(const Json& primitive, const MeshRenderer& r) {
+    const Json* index = member(primitive, "material");
+    if (index && indexValue(*index) >= 0) mMaterialCasts[indexValue(*index)] |= r.castShadows;
+}
+
+// A glTF material none of whose objects casts shadows says so in its extras (castShadows:
+// false), beside the nodes' own flags: a tool that merges the nodes into one, as gltfpack does,
+// drops the nodes' extras but keeps the materials' (docs/gltf.md). The loader reads it first and
+// a node's flag over it. Written only where it changes, so an unchanged scene keeps its bytes.
+void SceneWriter::writeMaterialShadowFlags() {
+    if (!mRoot.contains("materials") || !mRoot["materials"].is_array()) return;
+    Json& materials = mRoot["materials"];
+    for (auto [index, casts] : mMaterialCasts) {
+        if (size_t(index) >= materials.size() || !materials[size_t(index)].is_object()) continue;
+        Json& entry = materials[size_t(index)];
+        const Json* extras = member(entry, "extras");
+        const Json* flag = extras ? member(*extras, "castShadows") : nullptr;
+        bool written = flag && flag->is_boolean() && !flag->get<bool>();
+        if (casts == !written) continue;
+        if (!casts) {
+            extrasOf(entry)["castShadows"] = false;
+        } else {
+            entry["extras"].erase("castShadows");
+            if (entry["extras"].empty()) entry.erase("extras");
+        }
+    }
+}
+
 // [SECTION] Meshes
 long long SceneWriter::meshFor(const Node& n, bool fresh, long long current) {
     if (n.renderers.empty()) return current;
@@ -109,9 +139,13 @@ long long SceneWriter::meshFor(const Node& n, bool fresh, long long current) {
             Json& primitive = primitives[size_t(r.sourcePrimitive)];
             if (r.mesh && r.mesh->revision != 0) writePlainly(primitive, r, n);
             retarget(primitive, r);
-        } else if (r.mesh)
-            if (std::optional<Json> primitive = geometryPrimitive(r, n))
+            noteCaster(primitive, r);
+        } else if (r.mesh) {
+            if (std::optional<Json> primitive = geometryPrimitive(r, n)) {
+                noteCaster(*primitive, r);
                 primitives.push_back(std::move(*primitive));
+            }
+        }
     }
     if (primitives.empty()) return -1;
     // The lists are taken again: a material or a buffer added to the root moved them.

@@ -101,6 +101,8 @@ private:
     std::string linkedMaterial(long long index) const;
     long long materialIndexFor(const Material& material);
     void retarget(Json& primitive, const MeshRenderer& r);
+    void noteCaster(const Json& primitive, const MeshRenderer& r);
+    void writeMaterialShadowFlags();
     void writePlainly(Json& primitive, const MeshRenderer& r, const Node& n);
     std::optional<Json> geometryPrimitive(const MeshRenderer& r, const Node& n);
     Json geometryAttributes(const Mesh& mesh);
@@ -123,6 +125,7 @@ private:
     std::vector<bool> mFresh;
     bool mRenumbered = false;             // a node was added or deleted
     std::map<long long, int> mMeshUsers;  // source mesh -> nodes written that draw it
+    std::map<long long, bool> mMaterialCasts;  // glTF material -> some renderer with it casts
 
     struct GeometryAccessors {
         Json attributes;

@@ -153,13 +153,29 @@ void writeTransform(Json& node, const Transform& now) {
     writeFloats(node, "scale", components(now.scale), components(loaded.scale));
 }
 
-// The node extras the loader reads into every renderer.
+// The node extras the loader reads into every renderer. Renderers that disagree (a node that
+// draws several materials, one of which casts no shadows: what a tool that merged nodes leaves)
+// are said by their glTF materials' castShadows (writeMaterialShadowFlags), not the node's.
 void writeShadowFlags(Json& node, const Node& n) {
     if (n.renderers.empty()) return;
+    auto agree = [&](bool MeshRenderer::*flag) {
+        for (const MeshRenderer& r : n.renderers)
+            if (r.*flag != n.renderers.front().*flag) return false;
+        return true;
+    };
     const MeshRenderer& first = n.renderers.front();
-    for (auto [key, now] : {std::pair{"castShadows", first.castShadows},
-                            std::pair{"receiveShadows", first.receiveShadows}})
-        if (now != boolOf(member(node, "extras"), key, true)) extrasOf(node)[key] = now;
+    for (auto [key, now, same] :
+         {std::tuple{"castShadows", first.castShadows, agree(&MeshRenderer::castShadows)},
+          std::tuple{"receiveShadows", first.receiveShadows, agree(&MeshRenderer::receiveShadows)}}) {
+        if (!same) {
+            if (node.contains("extras") && node["extras"].is_object()) {
+                node["extras"].erase(key);
+                if (node["extras"].empty()) node.erase("extras");
+            }
+        } else if (now != boolOf(member(node, "extras"), key, true)) {
+            extrasOf(node)[key] = now;
+        }
+    }
 }
 
 // A KHR_lights_punctual light made `now`, where the loader read it (tinygltf's defaults for

@@ -402,6 +402,7 @@ bool SceneWriter::write() {
     writeNodes();
     dropMeshesNoLongerDrawn(drawnBefore);
     writeStandIns();
+    writeMaterialShadowFlags();
     remapScenesSkinsAnimations();
     writeAmbient();
     return finishBuffer() && !mRefused;

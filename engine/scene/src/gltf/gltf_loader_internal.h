@@ -101,6 +101,7 @@ private:
                                                  size_t count, const std::string& what);
     bool toTriangleList(int mode, std::vector<uint32_t>& indices, const std::string& what);
     void applyStandInTransform(int materialIndex, Mesh& mesh);
+    bool castsWith(int materialIndex);
     void checkMaterialReads(const tinygltf::Primitive& primitive, const Material& material,
                             const std::string& what);
 
@@ -135,6 +136,7 @@ private:
     std::set<std::pair<int, int>> mUndecoded;  // (mesh, primitive)
     std::map<int, std::vector<MeshRenderer>> mRenderers;
     std::map<int, std::shared_ptr<Material>> mMaterials;
+    std::set<int> mBadCastFlags;  // materials whose extras.castShadows was said to be wrong
     std::map<std::pair<int, ColorSpace>, std::shared_ptr<Texture>> mTextures;
     std::shared_ptr<Material> mDefaultMaterial;
     size_t mTriangles = 0;  // in the meshes read so far, against limits::kSceneTriangles

@@ -86,9 +86,23 @@ const std::vector<MeshRenderer>& GltfReader::renderersFor(int meshIndex) {
         std::shared_ptr<Material> material = materialFor(gltf.primitives[p].material);
         checkMaterialReads(gltf.primitives[p], *material, what);
         if (!material->path.empty()) applyStandInTransform(gltf.primitives[p].material, *mesh);
-        renderers.push_back({mesh, material, true, true, int(p)});
+        renderers.push_back({mesh, material, castsWith(gltf.primitives[p].material), true, int(p)});
     }
     return renderers;
+}
+
+// A glTF material's extras.castShadows: false says no object drawn with it casts shadows. Loom
+// writes it beside the nodes' own flags (gltf_mesh_writer.cpp), so that a tool that merges the
+// nodes into one (gltfpack) keeps it; a node's extras.castShadows, read after, wins.
+bool GltfReader::castsWith(int materialIndex) {
+    if (materialIndex < 0 || size_t(materialIndex) >= mModel.materials.size()) return true;
+    const tinygltf::Value* flag = extra(mModel.materials[size_t(materialIndex)].extras, "castShadows");
+    if (!flag) return true;
+    if (flag->IsBool()) return flag->Get<bool>();
+    if (mBadCastFlags.insert(materialIndex).second)
+        warning(DiagnosticCode::GltfBadExtras,
+                "material " + std::to_string(materialIndex) + ": extras.castShadows must be a boolean");
+    return true;
 }
 
 std::shared_ptr<Mesh> GltfReader::buildPrimitive(const tinygltf::Primitive& primitive,
@@ -119,7 +133,11 @@ std::shared_ptr<Mesh> GltfReader::buildPrimitive(const tinygltf::Primitive& prim
     mesh->indices = std::move(*indices);
     // glTF 2.0 §3.7.2.1: without normals, given tangents are ignored as well.
     if (!read->normals) mesh->generateNormals();
-    if ((!read->normals || !read->tangents) && read->uv0) mesh->generateTangents();
+    // Without TEXCOORD_0 the tangents are still made, perpendicular to the normal: a shader that
+    // builds a tangent frame (the Default effect's, for its flat default normal map) would
+    // otherwise orthogonalise the default +X tangent against a +X normal into NaN and draw the
+    // face black (a pillar whose UVs an optimizer dropped did).
+    if (!read->normals || !read->tangents) mesh->generateTangents();
     mesh->computeBounds();
     mesh->revision = 0;
     return mesh;
