@@ -177,8 +177,11 @@ TEST_P(DracoScene, GltfPipelineDracoRendersWithin40DbOfTheOriginal) {
     EXPECT_GE(db, 40.0) << GetParam();
 }
 
-// gltfpack flattens the node hierarchy (docs/gltf.md): at 40 dB, the scenes it leaves alike.
-INSTANTIATE_TEST_SUITE_P(Content, MeshoptScene, ::testing::Values("lights", "effects", "ship"));
+// gltfpack flattens the node hierarchy (docs/gltf.md): at 40 dB, the scenes it leaves alike
+// (not magnify, whose graph reads object-space position; not shadows, whose ambient colour, a
+// scene's extras, gltfpack drops).
+INSTANTIATE_TEST_SUITE_P(Content, MeshoptScene,
+                         ::testing::Values("lights", "effects", "entrance", "ship"));
 INSTANTIATE_TEST_SUITE_P(Content, DracoScene,
                          ::testing::Values("lights", "entrance", "shadows", "magnify", "ship"));
 

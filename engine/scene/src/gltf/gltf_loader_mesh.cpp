@@ -145,8 +145,10 @@ std::shared_ptr<Mesh> GltfReader::buildPrimitive(const tinygltf::Primitive& prim
 
 // A Loom material (a `.mat`, effect or graph) reads what its effect's programs name
 // (Effect::vertexInputsRead); a primitive without it draws with zeros, flat where the material
-// has texture. Tangents are made from TEXCOORD_0 when missing, so only a primitive with
-// neither lacks them. (glTF's own materials are the validator's: gltf.texcoord.)
+// has texture. Tangents are made from TEXCOORD_0 when missing; without it too they are only
+// made perpendicular to the normal, pointing nowhere the material meant (an anisotropic
+// highlight turns), so a primitive with neither lacks them. (glTF's own materials are the
+// validator's: gltf.texcoord.)
 void GltfReader::checkMaterialReads(const tinygltf::Primitive& primitive, const Material& material,
                                     const std::string& what) {
     if (material.path.empty() || !material.effect || !material.effect->effect) return;
@@ -159,8 +161,10 @@ void GltfReader::checkMaterialReads(const tinygltf::Primitive& primitive, const 
         warning(DiagnosticCode::GltfMissingAttribute,
                 what + ": material \"" + file + "\" reads " + attribute +
                     ", which the primitive does not have" +
-                    (attribute == "TANGENT" ? " (nor TEXCOORD_0 to make it from)" : "") +
-                    "; it draws with zeros there");
+                    (attribute == "TANGENT"
+                         ? " (nor TEXCOORD_0 to make it from); it draws with tangents that are "
+                           "only perpendicular to the normal"
+                         : "; it draws with zeros there"));
     }
 }
 
