@@ -563,7 +563,9 @@ double packedPsnr(const std::string& name, const std::string& extra) {
     return loom::test::psnr(render(original), render(packed));
 }
 
-double packedBar(const std::string& name) { return name == "magnify" ? 18.0 : 30.0; }
+double packedBar(const std::string& name) {
+    return name == "magnify" ? 18.0 : 30.0;
+}
 
 class PackedScene : public ::testing::TestWithParam<const char*> {};
 
@@ -598,7 +600,8 @@ TEST(PackedScene, GltfpackKeepsTheGlassDoorsFromCastingShadows) {
     for (const Node& n : scene->nodes)
         for (const MeshRenderer& r : n.renderers) {
             bool isGlass = r.material && fs::path(r.material->path).filename() == "glass-door.mat";
-            EXPECT_EQ(r.castShadows, !isGlass) << n.name << " " << (r.material ? r.material->path : "");
+            EXPECT_EQ(r.castShadows, !isGlass)
+                << n.name << " " << (r.material ? r.material->path : "");
             ++(isGlass ? glass : others);
         }
     EXPECT_GT(glass, 0);

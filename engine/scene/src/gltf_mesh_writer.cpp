@@ -35,18 +35,6 @@ bool isMatFile(const std::shared_ptr<Material>& material) {
     return material && !material->path.empty() && fs::path(material->path).extension() == ".mat";
 }
 
-// A file name as a URI: what tinygltf decodes back to it ('+' would become a space).
-std::string uriOf(const std::string& name) {
-    static const char* kHex = "0123456789ABCDEF";
-    std::string uri;
-    for (unsigned char c : name)
-        if (std::isalnum(c) || std::strchr("-._~", c))
-            uri += char(c);
-        else
-            uri += {'%', kHex[c >> 4], kHex[c & 15]};
-    return uri;
-}
-
 Json& arrayAt(Json& root, const std::string& key) {
     Json& list = slot(root, key);
     if (!list.is_array()) list = Json::array();

@@ -29,6 +29,10 @@ Json& slot(Json& object, const std::string& key);
 // `object`'s "extras", made an object.
 Json& extrasOf(Json& object);
 
+// A relative path (or a file name) as a URI, what tinygltf decodes back to it: RFC 3986's
+// unreserved characters and '/' as they are, the rest percent-encoded ('+' would become a space).
+std::string uriOf(const std::string& path);
+
 // `count` numbers as the loader reads them (float32), or nullopt when `array` is not that.
 std::optional<std::vector<float>> floatsOf(const Json* array, size_t count);
 
@@ -123,8 +127,8 @@ private:
     std::vector<long long> mSourceTo, mOutput;
     std::vector<NodeId> mOwner;  // source index -> the scene node saved there, or kNoNode
     std::vector<bool> mFresh;
-    bool mRenumbered = false;             // a node was added or deleted
-    std::map<long long, int> mMeshUsers;  // source mesh -> nodes written that draw it
+    bool mRenumbered = false;                  // a node was added or deleted
+    std::map<long long, int> mMeshUsers;       // source mesh -> nodes written that draw it
     std::map<long long, bool> mMaterialCasts;  // glTF material -> some renderer with it casts
 
     struct GeometryAccessors {

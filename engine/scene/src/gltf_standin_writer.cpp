@@ -80,7 +80,8 @@ const Property* named(const Effect& effect, PropertyType type,
             compact.erase(std::remove(compact.begin(), compact.end(), ' '), compact.end());
             bool rangeLike = type == PropertyType::Float &&
                              (p.type == PropertyType::Float || p.type == PropertyType::Range);
-            if ((p.type == type || rangeLike) && (lower(p.displayName) == name || uniform == compact))
+            if ((p.type == type || rangeLike) &&
+                (lower(p.displayName) == name || uniform == compact))
                 return &p;
         }
     return nullptr;
@@ -126,18 +127,6 @@ StandIn standInFor(const Material& m) {
     return s;
 }
 
-// A relative path as a URI: RFC 3986's unreserved characters and '/' as they are.
-std::string pathUri(const std::string& path) {
-    static const char* kHex = "0123456789ABCDEF";
-    std::string uri;
-    for (unsigned char c : path)
-        if (std::isalnum(c) || std::strchr("-._~/", c))
-            uri += char(c);
-        else
-            uri += {'%', kHex[c >> 4], kHex[c & 15]};
-    return uri;
-}
-
 // `object[key]` made `value` unless it already is.
 void assign(Json& object, const std::string& key, Json value) {
     const Json* current = member(object, key);
@@ -163,7 +152,7 @@ void assignFloat(Json& object, const std::string& key, float value) {
 // The texture naming image file `file` (relative to the scene), added with its image when the
 // file has none.
 long long SceneWriter::textureIndexFor(const std::string& file) {
-    std::string uri = pathUri(fs::relative(file, fs::absolute(mDir)).generic_string());
+    std::string uri = uriOf(fs::relative(file, fs::absolute(mDir)).generic_string());
     Json& images = slot(mRoot, "images");
     if (!images.is_array()) images = Json::array();
     long long image = -1;
@@ -205,18 +194,21 @@ void SceneWriter::writeStandIns() {
         for (const MeshRenderer& r : n.renderers)
             if (r.material && !r.material->path.empty() && r.material->effect &&
                 r.material->effect->effect)
-                if (long long i = materialIndexOf(*r.material); i >= 0) drawnWith.emplace(i, &*r.material);
+                if (long long i = materialIndexOf(*r.material); i >= 0)
+                    drawnWith.emplace(i, &*r.material);
     Json* materials = mRoot.contains("materials") ? &mRoot["materials"] : nullptr;
     for (auto [index, material] : drawnWith) {
         StandIn s = standInFor(*material);
         bool uvs = allHaveUvs.count(index) && allHaveUvs[index];
-        long long base = uvs && !s.baseColorTexture.empty() ? textureIndexFor(s.baseColorTexture) : -1;
+        long long base =
+            uvs && !s.baseColorTexture.empty() ? textureIndexFor(s.baseColorTexture) : -1;
         long long normal = uvs && !s.normalTexture.empty() ? textureIndexFor(s.normalTexture) : -1;
         materials = &mRoot["materials"];  // adding images and textures moved the root's members
         Json& entry = (*materials)[size_t(index)];
         Json& pbr = slot(entry, "pbrMetallicRoughness");
         if (!pbr.is_object()) pbr = Json::object();
-        assignFloats(pbr, "baseColorFactor", {s.baseColor.r, s.baseColor.g, s.baseColor.b, s.baseColor.a});
+        assignFloats(pbr, "baseColorFactor",
+                     {s.baseColor.r, s.baseColor.g, s.baseColor.b, s.baseColor.a});
         if (base >= 0)
             assign(pbr, "baseColorTexture", {{"index", base}});
         else

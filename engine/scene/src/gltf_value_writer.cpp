@@ -2,6 +2,8 @@
 // holds stays as it is written while the scene's value is still what the loader made of it;
 // a key the source lacks is added only when the scene's value is not what its absence means.
 #include <algorithm>
+#include <cctype>
+#include <cstring>
 #include <tuple>
 
 #include "gltf_save.h"
@@ -59,6 +61,17 @@ Json& extrasOf(Json& object) {
     Json& extras = slot(object, "extras");
     if (!extras.is_object()) extras = Json::object();
     return extras;
+}
+
+std::string uriOf(const std::string& path) {
+    static const char* kHex = "0123456789ABCDEF";
+    std::string uri;
+    for (unsigned char c : path)
+        if (std::isalnum(c) || std::strchr("-._~/", c))
+            uri += char(c);
+        else
+            uri += {'%', kHex[c >> 4], kHex[c & 15]};
+    return uri;
 }
 
 namespace {
@@ -166,7 +179,8 @@ void writeShadowFlags(Json& node, const Node& n) {
     const MeshRenderer& first = n.renderers.front();
     for (auto [key, now, same] :
          {std::tuple{"castShadows", first.castShadows, agree(&MeshRenderer::castShadows)},
-          std::tuple{"receiveShadows", first.receiveShadows, agree(&MeshRenderer::receiveShadows)}}) {
+          std::tuple{"receiveShadows", first.receiveShadows,
+                     agree(&MeshRenderer::receiveShadows)}}) {
         if (!same) {
             if (node.contains("extras") && node["extras"].is_object()) {
                 node["extras"].erase(key);

@@ -13,12 +13,7 @@ namespace loom::gltf {
 namespace {
 
 using Json = nlohmann::json;
-
-const Json* member(const Json& object, const char* key) {
-    if (!object.is_object()) return nullptr;
-    auto it = object.find(key);
-    return it == object.end() ? nullptr : &*it;
-}
+using compression_detail::member;
 
 const Json* extension(const Json& object, const char* name) {
     const Json* extensions = member(object, "extensions");
@@ -82,6 +77,12 @@ std::string glbWithJson(std::string_view glb, const std::string& json) {
 }
 
 namespace compression_detail {
+
+const Json* member(const Json& object, const char* key) {
+    if (!object.is_object()) return nullptr;
+    auto it = object.find(key);
+    return it == object.end() ? nullptr : &*it;
+}
 
 void Decoding::fail(const std::string& pointer, const std::string& why, DiagnosticCode code) {
     mProblems.push_back(

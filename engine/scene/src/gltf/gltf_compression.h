@@ -83,6 +83,9 @@ private:
     size_t mDecoded = 0;
 };
 
+// The member `key` of `object`, or nullptr (absent, or `object` is not an object).
+const nlohmann::json* member(const nlohmann::json& object, const char* key);
+
 // A buffer that EXT_meshopt_compression marks as a fallback and that has no URI: its data is
 // what the compressed views decode to.
 bool isFallbackWithoutData(const nlohmann::json& buffer);

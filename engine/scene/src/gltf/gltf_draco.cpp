@@ -21,12 +21,6 @@ namespace {
 
 using Json = nlohmann::json;
 
-const Json* member(const Json& object, const char* key) {
-    if (!object.is_object()) return nullptr;
-    auto it = object.find(key);
-    return it == object.end() ? nullptr : &*it;
-}
-
 // An index into a list of `size`, or -1.
 int indexIn(const Json* value, size_t size) {
     if (!value || !value->is_number_integer()) return -1;

@@ -96,12 +96,13 @@ const std::vector<MeshRenderer>& GltfReader::renderersFor(int meshIndex) {
 // nodes into one (gltfpack) keeps it; a node's extras.castShadows, read after, wins.
 bool GltfReader::castsWith(int materialIndex) {
     if (materialIndex < 0 || size_t(materialIndex) >= mModel.materials.size()) return true;
-    const tinygltf::Value* flag = extra(mModel.materials[size_t(materialIndex)].extras, "castShadows");
+    const tinygltf::Value* flag =
+        extra(mModel.materials[size_t(materialIndex)].extras, "castShadows");
     if (!flag) return true;
     if (flag->IsBool()) return flag->Get<bool>();
     if (mBadCastFlags.insert(materialIndex).second)
-        warning(DiagnosticCode::GltfBadExtras,
-                "material " + std::to_string(materialIndex) + ": extras.castShadows must be a boolean");
+        warning(DiagnosticCode::GltfBadExtras, "material " + std::to_string(materialIndex) +
+                                                   ": extras.castShadows must be a boolean");
     return true;
 }
 

@@ -38,12 +38,6 @@ struct Block {
     Filter filter = Filter::None;
 };
 
-const Json* member(const Json& object, const char* key) {
-    if (!object.is_object()) return nullptr;
-    auto it = object.find(key);
-    return it == object.end() ? nullptr : &*it;
-}
-
 // A whole number from 0 up, or nullopt.
 std::optional<size_t> count(const Json* value) {
     if (!value || !value->is_number_integer()) return std::nullopt;
