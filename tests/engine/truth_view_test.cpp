@@ -188,6 +188,52 @@ TEST(TruthView, ComputesAgainWhenALightAnObjectTheCameraOrTheBiasChangesAndOnlyT
     EXPECT_GT(before, 0);
 }
 
+// Every light shown, one moved: only its comparison is made again, and all three are what a
+// fresh compute says (the others' were still right).
+TEST(TruthView, MovingOneLightWithEveryLightShownComputesThatOneOnly) {
+    GpuContext& context = gpu();
+    (void)context;
+    AssetCache assets;
+    std::vector<Diagnostic> problems;
+    auto scene = loadGltfScene(sourcePath("content/scenes/entrance.gltf"), assets, problems);
+    ASSERT_TRUE(scene);
+    std::vector<NodeId> lights = shadowCastingLights(*scene);
+    ASSERT_EQ(lights.size(), 3u);
+    const int width = 480, height = 270;
+    View view = sceneCameraView(*scene, scene->firstCamera(), float(width) / float(height));
+    Renderer renderer(assets);
+    TruthView truth;
+    ASSERT_TRUE(truth.update(*scene, view, renderer, width, height, lights));
+    EXPECT_EQ(truth.recomputedLights(), 3);
+    const NodeId spot = scene->find("Spot");
+    ASSERT_NE(spot, kNoNode);
+    scene->node(spot).local.translation.x += 0.4f;
+    ASSERT_TRUE(truth.update(*scene, view, renderer, width, height, lights));
+    EXPECT_EQ(truth.recomputedLights(), 1);
+    scene->node(spot).light->shadowBias = 0.3f;
+    ASSERT_TRUE(truth.update(*scene, view, renderer, width, height, lights));
+    EXPECT_EQ(truth.recomputedLights(), 1) << "a bias is one light's too";
+    TruthView fresh;
+    Renderer other(assets);
+    fresh.compute(*scene, view, other, width, height, lights);
+    ASSERT_EQ(fresh.lights().size(), 3u);
+    ASSERT_EQ(truth.lights().size(), 3u);
+    for (size_t i = 0; i < 3; ++i) {
+        const ShadowComparison &a = truth.lights()[i].comparison, &b = fresh.lights()[i].comparison;
+        EXPECT_EQ(truth.lights()[i].light, fresh.lights()[i].light);
+        EXPECT_EQ(a.coveredPixels, b.coveredPixels) << truth.lights()[i].name;
+        EXPECT_EQ(a.falseShadow, b.falseShadow) << truth.lights()[i].name;
+        EXPECT_EQ(a.falseLit, b.falseLit) << truth.lights()[i].name;
+    }
+    EXPECT_EQ(truth.overlay().rgba, fresh.overlay().rgba);
+    EXPECT_GT(truth.lights()[1].comparison.coveredPixels, 0);
+    NodeId pillar = scene->find("Pillar Left");
+    ASSERT_NE(pillar, kNoNode);
+    scene->node(pillar).local.translation.z += 0.2f;
+    ASSERT_TRUE(truth.update(*scene, view, renderer, width, height, lights));
+    EXPECT_EQ(truth.recomputedLights(), 3) << "an object moved: every light's shadow may change";
+}
+
 // The editor outlines the selected light before the truth view renders: the outline's state
 // (no depth writes) once left the debug render's depth uncleared, and nothing was compared.
 TEST(TruthView, WhatWasDrawnBeforeDoesNotChangeTheCounts) {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "engine/signature.h"
 #include "engine/variants.h"
@@ -20,26 +21,17 @@ double msSince(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// What the debug render and the reference see of the scene: every transform, light, mesh and
-// renderer (its material and effect decide the culling, its switches the shadows), and the
-// global keywords.
-uint64_t sceneSignature(const Scene& scene) {
+// What the debug renders and the reference see of the scene but its lights: every transform,
+// mesh and renderer (its material and effect decide the culling, its switches the shadows), and
+// the global keywords.
+uint64_t geometrySignature(const Scene& scene) {
     Signature s;
     s.add(scene.nodes.size());
     for (NodeId id = 0; id < scene.nodes.size(); ++id) {
         const Node& node = scene.node(id);
-        s.add(scene.worldMatrix(id));
-        s.add(node.light.has_value());
-        if (const std::optional<Light>& l = node.light) {
-            s.add(l->type);
-            s.add(l->range);
-            s.add(l->innerConeAngle);
-            s.add(l->outerConeAngle);
-            s.add(l->castShadows);
-            s.add(l->shadowResolution);
-            s.add(l->shadowBias);
-        }
         s.add(node.renderers.size());
+        if (node.renderers.empty()) continue;
+        s.add(scene.worldMatrix(id));
         for (const MeshRenderer& r : node.renderers) {
             s.add(r.mesh.get());
             if (r.mesh) s.add(r.mesh->revision);
@@ -60,10 +52,12 @@ uint64_t sceneSignature(const Scene& scene) {
     return s.value;
 }
 
-uint64_t viewSignature(uint64_t scene, const View& view, const Renderer& renderer, int width,
-                       int height, const std::vector<NodeId>& lights, int bandPixels) {
+// What every light's comparison depends on besides the light: the geometry, the view, the size,
+// the band and the renderer's shadow tuning.
+uint64_t viewSignature(uint64_t geometry, const View& view, const Renderer& renderer, int width,
+                       int height, int bandPixels) {
     Signature s;
-    s.add(scene);
+    s.add(geometry);
     s.add(view.view);
     s.add(view.projection);
     s.add(view.position);
@@ -76,8 +70,23 @@ uint64_t viewSignature(uint64_t scene, const View& view, const Renderer& rendere
     s.add(t.slopeFactor);
     s.add(t.slopeUnits);
     s.add(t.shiftTexels);
-    s.add(lights.size());
-    for (NodeId id : lights) s.add(id);
+    return s.value;
+}
+
+// One light's comparison: the view's signature, the light's place and what shapes its shadow.
+// Never 0 (TruthView's "nothing computed").
+uint64_t lightSignature(uint64_t viewSig, const Scene& scene, NodeId id) {
+    Signature s;
+    s.add(viewSig);
+    s.add(id);
+    s.add(scene.worldMatrix(id));
+    const Light& l = *scene.node(id).light;
+    s.add(l.type);
+    s.add(l.range);
+    s.add(l.innerConeAngle);
+    s.add(l.outerConeAngle);
+    s.add(l.shadowResolution);
+    s.add(l.shadowBias);
     return s.value == 0 ? 1 : s.value;
 }
 
@@ -123,34 +132,82 @@ ShadowReference& TruthView::reference(const Scene& scene) {
 
 void TruthView::compute(const Scene& scene, const View& view, Renderer& renderer, int width,
                         int height, const std::vector<NodeId>& lights, int bandPixels) {
+    invalidate();
+    update(scene, view, renderer, width, height, lights, bandPixels);
+}
+
+bool TruthView::update(const Scene& scene, const View& view, Renderer& renderer, int width,
+                       int height, const std::vector<NodeId>& lights, int bandPixels) {
+    const uint64_t viewSig =
+        viewSignature(geometrySignature(scene), view, renderer, width, height, bandPixels);
+    std::vector<NodeId> shown;
+    std::vector<uint64_t> signatures;
+    for (NodeId id : lights)
+        if (castsShadows(scene, id)) {
+            shown.push_back(id);
+            signatures.push_back(lightSignature(viewSig, scene, id));
+        }
+    if (mValid && signatures == mLightSignatures && width == mWidth && height == mHeight)
+        return false;
+    if (!mValid) mLightSignatures.clear();  // nothing kept
+
     const Clock::time_point start = Clock::now();
     mTimes = {};
-    ShadowReference& rays = reference(scene);
-    mTimes.reference += msSince(start);  // building or refitting the BVH
-    // The last compute's buffers are reused (no new memory, no page faults: on a loaded
-    // machine those cost more than the rays).
+    mRecomputed = 0;
+    // A light whose signature is one computed last time keeps its comparison (moving one light
+    // with every light shown computes that one); the others are computed, in the buffers of
+    // those no longer shown (no new memory, no page faults: on a loaded machine those cost more
+    // than the rays).
     std::vector<LightTruth> previous = std::move(mLights);
-    mLights.clear();
-    for (NodeId id : lights) {
-        if (!castsShadows(scene, id)) continue;
+    std::vector<uint64_t> previousSignatures = std::move(mLightSignatures);
+    std::vector<bool> reused(previous.size(), false);
+    std::vector<std::optional<size_t>> keep(shown.size());
+    for (size_t i = 0; i < shown.size(); ++i)
+        for (size_t j = 0; j < std::min(previous.size(), previousSignatures.size()); ++j)
+            if (!reused[j] && previousSignatures[j] == signatures[i] &&
+                previous[j].light == shown[i]) {
+                keep[i] = j;
+                reused[j] = true;
+                break;
+            }
+    std::vector<LightTruth> spare;
+    for (size_t j = 0; j < previous.size(); ++j)
+        if (!reused[j]) spare.push_back(std::move(previous[j]));
+    mLights.assign(shown.size(), LightTruth{});
+    ShadowReference* rays = nullptr;
+    for (size_t i = 0; i < shown.size(); ++i) {
+        if (keep[i]) {
+            mLights[i] = std::move(previous[*keep[i]]);
+            continue;
+        }
+        if (!rays) {
+            Clock::time_point t = Clock::now();
+            rays = &reference(scene);
+            mTimes.reference += msSince(t);  // building or refitting the BVH
+        }
+        const NodeId id = shown[i];
         Clock::time_point t = Clock::now();
         renderer.renderShadowDebug(scene, view, id, width, height, mSurfaces);
         mTimes.gpu += msSince(t);
         t = Clock::now();
-        traceReference(mSurfaces, shadowLightOf(scene, id), rays, mTruth);
+        traceReference(mSurfaces, shadowLightOf(scene, id), *rays, mTruth);
         mTimes.reference += mTruth.ms;
         const double traced = msSince(t);
         t = Clock::now();
-        LightTruth light;
-        if (mLights.size() < previous.size()) light = std::move(previous[mLights.size()]);
+        LightTruth& light = mLights[i];
+        if (!spare.empty()) {
+            light = std::move(spare.back());
+            spare.pop_back();
+        }
         const Node& node = scene.node(id);
         light.light = id;
         light.name = node.name;
         light.type = node.light->type;
         compareShadows(mSurfaces, mTruth, bandPixels, light.comparison);
-        mLights.push_back(std::move(light));
+        ++mRecomputed;
         mTimes.compare += msSince(t) + (traced - mTruth.ms);  // the edge distances are the rest
     }
+    for (size_t i = 0; i < shown.size(); ++i) mLights[i].name = scene.node(shown[i]).name;
     const Clock::time_point t = Clock::now();
     std::vector<const ShadowComparison*> comparisons;
     for (const LightTruth& l : mLights) comparisons.push_back(&l.comparison);
@@ -160,18 +217,10 @@ void TruthView::compute(const Scene& scene, const View& view, Renderer& renderer
     mTimes.compare += msSince(t);
     mWidth = width;
     mHeight = height;
+    mLightSignatures = std::move(signatures);
+    mValid = true;
     ++mComputed;
     mTimes.total = msSince(start);
-    mSignature =
-        viewSignature(sceneSignature(scene), view, renderer, width, height, lights, bandPixels);
-}
-
-bool TruthView::update(const Scene& scene, const View& view, Renderer& renderer, int width,
-                       int height, const std::vector<NodeId>& lights, int bandPixels) {
-    uint64_t now =
-        viewSignature(sceneSignature(scene), view, renderer, width, height, lights, bandPixels);
-    if (now == mSignature) return false;
-    compute(scene, view, renderer, width, height, lights, bandPixels);
     return true;
 }
 

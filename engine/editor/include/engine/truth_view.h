@@ -66,13 +66,15 @@ public:
     // reference follows the scene: refitted when only transforms changed, rebuilt otherwise).
     void compute(const Scene& scene, const View& view, Renderer& renderer, int width, int height,
                  const std::vector<NodeId>& lights, int bandPixels = 1);
-    // compute() only when something it shows changed since the last one: a transform, a light,
-    // a mesh, a renderer's material or shadow switches, the view, the size, the renderer's
-    // shadow tuning, the global keywords, the lights asked for. True when it computed.
+    // compute() only where something it shows changed since the last one, light by light: a
+    // light's comparison is made again when the light moved or its shadow settings changed, and
+    // every light's when a transform, a mesh, a renderer's material or shadow switches, the
+    // view, the size, the renderer's shadow tuning or the global keywords did. True when it
+    // computed (recomputedLights() says how many).
     bool update(const Scene& scene, const View& view, Renderer& renderer, int width, int height,
                 const std::vector<NodeId>& lights, int bandPixels = 1);
-    // Forgets what was computed (the next update() computes).
-    void invalidate() { mSignature = 0; }
+    // Forgets what was computed (the next update() computes every light).
+    void invalidate() { mValid = false; }
 
     const std::vector<LightTruth>& lights() const { return mLights; }
     // truthOverlay() of every light computed (empty before the first compute()).
@@ -80,6 +82,9 @@ public:
     int width() const { return mWidth; }
     int height() const { return mHeight; }
     int computed() const { return mComputed; }  // how many times compute() ran
+    // The lights the last compute() or update() that computed rendered and compared again: the
+    // others' comparisons were still what they show (one light moved with every light shown).
+    int recomputedLights() const { return mRecomputed; }
     const TruthTimes& times() const { return mTimes; }
 
     // Fix bias: for each of `lights`, tries shadow biases from 0 to 8 and keeps the one whose
@@ -94,8 +99,9 @@ private:
     std::unique_ptr<ShadowReference> mReference;
     std::vector<LightTruth> mLights;
     Image mOverlay;
-    int mWidth = 0, mHeight = 0, mComputed = 0;
-    uint64_t mSignature = 0;
+    int mWidth = 0, mHeight = 0, mComputed = 0, mRecomputed = 0;
+    std::vector<uint64_t> mLightSignatures;  // of mLights, as they were computed
+    bool mValid = false;                     // mLights are what mLightSignatures say
     TruthTimes mTimes;
     SurfaceBuffer mSurfaces;  // the last light's debug render: its memory serves the next
     ReferenceShadows mTruth;  // ... and its rays'
