@@ -547,7 +547,7 @@ TEST(RenderVertices, DrawnVerticesAreWhereTheVertexStageMovesThem) {
     gpu();
     AssetCache assets;
     auto swell = std::make_shared<Material>();
-    swell->effect = assets.generatedEffect("swell.shader", R"(Shader "Test/Swell" {
+    const std::string swellText = R"(Shader "Test/Swell" {
     Properties { _Swell ("Swell", Float) = 2.0 }
     SubShader {
         Pass {
@@ -568,7 +568,8 @@ TEST(RenderVertices, DrawnVerticesAreWhereTheVertexStageMovesThem) {
             ENDGLSL
         }
     }
-})");
+})";
+    swell->effect = assets.generatedEffect("swell.shader", swellText);
     std::shared_ptr<Mesh> sphere = makeSphere(1.0f, 8, 12);
     Renderer renderer(assets);
     glm::mat4 world = glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.0f, 10.0f));
@@ -586,15 +587,28 @@ TEST(RenderVertices, DrawnVerticesAreWhereTheVertexStageMovesThem) {
     EXPECT_NEAR(b.max.y, 1.5f, 1e-4f);
     EXPECT_NEAR(b.min.z, 9.0f, 1e-4f);  // and the object's transform
     EXPECT_NEAR(b.max.z, 11.0f, 1e-4f);
-    // The material's own value, as it draws with it.
+    // The material's own value, as it draws with it; the vertex stage is the same, so its
+    // program is not linked again.
+    EXPECT_EQ(renderer.positionFeedbackLinks(), 1);
     swell->setFloat("_Swell", 4.0f);
     EXPECT_NEAR(boundsOf(renderer.drawnVertices(*sphere, *swell, world)).max.x, 4.0f, 1e-4f);
+    EXPECT_EQ(renderer.positionFeedbackLinks(), 1);
+    // Another effect whose vertex stage is the same (only its fragment side differs, as after a
+    // graph edit of the colour): still no link.
+    auto tinted = std::make_shared<Material>();
+    std::string text = swellText;
+    text.replace(text.find("fragColor = vec4(1.0);"), 22, "fragColor = vec4(0.5, 0.2, 0.1, 1.0);");
+    tinted->effect = assets.generatedEffect("tinted.shader", text);
+    EXPECT_NEAR(boundsOf(renderer.drawnVertices(*sphere, *tinted, world)).max.x, 2.0f, 1e-4f)
+        << "its own _Swell (the default), not the other material's";
+    EXPECT_EQ(renderer.positionFeedbackLinks(), 1);
     // A vertex stage that does not move the mesh gives its own vertices back, moved by world.
     auto plain = std::make_shared<Material>();
     plain->effect = assets.builtinEffect("Default");
     Bounds still = boundsOf(renderer.drawnVertices(*sphere, *plain, world));
     EXPECT_NEAR(still.max.x, 1.0f, 1e-4f);
     EXPECT_NEAR(still.max.z, 11.0f, 1e-4f);
+    EXPECT_EQ(renderer.positionFeedbackLinks(), 2) << "another vertex stage";
     EXPECT_TRUE(renderer.problems().empty());
 }
 

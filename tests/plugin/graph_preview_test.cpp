@@ -186,6 +186,42 @@ TEST(GraphPreview, MagnifysAddNodeShowsTheWholeEnlargedSphere) {
     EXPECT_NEAR(four.fraction, enlarged.fraction, 0.03);
 }
 
+// Framing runs the graph's vertex stage on the GPU, a program linked on the frame thread (tens of
+// milliseconds on llvmpipe), after every edit of the graph. An edit that leaves the vertex stage
+// as it was (here one on the fragment side) links nothing; one of the vertex side links again.
+TEST(GraphPreview, FramingLinksTheVertexStageOnlyWhenItChanged) {
+    gpu();
+    fs::path file = sourcePath("content/materials/magnify.mat");
+    Graph g = loadGraph(file);
+    AssetCache assets;
+    Renderer renderer(assets);
+    plugin::PreviewStage stage;
+    stage.setMesh(plugin::PreviewMesh::Sphere);
+    int built = 0;
+    auto frame = [&](const std::string& title) {
+        std::string key = file.string() + "#preview" + std::to_string(built++);
+        plugin::PreviewBuild preview = plugin::buildPreview(
+            g.asset.document.graph, *g.library, {nodeTitled(g.asset.document.graph, title)}, key);
+        ASSERT_TRUE(preview.ok()) << describe(preview.effect.diagnostics);
+        auto material = std::make_shared<Material>();
+        std::vector<Diagnostic> problems;
+        plugin::PreviewStage::apply(assets, preview, key, file, *material, problems);
+        stage.frame(renderer, *material);
+    };
+    frame("Add");
+    EXPECT_EQ(renderer.positionFeedbackLinks(), 1);
+    sg::NodeId multiply = nodeTitled(g.asset.document.graph, "Multiply");
+    ASSERT_TRUE(
+        sg::apply(g.asset.document, *g.library, sg::op::Disconnect{{multiply, "B"}}).applied);
+    frame("Add");
+    EXPECT_EQ(renderer.positionFeedbackLinks(), 1) << "a fragment-side edit";
+    sg::NodeId lerp = nodeTitled(g.asset.document.graph, "Lerp");
+    ASSERT_TRUE(
+        sg::apply(g.asset.document, *g.library, sg::op::SetValue{{lerp, "T"}, -2.0}).applied);
+    frame("Add");
+    EXPECT_EQ(renderer.positionFeedbackLinks(), 2) << "the vertex stage changed";
+}
+
 TEST(GraphPreview, EveryPreviewMeshFitsTheFieldAndLooksItsOwn) {
     fs::path file = sourcePath("content/materials/magnify.mat");
     Graph g = loadGraph(file);

@@ -15,6 +15,19 @@ namespace loom {
 
 namespace {
 
+constexpr size_t kFeedbackProgramsKept = 16;
+
+// What tells one vertex stage from another: its optimised SPIR-V, which a graph edit of the
+// fragment side alone leaves as it was (the GLSL holds both stages' code, so it changes with
+// every edit); the GLSL when there is none.
+std::string feedbackKey(const StageProgram& vertex) {
+    if (vertex.spirv.empty()) return "glsl\n" + vertex.glsl;
+    std::string key = "spirv\n";
+    key.append(reinterpret_cast<const char*>(vertex.spirv.data()),
+               vertex.spirv.size() * sizeof(uint32_t));
+    return key;
+}
+
 // The first pass that draws colour (Base, Always or Light, in the effect's order).
 std::optional<size_t> drawingPass(const Effect& effect) {
     const auto& passes = effect.subShaders.front().passes;
@@ -38,22 +51,33 @@ std::vector<glm::vec3> Renderer::drawnVertices(const Mesh& mesh, const Material&
     VariantKey key = state.passes[*pass].select({&material.keywords, nullptr, nullptr});
     CompiledVariant variant =
         state.compiler->compile(*asset->effect, *pass, state.passes[*pass], key);
-    std::vector<Diagnostic> problems;
-    std::unique_ptr<GpuProgram> program = GpuCache::linkPositionFeedback(variant, problems);
-    impl.report(problems);
-    if (!program->ok) return fallback;
+    if (!variant.vertex || !variant.vertex->ok) return fallback;
+    const std::string stage = feedbackKey(*variant.vertex);
+    auto found = impl.feedbackPrograms.find(stage);
+    if (found == impl.feedbackPrograms.end()) {
+        // A handful of vertex stages are in use at a time (a graph's, on the preview mesh): a
+        // cache grown past that is dropped rather than kept forever.
+        if (impl.feedbackPrograms.size() >= kFeedbackProgramsKept) impl.feedbackPrograms.clear();
+        std::vector<Diagnostic> problems;
+        std::unique_ptr<GpuProgram> linked = GpuCache::linkPositionFeedback(variant, problems);
+        ++impl.feedbackLinks;
+        impl.report(problems);
+        found = impl.feedbackPrograms.emplace(stage, std::move(linked)).first;
+    }
+    const GpuProgram& program = *found->second;
+    if (!program.ok) return fallback;
 
-    glUseProgram(program->id);
+    glUseProgram(program.id);
     glm::mat4 identity(1.0f);
-    setMat4(*program, "loom_ObjectToWorld", world);
-    setMat4(*program, "loom_WorldToObject", glm::inverse(world));
-    setMat3(*program, "loom_NormalToWorld", glm::inverseTranspose(glm::mat3(world)));
-    setMat4(*program, "loom_MatrixV", identity);
-    setMat4(*program, "loom_MatrixP", identity);
-    setMat4(*program, "loom_MatrixVP", identity);
-    setVec4(*program, "loom_CameraPos", glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
-    setVec4(*program, "loom_Time", glm::vec4(0.0f, 0.0f, 1.0f, 0.0f));
-    applyMaterial(impl.gpu, *program, *asset->effect, material);
+    setMat4(program, "loom_ObjectToWorld", world);
+    setMat4(program, "loom_WorldToObject", glm::inverse(world));
+    setMat3(program, "loom_NormalToWorld", glm::inverseTranspose(glm::mat3(world)));
+    setMat4(program, "loom_MatrixV", identity);
+    setMat4(program, "loom_MatrixP", identity);
+    setMat4(program, "loom_MatrixVP", identity);
+    setVec4(program, "loom_CameraPos", glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+    setVec4(program, "loom_Time", glm::vec4(0.0f, 0.0f, 1.0f, 0.0f));
+    applyMaterial(impl.gpu, program, *asset->effect, material);
 
     // A draw needs a complete framebuffer even when nothing is rasterized: one without
     // attachments (GL 4.3), since the context may have none of its own (EGL offscreen).
@@ -89,6 +113,10 @@ std::vector<glm::vec3> Renderer::drawnVertices(const Mesh& mesh, const Material&
         if (std::isfinite(at.x) && std::isfinite(at.y) && std::isfinite(at.z)) drawn.push_back(at);
     }
     return drawn;
+}
+
+int Renderer::positionFeedbackLinks() const {
+    return mImpl->feedbackLinks;
 }
 
 }  // namespace loom

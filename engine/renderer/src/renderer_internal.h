@@ -71,6 +71,11 @@ struct Renderer::Impl {
     std::shared_ptr<EffectAsset> depthEffect, debugEffect;
     std::unique_ptr<ShadowDebugTargets> debugTargets;  // renderShadowDebug's, of its last size
 
+    // drawnVertices' programs by their vertex stage (its SPIR-V): a graph edit that leaves the
+    // vertex stage as it was (most do) links none (on llvmpipe a link is tens of milliseconds).
+    std::map<std::string, std::unique_ptr<GpuProgram>, std::less<>> feedbackPrograms;
+    int feedbackLinks = 0;
+
     // Light volumes (renderer.cpp): unit meshes scaled to each point or spot light.
     std::shared_ptr<EffectAsset> volumeEffect;
     std::shared_ptr<Mesh> volumeSphere, volumeCone;

@@ -100,6 +100,10 @@ public:
     // vertex stage that builds.
     std::vector<glm::vec3> drawnVertices(const Mesh& mesh, const Material& material,
                                          const glm::mat4& world);
+    // The programs drawnVertices linked so far: one per vertex stage (told apart by its
+    // SPIR-V), kept, so measuring again after an edit that left the vertex stage as it was (a
+    // graph edit of the fragment side) links none.
+    int positionFeedbackLinks() const;
 
     // Draws `node`'s meshes as an outline (wireframe over what is there), for the editor.
     void drawOutline(const Scene& scene, const View& view, RenderTarget& target, NodeId node,
