@@ -829,6 +829,98 @@ TEST(EditorBrowser, AFileDraggedOntoAFolderMovesThereAndEveryMoveUndoes) {
     EXPECT_FALSE(fs::exists(content / "materials/frosted.mat"));
 }
 
+// A folder dragged onto another moves there with its files, and a folder renamed keeps them,
+// as in Unity and Godot: what names a file in it (from outside) follows, and its own files name
+// what they named from where they are now; each is one undo step.
+TEST(EditorBrowser, AFolderMovedOrRenamedTakesItsFilesAndWhatNamesThemAlong) {
+    if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no X display (tools/test.sh starts Xvfb)";
+    plugin::registerGraphEditor();
+    fs::path content = contentCopy("editor-browser-folders");
+    auto materialTexts = [&] {
+        std::map<std::string, std::string> texts;
+        for (const auto& entry : fs::directory_iterator(content / "materials"))
+            if (entry.path().extension() == ".mat")
+                texts[entry.path().filename().string()] = readText(entry.path());
+        return texts;
+    };
+    const std::map<std::string, std::string> before = materialTexts();
+    const std::string shadowsBefore = readText(content / "scenes" / "shadows.gltf");
+    std::map<std::string, std::string> moved, undone;
+    bool movedThere = false, backAgain = false, renamedThere = false;
+    std::string floorMaterial, floorAfterUndo, shadowsRenamed;
+    Image framed, afterMove, afterRename;
+    auto over = [] { return glm::vec2(420, 250); };  // the scene view: Ctrl+Z is the scene's
+    Script s;
+    s.limit = 900;
+    s.wait(3);
+    s.then([&](EditorContext& e, EditorInput&) {
+        framed = e.sceneView->readPixels();
+        return true;
+    });
+    s.drag([&] { return s.widget("asset:textures"); },
+           [&] { return s.widget("folder:materials"); });
+    s.wait(30);  // the asset cache reads the rewritten materials (every 250 ms)
+    s.then([&](EditorContext& e, EditorInput&) {
+        movedThere = fs::is_directory(content / "materials/textures") &&
+                     fs::exists(content / "materials/textures/stone-color.png") &&
+                     !fs::exists(content / "textures");
+        moved = materialTexts();
+        afterMove = e.sceneView->readPixels();
+        return true;
+    });
+    s.move(over);
+    s.keys({'Z'}, true);
+    s.wait(30);
+    s.then([&](EditorContext&, EditorInput&) {
+        backAgain = fs::exists(content / "textures/stone-color.png") &&
+                    !fs::exists(content / "materials/textures");
+        undone = materialTexts();
+        return true;
+    });
+    // The materials folder renamed: the open scene's objects keep their materials, now there;
+    // the other scenes name them there.
+    s.renameAsset("materials", "surfaces");
+    s.wait(30);
+    s.then([&](EditorContext& e, EditorInput&) {
+        renamedThere = fs::is_directory(content / "surfaces") && !fs::exists(content / "materials");
+        floorMaterial = e.scene.node(e.scene.find("Floor")).renderers.at(0).material->path;
+        shadowsRenamed = readText(content / "scenes" / "shadows.gltf");
+        afterRename = e.sceneView->readPixels();
+        return true;
+    });
+    s.move(over);
+    s.keys({'Z'}, true);
+    s.wait(10);
+    s.then([&](EditorContext& e, EditorInput&) {
+        floorAfterUndo = e.scene.node(e.scene.find("Floor")).renderers.at(0).material->path;
+        return true;
+    });
+    ASSERT_EQ(runScript(content, s, 1280, 720, "", ""), 0);
+    ASSERT_TRUE(s.steps.empty());
+    EXPECT_TRUE(movedThere);
+    EXPECT_NE(moved["stone-floor.mat"].find("\"textures/stone-color.png\""), std::string::npos)
+        << moved["stone-floor.mat"];
+    EXPECT_EQ(moved["stone-floor.mat"].find("../textures/"), std::string::npos);
+    EXPECT_EQ(differingPixels(framed, afterMove), 0) << "every texture is found where it went";
+    EXPECT_TRUE(backAgain);
+    EXPECT_EQ(undone, before) << "Ctrl+Z writes every material back";
+    EXPECT_TRUE(renamedThere);
+    EXPECT_EQ(fs::path(floorMaterial).lexically_normal(),
+              (content / "surfaces" / "stone-floor.mat").lexically_normal());
+    EXPECT_NE(shadowsRenamed.find("\"../surfaces/stone-floor.mat\""), std::string::npos)
+        << "the closed scene names the floor's material there";
+    EXPECT_EQ(differingPixels(framed, afterRename), 0);
+    // Renamed back by Ctrl+Z: the folder, the closed scene's bytes, the floor's material.
+    EXPECT_TRUE(fs::exists(content / "materials" / "stone-floor.mat"));
+    EXPECT_EQ(readText(content / "scenes" / "shadows.gltf"), shadowsBefore);
+    EXPECT_EQ(fs::path(floorAfterUndo).lexically_normal(),
+              (content / "materials" / "stone-floor.mat").lexically_normal());
+    AssetCache fresh;  // read from disk again: every texture found
+    std::shared_ptr<Material> material =
+        fresh.material((content / "materials/stone-floor.mat").string());
+    EXPECT_TRUE(fresh.problems().empty()) << describe(fresh.problems());
+}
+
 // Another scene opens from the browser, as in Unity: with unsaved changes the editor asks
 // first (Cancel keeps the scene, Don't Save opens the other and leaves the file as it was);
 // the hierarchy, selection and history are then the new scene's.

@@ -125,6 +125,129 @@ bool replay(EditorState& s, const Move& m, bool forward) {
     return true;
 }
 
+// [SECTION] Renaming and moving folders
+// A folder renamed or moved, with every file in it: what was written for it (the files outside
+// that name files in it, and the files in it whose references changed, written where they are
+// after the move), for its undo and redo.
+struct FolderMove {
+    fs::path from, to;
+    struct Rewrite {
+        fs::path before, after;  // where the file is before and after the move
+        std::string was, is;
+    };
+    std::vector<Rewrite> rewritten;
+    std::vector<fs::path> files;  // in the folder, relative to it
+    bool sceneUsesIt = false;
+};
+
+// The folder went from `from` to `to`: the asset cache and the browser follow each of its files.
+void movedTree(EditorState& s, const FolderMove& m, const fs::path& from, const fs::path& to) {
+    bool followed = false;
+    for (const fs::path& f : m.files)
+        followed = s.assets.renamed((from / f).string(), (to / f).string()) || followed;
+    if (followed && m.sceneUsesIt) {
+        s.history->markUnsaved();
+        s.context->sceneUnsaved = true;
+    }
+    s.browser.selected = itemPath(to, s.browser.root);
+    if (s.browser.folder == itemPath(from, s.browser.root)) s.browser.folder = s.browser.selected;
+    refresh(s.browser);
+}
+
+bool replayFolder(EditorState& s, const FolderMove& m, bool forward) {
+    const fs::path& from = forward ? m.from : m.to;
+    const fs::path& to = forward ? m.to : m.from;
+    std::error_code ec;
+    if (fs::exists(to, ec) || !fs::is_directory(from, ec)) {
+        s.context->message("cannot move " + itemPath(from, s.browser.root) +
+                           " back: " + itemPath(to, s.browser.root) + " exists, or it is gone");
+        return false;
+    }
+    for (const fs::path& f : m.files) tellPlugins(s, from / f, to / f);
+    fs::rename(from, to, ec);
+    if (ec) {
+        s.context->message("cannot move " + itemPath(from, s.browser.root) + ": " + ec.message());
+        return false;
+    }
+    for (const FolderMove::Rewrite& r : m.rewritten)
+        writeFileAtomically(forward ? r.after : r.before, forward ? r.is : r.was);
+    movedTree(s, m, from, to);
+    return true;
+}
+
+// Renames or moves the folder `item` to `to`, as Unity and Godot do: the files outside it that
+// name files in it are rewritten to name their new places, and the files in it name what they
+// named from where they are now (their references to each other stay as they were written). All
+// put back if a write or the move fails. One undo step.
+void carryOutFolder(EditorState& s, const std::string& item, const fs::path& from,
+                    const fs::path& to, const std::string& verb) {
+    BrowserState& b = s.browser;
+    fs::path within = to.lexically_relative(from);
+    if (!within.empty() && *within.begin() != "..") {
+        s.context->message(item + " is not " + verb + ": not into itself");
+        return;
+    }
+    Referrers r = referrersOfTree(s, item);
+    FolderMove m{from, to, {}, {}, !r.nodes.empty()};
+    std::error_code ec;
+    for (fs::recursive_directory_iterator it(from, ec), end; !ec && it != end; it.increment(ec))
+        if (it->is_regular_file(ec)) m.files.push_back(it->path().lexically_relative(from));
+    for (const fs::path& f : m.files) tellPlugins(s, from / f, to / f);  // held files saved
+    auto undoWrites = [&] {
+        for (const FolderMove::Rewrite& w : m.rewritten)
+            if (w.before == w.after) writeFileAtomically(w.before, w.was);
+    };
+    for (const std::string& by : r.files) {
+        fs::path file = absoluteOf(s, by);
+        std::optional<std::string> text = readText(file);
+        std::string after =
+            text ? withTreeMoved(*text, file.parent_path(), file.parent_path(), from, to, b.root)
+                 : std::string();
+        if (!text || !writeFileAtomically(file, after)) {
+            undoWrites();
+            s.context->message(item + " is not " + verb + ": " + by + " could not be rewritten");
+            return;
+        }
+        m.rewritten.push_back({file, file, *text, after});
+    }
+    std::vector<FolderMove::Rewrite> inside;  // written after the move, where they are then
+    for (const fs::path& f : m.files) {
+        if (!mayHoldReferences(f)) continue;
+        std::optional<std::string> text = readText(from / f);
+        if (!text) continue;
+        std::string after = withTreeMoved(*text, (from / f).parent_path(), (to / f).parent_path(),
+                                          from, to, b.root);
+        if (after != *text) inside.push_back({from / f, to / f, *text, after});
+    }
+    fs::rename(from, to, ec);
+    bool written = !ec;
+    for (const FolderMove::Rewrite& w : inside)
+        written = written && writeFileAtomically(w.after, w.is);
+    if (!written) {
+        if (!ec) {
+            for (const FolderMove::Rewrite& w : inside) writeFileAtomically(w.after, w.was);
+            fs::rename(to, from, ec);
+        }
+        undoWrites();
+        s.context->message(item + " could not be " + verb +
+                           (ec ? ": " + ec.message()
+                               : std::string(": a file in it could not be "
+                                             "rewritten")));
+        return;
+    }
+    m.rewritten.insert(m.rewritten.end(), inside.begin(), inside.end());
+    movedTree(s, m, from, to);
+    recordStep(s, s.stepName);
+    std::string step = (verb == "renamed" ? "Rename " : "Move ") + nameOf(item);
+    s.history->recordOutside(
+        *s.scene, step, [&s, m] { replayFolder(s, m, false); },
+        [&s, m] { replayFolder(s, m, true); });
+    std::string also;
+    for (const std::string& by : r.files) also += (also.empty() ? "; " : ", ") + by;
+    s.context->message(verb + " " + item + " to " + b.selected +
+                       (also.empty() ? "" : also + " name files in it now"));
+}
+
 // Moves `item` to `to` (a new name, or another folder): every file that names it is rewritten
 // to name the new place, as in Unity and Godot, and a file that leaves its folder has its own
 // references rewritten; all put back if one write or the move fails. One undo step.
@@ -142,13 +265,12 @@ void carryOut(EditorState& s, const std::string& item, const fs::path& to,
         s.context->message(item + " is not " + verb + ": it holds the open scene");
         return;
     }
-    Referrers r = referrersOfTree(s, item);
     bool folder = fs::is_directory(from, ec);
-    if (folder && r.any()) {
-        s.context->message(item + " is not " + verb + ": " + r.describe(s.scene->path) +
-                           " refer to files in it (move them first)");
+    if (folder) {
+        carryOutFolder(s, item, from, to, verb);
         return;
     }
+    Referrers r = referrersOfTree(s, item);
     Move m{from, to, {}, std::nullopt, !r.nodes.empty()};
     tellPlugins(s, from, to);  // a plugin holding the file saves it first
     for (const std::string& by : r.files) {
@@ -207,12 +329,7 @@ void rename(EditorState& s, const std::string& item, std::string name) {
 void moveInto(EditorState& s, const std::string& item, const std::string& folder) {
     fs::path from = absoluteOf(s, item);
     fs::path to = (s.browser.root / folder / from.filename()).lexically_normal();
-    std::error_code ec;
-    if (fs::is_directory(from, ec)) {
-        s.context->message(item + " is a folder: folders are renamed, not moved, in the browser");
-        return;
-    }
-    if (to.parent_path() == from.parent_path()) return;
+    if (to.parent_path() == from.parent_path() || to == from) return;
     carryOut(s, item, to, "moved");
 }
 

@@ -106,9 +106,7 @@ std::vector<std::string> filesReferring(const fs::path& root, const fs::path& fi
     fs::recursive_directory_iterator it(root, fs::directory_options::skip_permission_denied, ec);
     for (; !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
         const fs::path& path = it->path();
-        std::string ext = path.extension().string();
-        if (ext != ".gltf" && ext != ".mat" && ext != ".shader" && ext != ".glsl" && ext != ".json")
-            continue;
+        if (!mayHoldReferences(path)) continue;
         if (path == target || path.lexically_normal() == except.lexically_normal()) continue;
         if (!insideRoot(path, root)) continue;
         std::optional<std::string> text = readText(path);
@@ -116,6 +114,11 @@ std::vector<std::string> filesReferring(const fs::path& root, const fs::path& fi
     }
     std::sort(found.begin(), found.end());
     return found;
+}
+
+bool mayHoldReferences(const fs::path& file) {
+    std::string ext = file.extension().string();
+    return ext == ".gltf" || ext == ".mat" || ext == ".shader" || ext == ".glsl" || ext == ".json";
 }
 
 std::string withReferenceMoved(const std::string& text, const fs::path& folder,
@@ -152,6 +155,36 @@ std::string withOwnReferencesMoved(const std::string& text, const fs::path& from
             moved += text.substr(copied, open + 1 - copied);
             moved += target.lexically_relative(to.lexically_normal()).generic_string();
             copied = close;
+        }
+        open = text.find('"', close + 1);
+    }
+    return moved + text.substr(copied);
+}
+
+std::string withTreeMoved(const std::string& text, const fs::path& from, const fs::path& to,
+                          const fs::path& treeFrom, const fs::path& treeTo, const fs::path& root) {
+    std::string moved;
+    size_t copied = 0;
+    std::error_code ec;
+    const fs::path tree = treeFrom.lexically_normal();
+    for (size_t open = text.find('"'); open != std::string::npos;) {
+        size_t close = text.find('"', open + 1);
+        while (close != std::string::npos && text[close - 1] == '\\')
+            close = text.find('"', close + 1);
+        if (close == std::string::npos) break;
+        std::string written = text.substr(open + 1, close - open - 1);
+        fs::path target = (from / written).lexically_normal();
+        if (mayBeReference(written) && fs::is_regular_file(target, ec) &&
+            insideRoot(target, root)) {
+            fs::path within = target.lexically_relative(tree);
+            bool inTree = !within.empty() && *within.begin() != "..";
+            fs::path now = inTree ? (treeTo / within).lexically_normal() : target;
+            std::string rewritten = now.lexically_relative(to.lexically_normal()).generic_string();
+            if (rewritten != written) {
+                moved += text.substr(copied, open + 1 - copied);
+                moved += rewritten;
+                copied = close;
+            }
         }
         open = text.find('"', close + 1);
     }
@@ -368,9 +401,10 @@ void drawItem(EditorState& s, const std::string& item, bool folder, EditorContex
     remembered(s, ("asset:" + item).c_str(), false);
     if (ImGui::IsItemHovered() && !ImGui::IsMouseDragging(ImGuiMouseButton_Left))
         ImGui::SetTooltip("%s", item.c_str());
-    if (folder)
+    if (folder) {
+        dragAsset(kFilePayload, file, 0);  // a folder drags onto another folder too
         acceptMove(s, item);
-    else if (hasThumbnail(item, &kind))
+    } else if (hasThumbnail(item, &kind))
         dragAsset(kind == ThumbnailKind::Material ? kMaterialPayload : kTexturePayload, file,
                   texture);
     else

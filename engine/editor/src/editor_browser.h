@@ -43,6 +43,18 @@ std::string withOwnReferencesMoved(const std::string& text, const std::filesyste
                                    const std::filesystem::path& to,
                                    const std::filesystem::path& root);
 
+// `text`, of a file that was in the folder `from` and is now in `to` (the same folder for one
+// that stays), when the folder `treeFrom` moved to `treeTo`: each quoted string that named a file
+// of the project names it relative to `to`, where it is now (under `treeTo` when it was under
+// `treeFrom`). The references of the files in a moved folder, and those into it.
+std::string withTreeMoved(const std::string& text, const std::filesystem::path& from,
+                          const std::filesystem::path& to, const std::filesystem::path& treeFrom,
+                          const std::filesystem::path& treeTo, const std::filesystem::path& root);
+
+// Whether a file of this name may name other files (and so is read for references): effect,
+// material, scene and data files.
+bool mayHoldReferences(const std::filesystem::path& file);
+
 // A project file's name as the browser shows it: relative to `root`, '/'-separated.
 std::string itemPath(const std::filesystem::path& path, const std::filesystem::path& root);
 std::string folderOf(const std::string& item);  // "materials" for "materials/silver.mat"
