@@ -184,6 +184,9 @@ TEST(TruthView, ComputesAgainWhenALightAnObjectTheCameraOrTheBiasChangesAndOnlyT
     EXPECT_NE(truth.lights()[0].comparison.coveredPixels, 0);
     s.lightOf().color = glm::vec3(0.2f);
     EXPECT_FALSE(update()) << "a light's colour shows nothing new";
+    s.scene->node(s.light).name = "Renamed Sun";
+    EXPECT_FALSE(update()) << "nor its name, which the counts' label takes all the same";
+    EXPECT_EQ(truth.lights()[0].name, "Renamed Sun");
     EXPECT_EQ(truth.computed(), computed + 5);
     EXPECT_GT(before, 0);
 }

@@ -147,8 +147,10 @@ bool TruthView::update(const Scene& scene, const View& view, Renderer& renderer,
             shown.push_back(id);
             signatures.push_back(lightSignature(viewSig, scene, id));
         }
-    if (mValid && signatures == mLightSignatures && width == mWidth && height == mHeight)
+    if (mValid && signatures == mLightSignatures && width == mWidth && height == mHeight) {
+        for (LightTruth& l : mLights) l.name = scene.node(l.light).name;  // a rename shows
         return false;
+    }
     if (!mValid) mLightSignatures.clear();  // nothing kept
 
     const Clock::time_point start = Clock::now();
