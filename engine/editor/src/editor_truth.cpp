@@ -16,15 +16,6 @@ ImU32 color(const uint8_t (&rgb)[3], uint8_t alpha = 255) {
     return IM_COL32(rgb[0], rgb[1], rgb[2], alpha);
 }
 
-const char* typeName(LightType t) {
-    switch (t) {
-        case LightType::Directional: return "directional";
-        case LightType::Point: return "point";
-        case LightType::Spot: return "spot";
-    }
-    return "?";
-}
-
 }  // namespace
 
 void updateTruthView(EditorState& s, const View& view, int width, int height) {
@@ -61,10 +52,10 @@ void drawTruthView(EditorState& s, glm::vec2 origin, glm::vec2 size) {
     for (const LightTruth& l : s.truth->lights()) {
         const ShadowComparison& c = l.comparison;
         char line[256];
-        std::snprintf(line, sizeof line, "%s (%s): %ld false shadow, %ld false lit px",
-                      l.name.c_str(), typeName(l.type), c.falseShadow, c.falseLit);
+        std::snprintf(line, sizeof line, "%s: %ld false shadow, %ld false lit", l.name.c_str(),
+                      c.falseShadow, c.falseLit);
         lines.push_back(line);
-        std::snprintf(line, sizeof line, "  %ld outside the %d-px band, of %ld px compared",
+        std::snprintf(line, sizeof line, "  %ld outside the %d-px band, of %ld px",
                       c.outsideBandPixels, c.bandPixels, c.coveredPixels);
         lines.push_back(line);
     }
