@@ -52,6 +52,15 @@ std::string gltfPipeline() {
     return package;
 }
 
+// The @gltf-transform/cli npm package's folder (…/node_modules/@gltf-transform/cli), with node;
+// or "".
+std::string gltfTransform() {
+    const char* package = std::getenv("LOOM_GLTF_TRANSFORM");
+    if (!package || !fs::exists(fs::path(package) / "bin" / "cli.js") || !haveTool("node"))
+        return "";
+    return package;
+}
+
 int run(const std::string& command) {
     return std::system((command + " > /dev/null 2>&1").c_str());
 }
@@ -123,6 +132,7 @@ struct Compression {
 };
 
 class MeshoptScene : public ::testing::TestWithParam<const char*> {};
+class TransformScene : public ::testing::TestWithParam<const char*> {};
 class DracoScene : public ::testing::TestWithParam<const char*> {};
 
 }  // namespace
@@ -177,10 +187,32 @@ TEST_P(DracoScene, GltfPipelineDracoRendersWithin40DbOfTheOriginal) {
     EXPECT_GE(db, 40.0) << GetParam();
 }
 
+// gltf-transform optimize (npm, where node is), as web pipelines run it: dedup, flatten, join,
+// weld, simplify, prune, meshopt compression, its images embedded. What a stand-in names keeps
+// its UVs through prune, so the Loom materials draw as they did.
+TEST_P(TransformScene, GltfTransformOptimizeRendersWithin40DbOfTheOriginal) {
+    std::string package = gltfTransform();
+    if (package.empty())
+        GTEST_SKIP() << "set LOOM_GLTF_TRANSFORM to the @gltf-transform/cli npm package, with node";
+    fs::path scenes = project() / "scenes";
+    fs::path original = scenes / (std::string(GetParam()) + ".gltf");
+    fs::path packed = scenes / (std::string(GetParam()) + "-transformed.glb");
+    ASSERT_EQ(run("node '" + package + "/bin/cli.js' optimize '" + original.string() + "' '" +
+                  packed.string() + "' --compress meshopt --texture-compress false"),
+              0);
+    EXPECT_TRUE(mentions(readJson(packed)["extensionsRequired"], "EXT_meshopt_compression"));
+    expectNoErrors(packed);
+    double db = loom::test::psnr(render(original), render(packed));
+    RecordProperty("psnr_db", std::to_string(db));
+    EXPECT_GE(db, 40.0) << GetParam();
+}
+
 // gltfpack flattens the node hierarchy (docs/gltf.md): at 40 dB, the scenes it leaves alike
-// (not magnify, whose graph reads object-space position; not shadows, whose ambient colour, a
-// scene's extras, gltfpack drops).
+// (not magnify, whose graph reads object-space position; not shadows, whose ward-sphere.mat makes
+// its anisotropic tangents from UVs that gltfpack drops, its stand-in having no texture).
 INSTANTIATE_TEST_SUITE_P(Content, MeshoptScene,
+                         ::testing::Values("lights", "effects", "entrance", "ship"));
+INSTANTIATE_TEST_SUITE_P(Content, TransformScene,
                          ::testing::Values("lights", "effects", "entrance", "ship"));
 INSTANTIATE_TEST_SUITE_P(Content, DracoScene,
                          ::testing::Values("lights", "entrance", "shadows", "magnify", "ship"));
