@@ -4,6 +4,8 @@
 #include <engine/image.h>
 #include <gtest/gtest.h>
 
+#include <zlib.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -39,6 +41,53 @@ TEST(PngReader, ReadsWhatTheImageModuleReads) {
     EXPECT_EQ(rgbaOf("palette-trns.png"), (Pixels{255, 0, 0, 255, 0, 255, 0, 128, 0, 0, 255, 0}));
     // A gamma chunk is not applied (values are sRGB-encoded as stored).
     EXPECT_EQ(rgbaOf("rgb-gama.png"), (Pixels{10, 20, 30, 255, 240, 250, 5, 255}));
+    EXPECT_FALSE(moduleLoaded());
+}
+
+// A 16-bit PNG of every gray value (256 x 256, row y holding 256 y .. 256 y + 255), written here.
+std::string everySixteenBitGray() {
+    auto chunk = [](const std::string& type, const std::string& data) {
+        auto be32 = [](uint32_t v) {
+            return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+        };
+        std::string body = type + data;
+        uint32_t crc =
+            uint32_t(::crc32(0, reinterpret_cast<const Bytef*>(body.data()), uInt(body.size())));
+        return be32(uint32_t(data.size())) + body + be32(crc);
+    };
+    std::string raw;
+    for (int y = 0; y < 256; ++y) {
+        raw += '\0';
+        for (int x = 0; x < 256; ++x) raw += {char(y), char(x)};
+    }
+    uLongf size = compressBound(uLong(raw.size()));
+    std::string packed(size, '\0');
+    compress(reinterpret_cast<Bytef*>(packed.data()), &size,
+             reinterpret_cast<const Bytef*>(raw.data()), uLong(raw.size()));
+    packed.resize(size);
+    std::string header = {0, 0, 1, 0, 0, 0, 1, 0, 16, 0, 0, 0, 0};  // 256 x 256, gray, 16 bits
+    return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", header) + chunk("IDAT", packed) +
+           chunk("IEND", "");
+}
+
+// A 16-bit PNG is read by the engine too (no module, no libpng message of OpenImageIO's on the
+// terminal for a broken one), each value v as the nearest 8-bit one, round(v / 257), as
+// OpenImageIO gives it.
+TEST(PngReader, ASixteenBitPngReadsAsTheNearestEightBitValues) {
+    std::string bytes = everySixteenBitGray();
+    std::vector<Diagnostic> problems;
+    auto image = decodeImage(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(),
+                             "gray16.png", problems);
+    ASSERT_TRUE(image) << (problems.empty() ? "" : problems[0].format());
+    ASSERT_EQ(image->width, 256);
+    ASSERT_EQ(image->height, 256);
+    int wrong = 0;
+    for (int v = 0; v < 65536; ++v) {
+        int expected = (v + 128) / 257;
+        const uint8_t* p = &image->rgba[size_t(v) * 4];
+        wrong += p[0] != expected || p[1] != expected || p[2] != expected || p[3] != 255;
+    }
+    EXPECT_EQ(wrong, 0);
     EXPECT_FALSE(moduleLoaded());
 }
 

@@ -53,6 +53,8 @@ bool decode(Source& source, int& width, int& height, int& channels, png_bytep* (
     if (type == PNG_COLOR_TYPE_GRAY && png_get_bit_depth(png, info) < 8)
         png_set_expand_gray_1_2_4_to_8(png);
     if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
+    // 16 bits: each value to the nearest 8-bit one, round(v / 257), as OpenImageIO gives it.
+    if (png_get_bit_depth(png, info) == 16) png_set_scale_16(png);
     png_set_interlace_handling(png);
     png_read_update_info(png, info);
     channels = int(png_get_channels(png, info));
@@ -76,7 +78,7 @@ struct Rows {
 bool isPlainPng(const uint8_t* bytes, size_t size) {
     // Signature, IHDR's length and type, then width, height, bit depth (byte 24).
     return size > 25 && png_sig_cmp(bytes, 0, 8) == 0 && std::memcmp(bytes + 12, "IHDR", 4) == 0 &&
-           bytes[24] <= 8;
+           bytes[24] <= 16;
 }
 
 bool readPngHeader(const uint8_t* bytes, size_t size, int& width, int& height, std::string& error) {

@@ -1,8 +1,7 @@
 #pragma once
-// PNG files with at most 8 bits per channel, read (and PNGs written) with libpng in the engine
-// itself: the content's textures are such PNGs, and reading them this way does not load the
-// image module (OpenImageIO and its web of libraries, 0.4 s and more: image_module.h). Other
-// images, and 16-bit PNGs, are read through the module.
+// PNG files, read (and written) with libpng in the engine itself: the content's textures are
+// PNGs, and reading them this way does not load the image module (OpenImageIO and its web of
+// libraries, 0.4 s and more: image_module.h). Other images are read through the module.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -15,17 +14,17 @@ struct PngPixels {
     std::vector<uint8_t> pixels;              // rows top to bottom
 };
 
-// Whether `bytes` are a PNG whose header says 8 bits per channel or fewer (palette images
-// included): what readPng reads.
+// Whether `bytes` are a PNG whose header says 16 bits per channel or fewer (every valid one,
+// palette images included): what readPng reads.
 bool isPlainPng(const uint8_t* bytes, size_t size);
 
 // The header's size, before any pixel is read (to check it against the limits). False with
 // `error` set when libpng refuses the header.
 bool readPngHeader(const uint8_t* bytes, size_t size, int& width, int& height, std::string& error);
 
-// Decodes a plain PNG: palettes and transparency chunks become RGB(A), gray below 8 bits
-// becomes 8-bit gray; no gamma is applied (as the image module reads PNGs). False with
-// `error` set when the file is broken.
+// Decodes a PNG: palettes and transparency chunks become RGB(A), gray below 8 bits becomes
+// 8-bit gray, 16-bit values the nearest 8-bit ones; no gamma is applied (as the image module
+// reads PNGs). False with `error` set when the file is broken.
 bool readPng(const uint8_t* bytes, size_t size, PngPixels& out, std::string& error);
 
 // Writes 8-bit RGBA (straight alpha, rows top to bottom) as a PNG file. False on failure.
