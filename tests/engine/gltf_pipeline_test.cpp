@@ -15,6 +15,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -131,6 +132,25 @@ struct Compression {
     const char* extension;  // what the file must then require
 };
 
+// A real tool's output from content scene `name`: `tool` makes it (its command given the
+// original's and the output's paths; `fix` then runs on the output, when given), it requires
+// `extension`, has no errors, and renders within 40 dB of the original.
+void expectToolOutputWithin40Db(
+    const std::string& name, const std::string& suffix, const char* extension,
+    const std::function<std::string(const fs::path&, const fs::path&)>& tool,
+    const std::function<void(const fs::path&, const fs::path&)>& fix = nullptr) {
+    fs::path scenes = project() / "scenes";
+    fs::path original = scenes / (name + ".gltf");
+    fs::path made = scenes / (name + suffix);
+    ASSERT_EQ(run(tool(original, made)), 0);
+    if (fix) fix(original, made);
+    EXPECT_TRUE(mentions(readJson(made)["extensionsRequired"], extension));
+    expectNoErrors(made);
+    double db = loom::test::psnr(render(original), render(made));
+    ::testing::Test::RecordProperty("psnr_db", std::to_string(db));
+    EXPECT_GE(db, 40.0) << name;
+}
+
 class MeshoptScene : public ::testing::TestWithParam<const char*> {};
 class TransformScene : public ::testing::TestWithParam<const char*> {};
 class DracoScene : public ::testing::TestWithParam<const char*> {};
@@ -140,33 +160,23 @@ class DracoScene : public ::testing::TestWithParam<const char*> {};
 // gltfpack -cc: EXT_meshopt_compression with its filters, over KHR_mesh_quantization.
 TEST_P(MeshoptScene, GltfpackCcRendersWithin40DbOfTheOriginal) {
     if (!haveTool("gltfpack")) GTEST_SKIP() << "gltfpack is not installed (tools/deps.sh)";
-    fs::path scenes = project() / "scenes";
-    fs::path original = scenes / (std::string(GetParam()) + ".gltf");
-    fs::path packed = scenes / (std::string(GetParam()) + "-meshopt.gltf");
-    ASSERT_EQ(run("gltfpack -i '" + original.string() + "' -o '" + packed.string() + "' -cc -ke"),
-              0);
-    EXPECT_TRUE(mentions(readJson(packed)["extensionsRequired"], "EXT_meshopt_compression"));
-    expectNoErrors(packed);
-    double db = loom::test::psnr(render(original), render(packed));
-    RecordProperty("psnr_db", std::to_string(db));
-    EXPECT_GE(db, 40.0) << GetParam();
+    expectToolOutputWithin40Db(GetParam(), "-meshopt.gltf", "EXT_meshopt_compression",
+                               [](const fs::path& in, const fs::path& out) {
+                                   return "gltfpack -i '" + in.string() + "' -o '" + out.string() +
+                                          "' -cc -ke";
+                               });
 }
 
 // draco_transcoder (Debian's draco): KHR_draco_mesh_compression at its default quantization.
 TEST_P(DracoScene, DracoTranscoderRendersWithin40DbOfTheOriginal) {
     if (!haveTool("draco_transcoder"))
         GTEST_SKIP() << "draco_transcoder is not installed (Debian's draco, tools/deps.sh)";
-    fs::path scenes = project() / "scenes";
-    fs::path original = scenes / (std::string(GetParam()) + ".gltf");
-    fs::path packed = scenes / (std::string(GetParam()) + "-draco.gltf");
-    ASSERT_EQ(run("draco_transcoder -i '" + original.string() + "' -o '" + packed.string() + "'"),
-              0);
-    restoreCamerasAndExtras(original, packed);
-    EXPECT_TRUE(mentions(readJson(packed)["extensionsRequired"], "KHR_draco_mesh_compression"));
-    expectNoErrors(packed);
-    double db = loom::test::psnr(render(original), render(packed));
-    RecordProperty("psnr_db", std::to_string(db));
-    EXPECT_GE(db, 40.0) << GetParam();
+    expectToolOutputWithin40Db(
+        GetParam(), "-draco.gltf", "KHR_draco_mesh_compression",
+        [](const fs::path& in, const fs::path& out) {
+            return "draco_transcoder -i '" + in.string() + "' -o '" + out.string() + "'";
+        },
+        restoreCamerasAndExtras);
 }
 
 // gltf-pipeline -d (npm, where node is): Draco as three.js pipelines write it, into a .glb.
@@ -174,17 +184,11 @@ TEST_P(DracoScene, GltfPipelineDracoRendersWithin40DbOfTheOriginal) {
     std::string package = gltfPipeline();
     if (package.empty())
         GTEST_SKIP() << "set LOOM_GLTF_PIPELINE to the gltf-pipeline npm package, with node";
-    fs::path scenes = project() / "scenes";
-    fs::path original = scenes / (std::string(GetParam()) + ".gltf");
-    fs::path packed = scenes / (std::string(GetParam()) + "-pipeline.glb");
-    ASSERT_EQ(run("node '" + package + "/bin/gltf-pipeline.js' -i '" + original.string() +
-                  "' -o '" + packed.string() + "' -d"),
-              0);
-    EXPECT_TRUE(mentions(readJson(packed)["extensionsRequired"], "KHR_draco_mesh_compression"));
-    expectNoErrors(packed);
-    double db = loom::test::psnr(render(original), render(packed));
-    RecordProperty("psnr_db", std::to_string(db));
-    EXPECT_GE(db, 40.0) << GetParam();
+    expectToolOutputWithin40Db(GetParam(), "-pipeline.glb", "KHR_draco_mesh_compression",
+                               [&](const fs::path& in, const fs::path& out) {
+                                   return "node '" + package + "/bin/gltf-pipeline.js' -i '" +
+                                          in.string() + "' -o '" + out.string() + "' -d";
+                               });
 }
 
 // gltf-transform optimize (npm, where node is), as web pipelines run it: dedup, flatten, join,
@@ -194,17 +198,12 @@ TEST_P(TransformScene, GltfTransformOptimizeRendersWithin40DbOfTheOriginal) {
     std::string package = gltfTransform();
     if (package.empty())
         GTEST_SKIP() << "set LOOM_GLTF_TRANSFORM to the @gltf-transform/cli npm package, with node";
-    fs::path scenes = project() / "scenes";
-    fs::path original = scenes / (std::string(GetParam()) + ".gltf");
-    fs::path packed = scenes / (std::string(GetParam()) + "-transformed.glb");
-    ASSERT_EQ(run("node '" + package + "/bin/cli.js' optimize '" + original.string() + "' '" +
-                  packed.string() + "' --compress meshopt --texture-compress false"),
-              0);
-    EXPECT_TRUE(mentions(readJson(packed)["extensionsRequired"], "EXT_meshopt_compression"));
-    expectNoErrors(packed);
-    double db = loom::test::psnr(render(original), render(packed));
-    RecordProperty("psnr_db", std::to_string(db));
-    EXPECT_GE(db, 40.0) << GetParam();
+    expectToolOutputWithin40Db(GetParam(), "-transformed.glb", "EXT_meshopt_compression",
+                               [&](const fs::path& in, const fs::path& out) {
+                                   return "node '" + package + "/bin/cli.js' optimize '" +
+                                          in.string() + "' '" + out.string() +
+                                          "' --compress meshopt --texture-compress false";
+                               });
 }
 
 // gltfpack flattens the node hierarchy (docs/gltf.md): at 40 dB, the scenes it leaves alike

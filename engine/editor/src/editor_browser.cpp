@@ -140,25 +140,7 @@ static bool mayBeReference(const std::string& written) {
 
 std::string withOwnReferencesMoved(const std::string& text, const fs::path& from,
                                    const fs::path& to, const fs::path& root) {
-    std::string moved;
-    size_t copied = 0;
-    std::error_code ec;
-    for (size_t open = text.find('"'); open != std::string::npos;) {
-        size_t close = text.find('"', open + 1);
-        while (close != std::string::npos && text[close - 1] == '\\')
-            close = text.find('"', close + 1);
-        if (close == std::string::npos) break;
-        std::string written = text.substr(open + 1, close - open - 1);
-        fs::path target = (from / written).lexically_normal();
-        if (mayBeReference(written) && fs::is_regular_file(target, ec) &&
-            insideRoot(target, root)) {
-            moved += text.substr(copied, open + 1 - copied);
-            moved += target.lexically_relative(to.lexically_normal()).generic_string();
-            copied = close;
-        }
-        open = text.find('"', close + 1);
-    }
-    return moved + text.substr(copied);
+    return withTreeMoved(text, from, to, fs::path(), fs::path(), root);  // no folder moves along
 }
 
 std::string withTreeMoved(const std::string& text, const fs::path& from, const fs::path& to,
@@ -177,7 +159,7 @@ std::string withTreeMoved(const std::string& text, const fs::path& from, const f
         if (mayBeReference(written) && fs::is_regular_file(target, ec) &&
             insideRoot(target, root)) {
             fs::path within = target.lexically_relative(tree);
-            bool inTree = !within.empty() && *within.begin() != "..";
+            bool inTree = !tree.empty() && !within.empty() && *within.begin() != "..";
             fs::path now = inTree ? (treeTo / within).lexically_normal() : target;
             std::string rewritten = now.lexically_relative(to.lexically_normal()).generic_string();
             if (rewritten != written) {
