@@ -150,7 +150,11 @@ void movedTree(EditorState& s, const FolderMove& m, const fs::path& from, const 
         s.context->sceneUnsaved = true;
     }
     s.browser.selected = itemPath(to, s.browser.root);
-    if (s.browser.folder == itemPath(from, s.browser.root)) s.browser.folder = s.browser.selected;
+    // The browser showing the folder, or a folder in it, shows it where it is now.
+    const std::string was = itemPath(from, s.browser.root);
+    std::string& shown = s.browser.folder;
+    if (shown == was || shown.rfind(was + "/", 0) == 0)
+        shown = s.browser.selected + shown.substr(was.size());
     refresh(s.browser);
 }
 
