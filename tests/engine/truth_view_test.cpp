@@ -20,13 +20,13 @@ struct TruthScene {
     int width = 512, height = 384;
     View view;
 
-    explicit TruthScene(const std::string& name) {
+    explicit TruthScene(const std::string& name, size_t shadowLights = 1) {
         std::vector<Diagnostic> problems;
         scene = loadGltfScene(sourcePath("content/scenes/" + name + ".gltf"), assets, problems);
         EXPECT_TRUE(scene);
         EXPECT_FALSE(hasErrors(problems));
         std::vector<NodeId> lights = shadowCastingLights(*scene);
-        EXPECT_EQ(lights.size(), 1u);
+        EXPECT_EQ(lights.size(), shadowLights);
         light = lights.empty() ? kNoNode : lights[0];
         view = sceneCameraView(*scene, scene->firstCamera(), float(width) / float(height));
     }
@@ -194,16 +194,13 @@ TEST(TruthView, ComputesAgainWhenALightAnObjectTheCameraOrTheBiasChangesAndOnlyT
 // Every light shown, one moved: only its comparison is made again, and all three are what a
 // fresh compute says (the others' were still right).
 TEST(TruthView, MovingOneLightWithEveryLightShownComputesThatOneOnly) {
-    GpuContext& context = gpu();
-    (void)context;
-    AssetCache assets;
-    std::vector<Diagnostic> problems;
-    auto scene = loadGltfScene(sourcePath("content/scenes/entrance.gltf"), assets, problems);
-    ASSERT_TRUE(scene);
-    std::vector<NodeId> lights = shadowCastingLights(*scene);
+    TruthScene s("entrance", 3);
+    std::vector<NodeId> lights = shadowCastingLights(*s.scene);
     ASSERT_EQ(lights.size(), 3u);
-    const int width = 480, height = 270;
-    View view = sceneCameraView(*scene, scene->firstCamera(), float(width) / float(height));
+    Scene* scene = s.scene.get();
+    const int width = s.width, height = s.height;
+    View& view = s.view;
+    AssetCache& assets = s.assets;
     Renderer renderer(assets);
     TruthView truth;
     ASSERT_TRUE(truth.update(*scene, view, renderer, width, height, lights));

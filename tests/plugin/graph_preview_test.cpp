@@ -186,9 +186,10 @@ TEST(GraphPreview, MagnifysAddNodeShowsTheWholeEnlargedSphere) {
     EXPECT_NEAR(four.fraction, enlarged.fraction, 0.03);
 }
 
-// Framing runs the graph's vertex stage on the GPU, a program linked on the frame thread (tens of
-// milliseconds on llvmpipe), after every edit of the graph. An edit that leaves the vertex stage
-// as it was (here one on the fragment side) links nothing; one of the vertex side links again.
+// Framing runs the graph's vertex stage on the GPU, a program linked on the frame thread (15-17
+// ms on llvmpipe for a new one with Mesa's shader cache off, 0.3 ms kept), after every edit. An
+// edit that leaves the vertex stage as it was (here one on the fragment side) links nothing; one
+// of the vertex side links again.
 TEST(GraphPreview, FramingLinksTheVertexStageOnlyWhenItChanged) {
     gpu();
     fs::path file = sourcePath("content/materials/magnify.mat");

@@ -72,7 +72,8 @@ struct Renderer::Impl {
     std::unique_ptr<ShadowDebugTargets> debugTargets;  // renderShadowDebug's, of its last size
 
     // drawnVertices' programs by their vertex stage (its SPIR-V): a graph edit that leaves the
-    // vertex stage as it was (most do) links none (on llvmpipe a link is tens of milliseconds).
+    // vertex stage as it was (most do) links none: on llvmpipe a measure took 15-17 ms with a new
+    // vertex stage (Mesa's shader cache off), 0.3 ms with its program kept.
     std::map<std::string, std::unique_ptr<GpuProgram>, std::less<>> feedbackPrograms;
     int feedbackLinks = 0;
 

@@ -40,11 +40,10 @@ inline glm::vec3 toVec3(const std::vector<double>& v) {
     return glm::vec3(v[0], v[1], v[2]);
 }
 
-// Which optional attributes a primitive supplied in readable form.
+// Which optional attributes a primitive supplied in readable form (what is made when missing).
 struct AttributesRead {
     bool normals = false;
     bool tangents = false;
-    bool uv0 = false;
 };
 
 // [SECTION] The reader

@@ -234,7 +234,7 @@ std::optional<AttributesRead> GltfReader::readAttributes(const tinygltf::Primiti
         if (uv0) v.uv0 = glm::make_vec2(&(*uv0)[i * 2]);
         if (uv1) v.uv1 = glm::make_vec2(&(*uv1)[i * 2]);
     }
-    return AttributesRead{normals.has_value(), tangents.has_value(), uv0.has_value()};
+    return AttributesRead{normals.has_value(), tangents.has_value()};
 }
 
 std::optional<std::vector<double>> GltfReader::attribute(const tinygltf::Primitive& primitive,
